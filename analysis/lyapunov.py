@@ -1,0 +1,89 @@
+"""The companion matrix (14), its Hurwitz test and the Lyapunov equation (16),
+in exact rational arithmetic."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+import sympy as sp
+
+
+def companion(gains) -> sp.Matrix:
+    """A_pvc of Eq. (14): ones on the superdiagonal, last row -n_1 .. -n_r."""
+    r = len(gains)
+    a = sp.zeros(r, r)
+    for i in range(r - 1):
+        a[i, i + 1] = 1
+    for j, n in enumerate(gains):
+        a[r - 1, j] = -sp.sympify(n)
+    return a
+
+
+def hurwitz_minors(gains) -> list[sp.Rational]:
+    """Leading principal minors of the Hurwitz matrix of s^r + n_r s^{r-1} + ... + n_1.
+
+    The polynomial is Hurwitz iff all are > 0 (Routh-Hurwitz); exact for rational gains.
+    """
+    coeffs = [sp.Integer(1)] + [sp.sympify(n) for n in reversed(gains)]  # a0=1, a1=n_r, ...
+    r = len(gains)
+
+    def a(k):
+        return coeffs[k] if 0 <= k <= r else sp.Integer(0)
+
+    h = sp.Matrix(r, r, lambda i, j: a(2 * j - i + 1))
+    return [sp.nsimplify(h[:k, :k].det()) for k in range(1, r + 1)]
+
+
+def lyapunov_exact(a: sp.Matrix, q: sp.Matrix | None = None) -> sp.Matrix:
+    """The symmetric P with A^T P + P A = -Q (Q = I by default), solved exactly."""
+    r = a.shape[0]
+    q = sp.eye(r) if q is None else q
+    unknowns = sp.symbols(f"p0:{r * (r + 1) // 2}")
+    p = sp.zeros(r, r)
+    k = 0
+    for i in range(r):
+        for j in range(i, r):
+            p[i, j] = p[j, i] = unknowns[k]
+            k += 1
+    equations = a.T * p + p * a + q
+    sol = sp.solve([equations[i, j] for i in range(r) for j in range(i, r)], unknowns, dict=True)
+    if len(sol) != 1:
+        raise ValueError("Lyapunov equation has no unique solution (A has eigenvalues summing to 0)")
+    return p.subs(sol[0])
+
+
+@dataclass(frozen=True)
+class EigenBounds:
+    """Rigorous rational enclosures [lo, hi] of each eigenvalue of a symmetric rational matrix."""
+    intervals: tuple[tuple[Fraction, Fraction], ...]
+
+    @property
+    def min(self) -> tuple[Fraction, Fraction]:
+        return self.intervals[0]
+
+    @property
+    def max(self) -> tuple[Fraction, Fraction]:
+        return self.intervals[-1]
+
+    def mid(self, k: int) -> float:
+        lo, hi = self.intervals[k]
+        return float((lo + hi) / 2)
+
+
+def eigen_bounds(m: sp.Matrix, eps: Fraction = Fraction(1, 10**15)) -> EigenBounds:
+    """Isolate the real roots of the characteristic polynomial to width `eps`.
+
+    Exact: sympy's real-root isolation on the rational polynomial; a repeated
+    eigenvalue appears once per multiplicity.
+    """
+    lam = sp.Symbol("lam")
+    poly = sp.Poly(m.charpoly(lam).as_expr(), lam)
+    out = []
+    for (lo, hi), mult in poly.intervals(eps=sp.Rational(eps.numerator, eps.denominator)):
+        out += [(Fraction(int(lo.p), int(lo.q)), Fraction(int(hi.p), int(hi.q)))] * mult
+    return EigenBounds(tuple(sorted(out)))
+
+
+def is_positive_definite(m: sp.Matrix) -> bool:
+    """Sylvester's criterion, exact."""
+    return all(m[:k, :k].det() > 0 for k in range(1, m.shape[0] + 1))

@@ -1,0 +1,11 @@
+"""The paper's claims, one small module per topic.
+
+Each module defines claims with the `@claim` decorator; `all_claims()` finds
+them. pytest collects every claim as an item (see `claims/conftest.py`), and the
+report writers in `reproduce/` read the same registry.
+"""
+from claims._registry import (Claim, ClaimError, Context, Record, Status, Verdict,
+                              all_claims, claim, get, run)
+
+__all__ = ["Claim", "ClaimError", "Context", "Record", "Status", "Verdict",
+           "all_claims", "claim", "get", "run"]

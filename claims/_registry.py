@@ -1,0 +1,150 @@
+"""Claim registry, verdict value objects and the evaluation context."""
+from __future__ import annotations
+
+import importlib
+import json
+import pkgutil
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Any, Callable
+
+from analysis.params import Params
+
+
+class Status(str, Enum):
+    HOLDS = "holds"
+    REFUTED = "refuted"
+    CORRECTED = "corrected"
+    CONDITIONAL = "conditional"
+    INCONCLUSIVE = "inconclusive"
+
+    @property
+    def passes(self) -> bool:
+        """Whether pytest counts the claim as holding (on its stated domain)."""
+        return self in (Status.HOLDS, Status.CONDITIONAL)
+
+
+class ClaimError(RuntimeError):
+    """A claim's check returned something that cannot be a verdict."""
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """What a claim's check computed.
+
+    finding : one line, the headline of the evidence (pytest's xfail reason).
+    evidence : JSON-able details: numbers, residuals, counterexamples, corrections.
+    figures : names of figures (files under report/figures) that illustrate it.
+    """
+    status: Status
+    recomputed: Any
+    finding: str
+    evidence: dict[str, Any] = field(default_factory=dict)
+    figures: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One assertion of the paper and the check that decides it."""
+    id: str
+    equations: tuple[str, ...]
+    statement: str
+    printed: Any
+    check: Callable[["Context"], Verdict]
+    expect: Status | None = None   # the suite's finding on the paper's defaults, if it fails there
+    module: str = ""
+
+
+@dataclass(frozen=True)
+class Record:
+    """A claim's verdict in the shape of `report/claims.json`."""
+    id: str
+    equations: tuple[str, ...]
+    statement: str
+    printed: Any
+    recomputed: Any
+    status: Status
+    evidence: dict[str, Any]
+
+    @property
+    def finding(self) -> str:
+        return self.evidence["finding"]
+
+    def to_json(self) -> dict[str, Any]:
+        return {"id": self.id, "equations": list(self.equations), "statement": self.statement,
+                "printed": self.printed, "recomputed": self.recomputed,
+                "status": self.status.value, "evidence": self.evidence}
+
+
+class Context:
+    """Parameters plus a memo of derived objects shared by the claims of one run."""
+
+    def __init__(self, params: Params, *, is_default: bool | None = None):
+        from analysis.params import paper
+        self.params = params
+        self.is_default = (params == paper()) if is_default is None else is_default
+        self._memo: dict[str, Any] = {}
+
+    def memo(self, key: str, compute: Callable[[], Any]) -> Any:
+        """compute() once per context under `key` (e.g. 'vehicle', 'simulation.fig5')."""
+        if key not in self._memo:
+            self._memo[key] = compute()
+        return self._memo[key]
+
+
+_CLAIMS: dict[str, Claim] = {}
+
+
+def claim(*, id: str, equations: tuple[str, ...] | list[str], statement: str, printed: Any,
+          expect: str | None = None):
+    """Register the decorated function `check(ctx) -> Verdict` as a claim."""
+    def register(check: Callable[[Context], Verdict]) -> Callable[[Context], Verdict]:
+        if id in _CLAIMS and _CLAIMS[id].module != check.__module__:
+            raise ClaimError(f"claim id {id!r} defined twice")
+        _CLAIMS[id] = Claim(id=id, equations=tuple(equations), statement=statement,
+                            printed=printed, check=check,
+                            expect=Status(expect) if expect else None,
+                            module=check.__module__)
+        return check
+    return register
+
+
+def _import_all() -> None:
+    import claims
+    for info in sorted(pkgutil.iter_modules(claims.__path__), key=lambda i: i.name):
+        if not info.name.startswith("_") and info.name != "conftest":
+            importlib.import_module(f"claims.{info.name}")
+
+
+def all_claims() -> list[Claim]:
+    """Every registered claim, ordered by module then definition."""
+    _import_all()
+    return list(_CLAIMS.values())
+
+
+def get(claim_id: str) -> Claim:
+    _import_all()
+    try:
+        return _CLAIMS[claim_id]
+    except KeyError:
+        raise KeyError(f"no claim {claim_id!r}; known: {', '.join(sorted(_CLAIMS))}") from None
+
+
+def run(c: Claim, ctx: Context) -> Record:
+    """Evaluate a claim and validate its verdict into a Record (no NaN or inf passes)."""
+    verdict = c.check(ctx)
+    if not isinstance(verdict, Verdict):
+        raise ClaimError(f"{c.id}: check returned {type(verdict).__name__}, not Verdict")
+    status = Status(verdict.status)
+    if "\n" in verdict.finding or not verdict.finding:
+        raise ClaimError(f"{c.id}: finding must be one non-empty line")
+    evidence = {"finding": verdict.finding, **verdict.evidence}
+    if verdict.figures:
+        evidence["figures"] = list(verdict.figures)
+    record = Record(id=c.id, equations=c.equations, statement=c.statement, printed=c.printed,
+                    recomputed=verdict.recomputed, status=status, evidence=evidence)
+    try:
+        json.dumps(record.to_json(), allow_nan=False)
+    except (TypeError, ValueError) as exc:
+        raise ClaimError(f"{c.id}: verdict is not finite JSON: {exc}") from None
+    return record

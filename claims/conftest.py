@@ -1,0 +1,79 @@
+"""Collect every registered claim as one pytest item.
+
+On the paper's defaults a claim whose declared finding is `refuted` or
+`corrected` is reported as xfail with the computed one-line finding; if it
+starts holding, or its status drifts, the item fails. With `--params FILE`
+a claim passes where it holds (or holds on its stated domain) and fails with
+its evidence where it does not. `inconclusive` is a skip with its reason.
+"""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from analysis.params import ParameterError, load
+from claims import Context, Status, all_claims, run
+
+_CONTEXT: dict[str, Context] = {}
+
+
+def _context(config) -> Context:
+    path = config.getoption("--params")
+    if path not in _CONTEXT:
+        try:
+            _CONTEXT[path] = Context(load(path))
+        except ParameterError as exc:
+            raise pytest.UsageError(f"--params: {exc}") from None
+    return _CONTEXT[path]
+
+
+class ClaimFile(pytest.File):
+    def collect(self):
+        for c in all_claims():
+            if c.module == f"claims.{self.path.stem}":
+                yield ClaimItem.from_parent(self, name=c.id, claim=c)
+
+
+class ClaimFailed(AssertionError):
+    pass
+
+
+class ClaimItem(pytest.Item):
+    def __init__(self, *, claim, **kwargs):
+        super().__init__(**kwargs)
+        self.claim = claim
+
+    def runtest(self):
+        ctx = _context(self.config)
+        record = run(self.claim, ctx)
+        self.user_properties.append(("status", record.status.value))
+        expect = self.claim.expect if ctx.is_default else None
+        if expect is not None:
+            if record.status == expect:
+                pytest.xfail(f"{record.status.value}: {record.finding}")
+            raise ClaimFailed(
+                f"on the paper's defaults this claim was found {expect.value}, now "
+                f"{record.status.value}: {record.finding}\n{_dump(record)}")
+        if record.status == Status.INCONCLUSIVE:
+            pytest.skip(f"inconclusive: {record.finding}")
+        if not record.status.passes:
+            raise ClaimFailed(f"{record.status.value}: {record.finding}\n{_dump(record)}")
+
+    def repr_failure(self, excinfo):
+        if isinstance(excinfo.value, ClaimFailed):
+            return str(excinfo.value)
+        return super().repr_failure(excinfo)
+
+    def reportinfo(self):
+        return self.path, None, f"claim {self.claim.id} ({', '.join(self.claim.equations)})"
+
+
+def _dump(record) -> str:
+    return json.dumps(record.to_json(), indent=2, sort_keys=True)
+
+
+def pytest_collect_file(parent, file_path):
+    if (file_path.suffix == ".py" and file_path.parent.name == "claims"
+            and not file_path.name.startswith(("_", "conftest"))):
+        return ClaimFile.from_parent(parent, path=file_path)

@@ -1,0 +1,11 @@
+"""Hypothesis profiles: 'ci' is derandomized (fixed seed) and is the default
+under CI; 'dev' explores more. Select with HYPOTHESIS_PROFILE."""
+import os
+
+from hypothesis import HealthCheck, settings
+
+settings.register_profile("ci", derandomize=True, deadline=None, max_examples=30,
+                          print_blob=True, suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile("dev", deadline=None, max_examples=200,
+                          suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
