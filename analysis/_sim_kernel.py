@@ -118,33 +118,30 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
             env_ratio[b, j] = 0.0
         code = COMPLETED
         t = 0.0
-        last_u = 0.0
-        last_d = 0.0
         isave = 0
         n = 0
         while True:
             t = n * h
-            # monitors and samples at t_n (state y is accepted)
+            t_mid = t + 0.5 * h
+            # the state y at t_n is accepted: switch rule, monitors, samples
             e1, e2, e3 = _errors(y[0], y[1], y[2], t, c, amp, freq)
             ebar = math.sqrt(e1 * e1 + (sig * e2) ** 2 + (sig * sig * e3) ** 2)
             if rad >= 0.0 and not fuzzy_on and ebar <= rad:
                 fuzzy_on = True
                 mon[b, MON_SWITCH] = t
-            if n == 0:
-                last_d = _disturbance(b, t, t + 0.5 * h, sin_amp, sin_freq, sin_phase,
-                                      pc_val, pc_width)
-                sup_d = abs(last_d)
-                u0, ok0 = _control(y[0], y[1], y[2], t, c, a, bb, k, n1, n2, n3, sig, amp,
-                                   freq, cos_min, fuzzy_on, grid_e, grid_de, table)
-                if not ok0:
-                    code = PITCH_SINGULAR
-                elif not (abs(u0) <= u_max):
-                    code = CONTROL_BOUND
-                last_u = u0 if ok0 else 0.0
+            u0, ok = _control(y[0], y[1], y[2], t, c, a, bb, k, n1, n2, n3, sig, amp, freq,
+                              cos_min, fuzzy_on, grid_e, grid_de, table)
+            d0 = _disturbance(b, t, t_mid, sin_amp, sin_freq, sin_phase, pc_val, pc_width)
+            sup_d = max(sup_d, abs(d0))
+            if not ok:
+                code = PITCH_SINGULAR
+            elif not (abs(u0) <= u_max):
+                code = CONTROL_BOUND
             ae1 = abs(e1)
             mon[b, MON_MAX_E1] = max(mon[b, MON_MAX_E1], ae1)
             mon[b, MON_MAX_X2] = max(mon[b, MON_MAX_X2], abs(y[1]))
-            mon[b, MON_MAX_U] = max(mon[b, MON_MAX_U], abs(last_u))
+            if code == COMPLETED:
+                mon[b, MON_MAX_U] = max(mon[b, MON_MAX_U], abs(u0))
             if t >= t_tail:
                 mon[b, MON_TAIL_E1] = max(mon[b, MON_TAIL_E1], ae1)
                 mon[b, MON_TAIL_EBAR] = max(mon[b, MON_TAIL_EBAR], ebar)
@@ -154,28 +151,34 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
                     env_ratio[b, j] = max(env_ratio[b, j], ae1 / max(den, 1e-300))
             if n % save_every == 0:
                 xs[b, isave, 0], xs[b, isave, 1], xs[b, isave, 2] = y[0], y[1], y[2]
-                us[b, isave] = last_u
-                ds[b, isave] = last_d
+                us[b, isave] = u0 if ok else 0.0
+                ds[b, isave] = d0
                 isave += 1
             if n == nsteps or code != COMPLETED:
                 break
-            # one RK4 step from t_n to t_n + h
-            t_mid = t + 0.5 * h
+            # one RK4 step from t_n to t_n + h; stage 0 reuses (u0, d0)
             for s in range(4):
-                ts = t if s == 0 else (t + h if s == 3 else t_mid)
-                fac = 0.0 if s == 0 else (1.0 if s == 3 else 0.5)
-                for i in range(5):
-                    stage[i] = y[i] + (fac * h * kk[s - 1, i] if s > 0 else 0.0)
-                u, ok = _control(stage[0], stage[1], stage[2], ts, c, a, bb, k, n1, n2, n3,
-                                 sig, amp, freq, cos_min, fuzzy_on, grid_e, grid_de, table)
-                if not ok:
-                    code = PITCH_SINGULAR
-                    break
-                if not (abs(u) <= u_max):
-                    code = CONTROL_BOUND
-                    break
-                d = _disturbance(b, ts, t_mid, sin_amp, sin_freq, sin_phase, pc_val, pc_width)
-                sup_d = max(sup_d, abs(d))
+                if s == 0:
+                    for i in range(5):
+                        stage[i] = y[i]
+                    u, d, ts = u0, d0, t
+                else:
+                    fac = 1.0 if s == 3 else 0.5
+                    ts = t + fac * h
+                    for i in range(5):
+                        stage[i] = y[i] + fac * h * kk[s - 1, i]
+                    u, ok = _control(stage[0], stage[1], stage[2], ts, c, a, bb, k, n1, n2,
+                                     n3, sig, amp, freq, cos_min, fuzzy_on, grid_e, grid_de,
+                                     table)
+                    if not ok:
+                        code = PITCH_SINGULAR
+                        break
+                    if not (abs(u) <= u_max):
+                        code = CONTROL_BOUND
+                        break
+                    d = _disturbance(b, ts, t_mid, sin_amp, sin_freq, sin_phase, pc_val,
+                                     pc_width)
+                    sup_d = max(sup_d, abs(d))
                 es1 = stage[0] - amp * math.sin(freq * ts)
                 kk[s, 0] = -c * math.sin(stage[1])
                 kk[s, 1] = stage[2]
@@ -195,12 +198,6 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
             for i in range(5):
                 y[i] = stage[i]
             n += 1
-            last_u, ok = _control(y[0], y[1], y[2], n * h, c, a, bb, k, n1, n2, n3, sig, amp,
-                                  freq, cos_min, fuzzy_on, grid_e, grid_de, table)
-            if not ok:
-                last_u = 0.0
-            last_d = _disturbance(b, n * h, n * h + 0.5 * h, sin_amp, sin_freq, sin_phase,
-                                  pc_val, pc_width)
         reason[b] = code
         t_exit[b] = t
         n_valid[b] = isave
