@@ -66,6 +66,7 @@ class EigenBounds:
         return self.intervals[-1]
 
     def mid(self, k: int) -> float:
+        """Midpoint of the k-th enclosure (negative k counts from the largest)."""
         lo, hi = self.intervals[k]
         return float((lo + hi) / 2)
 

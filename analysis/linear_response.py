@@ -1,0 +1,68 @@
+"""The nominal closed loop in error coordinates, solved in closed form.
+
+Where u_d != 0 the closed loop is exactly the linear system (34b); with
+theta = 0, e_bar(t) = expm(A_pvc t / sigma) e_bar(0). Along it the normal-form
+coordinate xi2 = y_t' + e2 must stay inside the image |xi2| < c of Phi
+(c = depth coefficient, since xi2 = -c sin x2). A linear solution that
+crosses |xi2| = c therefore proves the true solution leaves the domain
+(x2 reaches +-pi/2, where u is undefined) before that time.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import expm
+
+
+@dataclass(frozen=True)
+class LinearExit:
+    """First time t with |xi2(t)| >= c on the grid, or None; the peak of |xi2| on [0, t_max]."""
+    time: float | None
+    peak_xi2: float
+    peak_time: float
+
+
+def xi2_path(a: np.ndarray, sigma: float, e0: np.ndarray, ref_amp: float, ref_freq: float,
+             times: np.ndarray) -> np.ndarray:
+    """xi2(t) = y_t'(t) + e2(t) for e_bar(0) = diag(1, sigma, sigma^2) e0; shape (len(times),)."""
+    scale = sigma ** np.arange(len(e0))
+    ebar0 = scale * e0
+    step = expm(a * (times[1] - times[0]) / sigma)
+    out = np.empty((len(times), len(e0)))
+    out[0] = ebar0
+    for k in range(1, len(times)):
+        out[k] = step @ out[k - 1]
+    e2 = out[:, 1] / sigma
+    return ref_amp * ref_freq * np.cos(ref_freq * times) + e2
+
+
+def first_exit(a, sigma, e0, ref_amp, ref_freq, c, t_max=30.0, dt=1e-3) -> LinearExit:
+    """First grid time where the linear solution demands |xi2| >= c.
+
+    The propagator is expm(A dt/sigma) applied repeatedly: its rounding error
+    grows like k * 1e-16, far below the margins reported.
+    """
+    times = np.arange(0.0, t_max + dt / 2, dt)
+    xi2 = np.abs(xi2_path(np.asarray(a, float), sigma, np.asarray(e0, float), ref_amp, ref_freq, times))
+    k = int(np.argmax(xi2))
+    hit = np.flatnonzero(xi2 >= c)
+    return LinearExit(time=float(times[hit[0]]) if hit.size else None,
+                      peak_xi2=float(xi2[k]), peak_time=float(times[k]))
+
+
+def depth_threshold(a, sigma, ref_amp, ref_freq, c, t_max=30.0, dt=1e-3) -> float | None:
+    """Smallest initial depth offset z0 > 0 (level, no pitch rate) whose linear
+    closed loop demands |xi2| >= c on the grid, or None if none does.
+
+    xi2(t; z0) = b(t) + z0 phi(t) is affine in z0, so the threshold is the
+    smallest positive root of |b + z0 phi| = c over the grid times.
+    """
+    a = np.asarray(a, float)
+    times = np.arange(0.0, t_max + dt / 2, dt)
+    b = xi2_path(a, sigma, np.array([0.0, -ref_amp * ref_freq, 0.0]), ref_amp, ref_freq, times)
+    phi = xi2_path(a, sigma, np.array([1.0, 0.0, 0.0]), 0.0, ref_freq, times)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        roots = np.concatenate([(c - b) / phi, (-c - b) / phi])
+    roots = roots[np.isfinite(roots) & (roots > 0)]
+    return float(roots.min()) if roots.size else None
