@@ -1,0 +1,201 @@
+"""Mamdani fuzzy controller of Section 2.2 with an exact centroid, vectorised.
+
+Inputs e(t), de/dt(t); output u_fuzzy. Seven triangular terms NB..PB per
+variable on the normalised universe [-1, 1], peaks c_k = k/3 (k = -3..3) and
+half-width 1/3, so neighbouring terms cross at 1/2 and the memberships of any
+point sum to 1 (the end terms NB, PB are the halves of their triangles that
+lie in the universe). Rules: Table 1 (`analysis.fuzzy_rules`); AND = min,
+implication = clipping (min), aggregation = max, defuzzification = centroid.
+
+The aggregated output set is piecewise linear, so its centroid has a closed
+form: on each interval [c_m, c_{m+1}] only the terms m and m+1 are non-zero and
+the set is max(min(a_m, 1 - s), min(a_{m+1}, s)) in s = (y - c_m) / (1/3),
+whose kinks are among {1 - a_m, a_{m+1}, a_m, 1 - a_{m+1}, 1/2}; between
+kinks it is linear and integrates exactly.
+
+Figure 2 (the membership functions and universes) is lost and the text states
+no universes or scaling gains: `FuzzyParams` holds them, with stated defaults.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from typing import Any, Mapping
+
+import numpy as np
+
+from analysis.fuzzy_rules import HALF, Table, complete, pattern_reading
+from analysis.params import ParameterError
+
+N_TERMS = 2 * HALF + 1
+WIDTH = 1.0 / HALF                      # half-width of a triangle = spacing of the peaks
+PEAKS = np.linspace(-1.0, 1.0, N_TERMS)  # c_k, k = -3..3
+
+
+@dataclass(frozen=True)
+class FuzzyParams:
+    """Universes and gains of the fuzzy controller (chosen; the paper states none).
+
+    e_range : e is mapped to the universe by e / e_range and saturated to [-1, 1] [m].
+        Default 0.25 m: about the radius r = sqrt(N1/N2) ~ 0.27 of B_r, inside
+        which the fuzzy term acts, so |e1| <= r spans the universe.
+    edot_range : the same for de/dt [m/s]. Default 2.5 = 0.25 / sigma: on B_r,
+        |sigma e2| <= r, so |de/dt| = |e2| <= r / sigma.
+    u_range : u_fuzzy = u_range * (centroid on [-1, 1]), in the units of u in
+        (61c). Default 1.
+    sign : how u_fuzzy enters (56): u = u_feedback + sign * u_fuzzy. Default +1,
+        (56) as printed. Table 1 has the servo sign (e > 0 -> u < 0) while the
+        vehicle's input gain L_g L_f^2 h = -23.889 cos x2 is negative.
+    """
+    e_range: float = 0.25
+    edot_range: float = 2.5
+    u_range: float = 1.0
+    sign: int = 1
+
+    def __post_init__(self):
+        for name in ("e_range", "edot_range", "u_range"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                    or not math.isfinite(value) or value <= 0:
+                raise ParameterError(f"fuzzy.{name} must be a finite number > 0, got {value!r}")
+            object.__setattr__(self, name, float(value))
+        if isinstance(self.sign, bool) or self.sign not in (1, -1):
+            raise ParameterError(f"fuzzy.sign must be +1 or -1, got {self.sign!r}")
+        object.__setattr__(self, "sign", int(self.sign))
+
+    @classmethod
+    def from_mapping(cls, table: Mapping[str, Any]) -> "FuzzyParams":
+        """Build from a `[fuzzy]` TOML table; unknown keys are rejected by name."""
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(table) - known)
+        if unknown:
+            raise ParameterError(f"unknown key fuzzy.{unknown[0]}; expected one of {sorted(known)}")
+        return cls(**dict(table))
+
+
+def fuzzy_params(params: Any) -> FuzzyParams:
+    """The fuzzy section of a parameter set if it has one (`params.fuzzy`), else defaults."""
+    section = getattr(params, "fuzzy", None)
+    if section is None:
+        return FuzzyParams()
+    if isinstance(section, FuzzyParams):
+        return section
+    return FuzzyParams.from_mapping({f.name: getattr(section, f.name) for f in fields(section)})
+
+
+@dataclass(frozen=True)
+class RuleBase:
+    """A rule table compiled for vectorised inference.
+
+    table : 7x7 codes (rows de/dt, columns e), None = no rule
+    masks : bool ndarray, shape (7, 49): masks[k, 7 i + j] iff cell (i, j) -> term k
+    """
+    table: Table
+    masks: np.ndarray
+
+    @classmethod
+    def from_table(cls, table: Table) -> "RuleBase":
+        masks = np.zeros((N_TERMS, N_TERMS * N_TERMS), dtype=bool)
+        for i, row in enumerate(table):
+            for j, k in enumerate(row):
+                if k is not None:
+                    masks[k + HALF, N_TERMS * i + j] = True
+        masks.flags.writeable = False
+        return cls(table=table, masks=masks)
+
+
+def default_rules() -> RuleBase:
+    """Table 1 with its lost cell read by the Macvicar-Whelan pattern."""
+    return RuleBase.from_table(complete(pattern_reading()))
+
+
+def memberships(x: np.ndarray) -> np.ndarray:
+    """Grades of the seven terms, x saturated to [-1, 1].
+
+    x : ndarray, shape (...); returns shape (..., 7).
+    """
+    x = np.clip(np.asarray(x, dtype=float), -1.0, 1.0)
+    return np.maximum(0.0, 1.0 - np.abs(x[..., None] - PEAKS) / WIDTH)
+
+
+def clip_levels(e_n: np.ndarray, edot_n: np.ndarray, rules: RuleBase) -> np.ndarray:
+    """Clipping level of each output term: max over its rules of min(grade_de, grade_e).
+
+    e_n, edot_n : ndarray, shape (B,), normalised inputs; returns shape (B, 7).
+    """
+    strength = np.minimum(memberships(edot_n)[:, :, None], memberships(e_n)[:, None, :])
+    strength = strength.reshape(len(strength), -1)
+    levels = np.zeros((len(strength), N_TERMS))
+    for k in range(N_TERMS):
+        if rules.masks[k].any():
+            levels[:, k] = strength[:, rules.masks[k]].max(axis=1)
+    return levels
+
+
+def _aggregate_on_segments(levels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Kink points s (sorted, shape (B, 6, 7)) and the aggregated set g(s) there."""
+    a, b = levels[:, :-1, None], levels[:, 1:, None]
+    half = np.full_like(a, 0.5)
+    cand = np.concatenate([np.zeros_like(a), np.ones_like(a), 1 - a, b, a, 1 - b, half], axis=-1)
+    s = np.sort(np.clip(cand, 0.0, 1.0), axis=-1)
+    g = np.maximum(np.minimum(a, 1 - s), np.minimum(b, s))
+    return s, g
+
+
+def area_and_moment(levels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Exact area and first moment of the aggregated set on [-1, 1].
+
+    levels : ndarray, shape (B, 7); returns two ndarrays, shape (B,).
+    """
+    s, g = _aggregate_on_segments(np.asarray(levels, dtype=float))
+    s0, s1, g0, g1 = s[..., :-1], s[..., 1:], g[..., :-1], g[..., 1:]
+    ds = s1 - s0
+    int_g = np.sum(0.5 * (g0 + g1) * ds, axis=-1)                               # (B, 6)
+    int_sg = np.sum(ds / 6.0 * (g0 * (2 * s0 + s1) + g1 * (s0 + 2 * s1)), axis=-1)
+    left = PEAKS[:-1]
+    area = WIDTH * int_g.sum(axis=-1)
+    moment = WIDTH * np.sum(left * int_g + WIDTH * int_sg, axis=-1)
+    return area, moment
+
+
+def centroid(levels: np.ndarray) -> np.ndarray:
+    """Exact centroid of the aggregated set; 0 (the universe's midpoint, MATLAB
+    evalfis's convention) where no rule fires. Shape (B, 7) -> (B,)."""
+    area, moment = area_and_moment(levels)
+    safe = np.where(area > 0, area, 1.0)
+    return np.where(area > 0, moment / safe, 0.0)
+
+
+def infer_normalised(e_n, edot_n, rules: RuleBase | None = None) -> np.ndarray:
+    """Mamdani inference on normalised inputs (saturated to [-1, 1]); output in [-1, 1].
+
+    e_n, edot_n : array_like, broadcastable to a common shape S; returns shape S.
+    """
+    rules = default_rules() if rules is None else rules
+    e_n, edot_n = np.broadcast_arrays(np.asarray(e_n, float), np.asarray(edot_n, float))
+    shape = e_n.shape
+    y = centroid(clip_levels(e_n.ravel(), edot_n.ravel(), rules))
+    return y.reshape(shape)
+
+
+def u_fuzzy(e, edot, fp: FuzzyParams | None = None, rules: RuleBase | None = None) -> np.ndarray:
+    """u_fuzzy(e, de/dt) of Section 2.2 in plant units (before the sign of (56)).
+
+    e : tracking error e1 = x1 - y_t [m]; edot : its rate e2 [m/s]; broadcastable.
+    """
+    fp = FuzzyParams() if fp is None else fp
+    e, edot = np.asarray(e, float), np.asarray(edot, float)
+    return fp.u_range * infer_normalised(e / fp.e_range, edot / fp.edot_range, rules)
+
+
+def slope_at_origin(rules: RuleBase | None = None, step: float = 1e-6) -> tuple[float, float]:
+    """d y / d e_n and d y / d edot_n of the normalised map at (0, 0).
+
+    Central differences of the exact map: the map is piecewise smooth and
+    differentiable at the origin for a symmetric table, so the O(step^2)
+    truncation error is far below the 1e-9 resolution anyone reads these at.
+    """
+    h = np.array([step, -step])
+    ye = infer_normalised(h, 0.0, rules)
+    yd = infer_normalised(0.0, h, rules)
+    return float((ye[0] - ye[1]) / (2 * step)), float((yd[0] - yd[1]) / (2 * step))
