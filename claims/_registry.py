@@ -131,7 +131,25 @@ def get(claim_id: str) -> Claim:
 
 
 def run(c: Claim, ctx: Context) -> Record:
-    """Evaluate a claim and validate its verdict into a Record (no NaN or inf passes)."""
+    """Evaluate a claim (once per context) and validate its verdict into a Record.
+
+    No NaN or inf passes: the record must serialise as strict JSON.
+    """
+    return ctx.memo(f"record:{c.id}", lambda: _evaluate(c, ctx))
+
+
+_SHARED: dict[str | None, Context] = {}
+
+
+def shared_context(params_path: str | None) -> Context:
+    """One Context per parameter file for a whole process (pytest items and report tests)."""
+    from analysis.params import load
+    if params_path not in _SHARED:
+        _SHARED[params_path] = Context(load(params_path))
+    return _SHARED[params_path]
+
+
+def _evaluate(c: Claim, ctx: Context) -> Record:
     verdict = c.check(ctx)
     if not isinstance(verdict, Verdict):
         raise ClaimError(f"{c.id}: check returned {type(verdict).__name__}, not Verdict")

@@ -12,20 +12,15 @@ import json
 
 import pytest
 
-from analysis.params import ParameterError, load
-from claims import Context, Status, all_claims, run
-
-_CONTEXT: dict[str, Context] = {}
+from analysis.params import ParameterError
+from claims import Context, Status, all_claims, run, shared_context
 
 
 def _context(config) -> Context:
-    path = config.getoption("--params")
-    if path not in _CONTEXT:
-        try:
-            _CONTEXT[path] = Context(load(path))
-        except ParameterError as exc:
-            raise pytest.UsageError(f"--params: {exc}") from None
-    return _CONTEXT[path]
+    try:
+        return shared_context(config.getoption("--params"))
+    except ParameterError as exc:
+        raise pytest.UsageError(f"--params: {exc}") from None
 
 
 class ClaimFile(pytest.File):

@@ -4,11 +4,16 @@ import sympy as sp
 
 from analysis import bounds
 from analysis.constants import vehicle_constants
-from analysis.lie import error_dynamics_residual
+from analysis.lie import error_dynamics_residual, relative_degree
 from analysis.model import exact, vehicle
 from analysis.printed import agrees, half_unit
 from claims import Status, Verdict, claim
 from claims.eq62_lyapunov import P_PRINTED, _matrix
+
+M11_PRINTED = 1.75
+N2_PRINTED = 1.75
+N1_PRINTED = 0.125
+TAU_PRINTED = 0.4
 
 
 def constants(ctx):
@@ -44,7 +49,7 @@ def phi_xi(ctx):
        statement="Phi_eta(sigma) of (22e) for the vehicle.", printed=None)
 def phi_eta(ctx):
     system = vehicle(ctx.params)
-    r = ctx.memo("relative_degree", lambda: __import__("analysis.lie", fromlist=["x"]).relative_degree(system)).r
+    r = ctx.memo("relative_degree", lambda: relative_degree(system)).r
     empty = system.n - r == 0
     return Verdict(
         Status.HOLDS if empty else Status.INCONCLUSIVE,
@@ -55,15 +60,10 @@ def phi_eta(ctx):
         evidence={"exact": True})
 
 
-M11_PRINTED = 1.75
-N2_PRINTED = 1.75
-
-
 @claim(id="m11-22b", equations=["22b"], statement="m11 = delta - (2 delta ||Phi_xi|| ||P_pd||)^2 - 0.25 = 1.75.",
        printed=M11_PRINTED)
-def m11(ctx):
+def m11(ctx, printed=M11_PRINTED):
     k = constants(ctx)
-    printed = M11_PRINTED
     ok = agrees(printed, k.m11)
     phi_sup, p_norm = k.phi_xi_sup, sp.Rational(k.p_norm)
     window = [bounds.delta_for_m11(sp.Rational(repr(printed)) + s * sp.Rational(repr(half_unit(printed))), phi_sup, p_norm)
@@ -80,27 +80,27 @@ def m11(ctx):
 
 
 @claim(id="n2-22a", equations=["22a"], statement="N2 = min{m11, m22} = 1.75 > 0.", printed=N2_PRINTED)
-def n2(ctx):
+def n2(ctx, printed=N2_PRINTED):
     k = constants(ctx)
     positive = k.N2 > 0
-    ok = positive and agrees(N2_PRINTED, k.N2)
+    ok = positive and agrees(printed, k.N2)
     best = vehicle_constants(ctx.params.replace({"proof": {"delta": "maximise_N2"}}))
     return Verdict(
         Status.CONDITIONAL if ok else Status.REFUTED, recomputed=k.N2,
         finding=(f"m22 is vacuous (n = r), so N2 = m11 = {k.N2:.6g} > 0 at {_delta_note(k)}"
                  if ok else f"N2 = {k.N2:.6g} at {_delta_note(k)}: "
-                 + (f"not the printed {N2_PRINTED}" if positive else "N2 <= 0, Theorem 4 does not apply")),
+                 + (f"not the printed {printed}" if positive else "N2 <= 0, Theorem 4 does not apply")),
         evidence={"N2_max_over_delta": best.N2, "delta_maximising_N2": best.delta,
                   "note": "N2 is bounded by 1/(16 ||Phi_xi||^2 ||P||^2) - 1/4 for fixed sigma"})
 
 
-@claim(id="n1-23e", equations=["23e"], statement="N1 = (1/2)(sup ||theta_d + theta_u||)^2 = 0.125.", printed=0.125)
-def n1(ctx):
+@claim(id="n1-23e", equations=["23e"], statement="N1 = (1/2)(sup ||theta_d + theta_u||)^2 = 0.125.", printed=N1_PRINTED)
+def n1(ctx, printed=N1_PRINTED):
     value = bounds.n1(exact(ctx.params.disturbance.bound))
-    ok = value == sp.Rational(repr(0.125))
+    ok = value == sp.Rational(repr(printed))
     return Verdict(Status.HOLDS if ok else Status.REFUTED, recomputed=float(value),
                    finding=f"N1 = {value} exactly for sup|d| = {ctx.params.disturbance.bound}"
-                           + ("" if ok else ", not the printed 0.125"),
+                           + ("" if ok else f", not the printed {printed}"),
                    evidence={"exact": True, "disturbance": "d = 0.5 sin t, theta_u = 0 (no model uncertainty stated)"})
 
 
@@ -147,17 +147,17 @@ def omegas(ctx):
 
 
 @claim(id="tau-example", equations=["64a"],
-       statement="The example's constant tau = 0.4.", printed=0.4)
-def tau(ctx):
+       statement="The example's constant tau = 0.4.", printed=TAU_PRINTED)
+def tau(ctx, printed=TAU_PRINTED):
     k = constants(ctx)
     s, d = ctx.params.controller.sigma, k.delta
     candidates = {"2 sigma delta": 2 * s * d, "4 sigma": 4 * s, "r = sqrt(N1/N2)": k.r,
                   "omega1": k.omega1, "omega2": k.omega2, "sigma delta": s * d,
                   "alpha*/2": k.alpha_star / 2, "sqrt(omega2/omega1) r": (k.omega2 / k.omega1) ** 0.5 * k.r}
-    matching = sorted(n for n, v in candidates.items() if agrees(0.4, v))
+    matching = sorted(n for n, v in candidates.items() if agrees(printed, v))
     return Verdict(
         Status.INCONCLUSIVE, recomputed=candidates,
         finding=("tau appears nowhere in Theorem 4 or its proof (only as an integration variable); "
-                 f"of the natural candidates, {matching or 'none'} evaluate to 0.4"),
+                 f"of the natural candidates, {matching or 'none'} evaluate to {printed}"),
         evidence={"candidates": candidates, "matching": matching,
                   "tolerance": "half a unit of the last printed digit (0.05)"})

@@ -15,17 +15,18 @@ def _a(ctx):
 
 
 def _matrix(rows):
-    return sp.Matrix([[exact(v) for v in row] for row in rows])
+    """Printed decimals as exact rationals; strings ('1/3') as written."""
+    return sp.Matrix([[sp.Rational(v) if isinstance(v, str) else exact(v) for v in row] for row in rows])
 
 
 @claim(id="hurwitz-62", equations=["62", "14"],
        statement="A_pvc with n1 = n2 = n3 = 1.5 is as printed in (62) and is Hurwitz.",
        printed=A_PRINTED)
-def hurwitz(ctx):
+def hurwitz(ctx, printed=A_PRINTED):
     a = _a(ctx)
     minors = hurwitz_minors([exact(n) for n in ctx.params.controller.gains])
     stable = all(m > 0 for m in minors)
-    matches = a == _matrix(A_PRINTED)
+    matches = a == _matrix(printed)
     eig = [complex(v) for v in sp.Poly(a.charpoly().as_expr()).nroots(n=30)]
     ok = stable and matches
     return Verdict(
@@ -42,9 +43,9 @@ def hurwitz(ctx):
 @claim(id="lyapunov-63", equations=["63", "16"],
        statement="The printed P_pd solves A_pvc^T P + P A_pvc = -I for the A_pvc of (62).",
        printed=P_PRINTED, expect="corrected")
-def lyapunov(ctx):
+def lyapunov(ctx, printed=P_PRINTED):
     a = _a(ctx)
-    printed = _matrix(P_PRINTED)
+    printed = _matrix(printed)
     residual = a.T * printed + printed * a + sp.eye(3)
     ok = residual == sp.zeros(3, 3)
     solved = lyapunov_exact(a)

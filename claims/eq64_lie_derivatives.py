@@ -20,7 +20,7 @@ def _compare(printed: str, derived: sp.Expr, tolerance: float = 0.0, **subs):
 
 def _lie_claim(id, eq, statement, printed, derive, tolerance_digits=None, expect=None, **subs):
     @claim(id=id, equations=[eq], statement=statement, printed=printed, expect=expect)
-    def check(ctx):
+    def check(ctx, printed=printed):
         derived = sp.expand(derive(ctx))
         tol = half_unit(tolerance_digits) if tolerance_digits else 0.0
         diff, gap, ok = _compare(printed, derived, tol, **subs)
@@ -40,12 +40,12 @@ def _lf(k):
     return lambda ctx: ctx.memo("tower", lambda: tower(vehicle(ctx.params), 3))[k]
 
 
-_lie_claim("lie-64b", "64b", "L_g L_f^2 h(X) = -23.889 cos x2 for the model (61) as printed.",
+lie_64b = _lie_claim("lie-64b", "64b", "L_g L_f^2 h(X) = -23.889 cos x2 for the model (61) as printed.",
            "-23.889*cos(x2)", lambda ctx: relative_degree(vehicle(ctx.params)).decoupling,
            tolerance_digits=23.889)
-_lie_claim("lie-64e", "64e", "L_f h(X) = -1.54 sin x2.", "-1.54*sin(x2)", _lf(1))
-_lie_claim("lie-64f", "64f", "L_f^2 h(X) = -1.54 x3 cos x2.", "-1.54*x3*cos(x2)", _lf(2))
-_lie_claim("lie-64c", "64c",
+lie_64e = _lie_claim("lie-64e", "64e", "L_f h(X) = -1.54 sin x2.", "-1.54*sin(x2)", _lf(1))
+lie_64f = _lie_claim("lie-64f", "64f", "L_f^2 h(X) = -1.54 x3 cos x2.", "-1.54*x3*cos(x2)", _lf(2))
+lie_64c = _lie_claim("lie-64c", "64c",
            "L_f^3 h(X) = 1.54 x3^2 sin x2 - 1.54 cos x2 (k1 x3/3.495 + k7 sin x2/3.495), "
            "with the undefined k1, k7 read as theta1, theta7 of (60e).",
            "1.54*x3**2*sin(x2) - 1.54*cos(x2)*(k1/3.495*x3 + k7/3.495*sin(x2))", _lf(3),
@@ -58,11 +58,10 @@ REFERENCE_PRINTED = {"1": "0.1*cos(0.1*t)", "2": "-0.01*sin(0.1*t)", "3": "-0.00
 @claim(id="ref-64d-64e", equations=["64d", "64e"],
        statement="For y_t = sin 0.1t: y' = 0.1 cos 0.1t, y'' = -0.01 sin 0.1t, y''' = -0.001 cos 0.1t.",
        printed=REFERENCE_PRINTED)
-def reference(ctx):
+def reference(ctx, printed=REFERENCE_PRINTED):
     t = sp.Symbol("t", real=True)
     ref = ctx.params.reference
     y = exact(ref.amplitude) * sp.sin(exact(ref.frequency) * t)
-    printed = REFERENCE_PRINTED
     diffs = {k: sp.simplify(parse(v, t=t) - sp.diff(y, t, int(k))) for k, v in printed.items()}
     ok = all(d == 0 for d in diffs.values())
     return Verdict(Status.HOLDS if ok else Status.REFUTED,

@@ -1,0 +1,90 @@
+"""Build the report: run every claim, draw every figure, write report/ atomically."""
+from __future__ import annotations
+
+import io
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+from analysis.params import load  # noqa: E402
+from claims import Context, all_claims, get, run  # noqa: E402
+from reproduce import writers  # noqa: E402
+from reproduce._progress import progress  # noqa: E402
+from reproduce.figures import all_figures  # noqa: E402
+from reproduce.paths import README, Layout  # noqa: E402
+from reproduce.provenance import provenance  # noqa: E402
+
+TITLE = ("Verification of 'Tracking Controller Design for Diving Behavior of an "
+         "Unmanned Underwater Vehicle'")
+README_START, README_END = "<!-- findings:start -->", "<!-- findings:end -->"
+
+
+@dataclass(frozen=True)
+class Build:
+    layout: Layout
+    records: tuple
+    figures: tuple
+
+
+def _png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
+    return buf.getvalue()
+
+
+def _seeds(records) -> dict:
+    return {r.id: r.evidence["seed"] for r in records if "seed" in r.evidence}
+
+
+def build_all(params_path: str | None, out: Path, ctx: Context | None = None) -> Build:
+    """Validate parameters first (ParameterError before anything is written), then build
+    into a temporary folder and move it into place, so a failure leaves `out` untouched.
+
+    `ctx` lets a caller reuse claim results already computed for the same parameters.
+    """
+    ctx = ctx or Context(load(params_path))
+    params = ctx.params
+    records = tuple(run(c, ctx) for c in progress(all_claims(), "claims "))
+    figures = tuple(all_figures())
+    images = {f.name: _png(f.draw(ctx)) for f in progress(figures, "figures")}
+    prov = provenance(params, _seeds(records))
+    out = Path(out).resolve()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}-", dir=out.parent))
+    try:
+        layout = Layout(staging)
+        layout.figures.mkdir()
+        for name, data in images.items():
+            layout.figure(name).write_bytes(data)
+        layout.claims_json.write_text(writers.claims_json(records, params, prov))
+        layout.report_md.write_text(writers.markdown(records, figures, params, prov, TITLE))
+        layout.index_html.write_text(writers.index_html(records, figures, prov, TITLE))
+        if out.exists():
+            shutil.rmtree(out)
+        staging.rename(out)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+    return Build(Layout(out), records, figures)
+
+
+def update_readme(records, readme: Path = README) -> bool:
+    """Replace the findings table between the README markers; False if markers are absent."""
+    text = readme.read_text()
+    if README_START not in text or README_END not in text:
+        return False
+    head, rest = text.split(README_START, 1)
+    _, tail = rest.split(README_END, 1)
+    table = writers.findings_table(records)
+    readme.write_text(f"{head}{README_START}\n{table}\n{README_END}{tail}")
+    return True
+
+
+def one_claim(claim_id: str, params_path: str | None):
+    params = load(params_path)
+    return run(get(claim_id), Context(params))

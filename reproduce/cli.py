@@ -1,0 +1,63 @@
+"""`reproduce`: a thin command line over reproduce.build."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from analysis.params import ParameterError
+from reproduce.paths import DEFAULT_OUT
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="reproduce", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    everything = sub.add_parser("all", help="rebuild claims.json, the report and every figure")
+    everything.add_argument("--params", metavar="FILE", help="TOML overriding the paper's parameters")
+    everything.add_argument("--out", metavar="DIR", type=Path, default=None,
+                            help=f"output folder (default {DEFAULT_OUT})")
+    one = sub.add_parser("claim", help="run one claim and print its evidence")
+    one.add_argument("id")
+    one.add_argument("--params", metavar="FILE")
+    sub.add_parser("list", help="list the claims")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        if args.command == "all":
+            from reproduce.build import build_all, update_readme
+            out = args.out or DEFAULT_OUT
+            result = build_all(args.params, out)
+            if args.params is None and args.out is None:
+                update_readme(result.records)
+            counts = {}
+            for r in result.records:
+                counts[r.status.value] = counts.get(r.status.value, 0) + 1
+            print(f"wrote {result.layout.out}: {len(result.records)} claims "
+                  f"({', '.join(f'{k} {v}' for k, v in sorted(counts.items()))}), "
+                  f"{len(result.figures)} figures")
+        elif args.command == "claim":
+            from reproduce.build import one_claim
+            record = one_claim(args.id, args.params)
+            print(f"{record.id} ({', '.join(record.equations)}): {record.status.value}")
+            print(record.finding)
+            print(json.dumps({"printed": record.printed, "recomputed": record.recomputed,
+                              "evidence": record.evidence}, indent=2))
+        else:
+            from claims import all_claims
+            for c in all_claims():
+                print(f"{c.id:28s} {', '.join(c.equations)}")
+    except ParameterError as exc:
+        print(f"reproduce: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyError as exc:
+        print(f"reproduce: error: {exc.args[0]}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,68 @@
+"""The command line: bad input gets one line naming the key, exit 2, nothing written."""
+import json
+
+import pytest
+
+from claims import Context, all_claims, run
+from analysis.params import paper
+from reproduce import writers
+from reproduce.cli import main
+from reproduce.provenance import provenance
+
+BAD = [
+    ("[controller]\nsigma = -0.1\n", "controller.sigma"),
+    ("[controller]\ngains = [1.0, 2.0]\n", "controller.gains"),
+    ("[disturbance]\namplitude = -1.0\n", "disturbance.amplitude"),
+    ("[model]\ninput_gain = nan\n", "model.input_gain"),
+    ("[simulation]\nt_final = inf\n", "simulation.t_final"),
+    ("[nope]\nx = 1\n", "[nope]"),
+    ("[proof]\nmu = 'one'\n", "proof.mu"),
+]
+
+
+@pytest.mark.parametrize("text, key", BAD, ids=[k for _, k in BAD])
+def test_bad_params_one_line_exit_2_nothing_written(tmp_path, capsys, text, key):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text)
+    out = tmp_path / "out"
+    code = main(["all", "--params", str(bad), "--out", str(out)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert (code, len(err), key in err[0], out.exists()) == (2, 1, True, False)
+
+
+def test_missing_params_file(tmp_path, capsys):
+    code = main(["claim", "n1-23e", "--params", str(tmp_path / "none.toml")])
+    assert (code, "cannot read parameter file" in capsys.readouterr().err) == (2, True)
+
+
+def test_unknown_claim(capsys):
+    assert (main(["claim", "no-such-claim"]), "no claim" in capsys.readouterr().err) == (2, True)
+
+
+def test_claim_prints_its_evidence(capsys):
+    main(["claim", "n1-23e"])
+    assert capsys.readouterr().out.startswith("n1-23e (23e): holds")
+
+
+SPINE = [c for c in all_claims() if c.module.startswith("claims.eq")]
+
+
+def _json(ctx):
+    records = [run(c, ctx) for c in SPINE]
+    return writers.claims_json(records, ctx.params, provenance(ctx.params, {}))
+
+
+def test_claims_json_is_byte_identical_across_runs():
+    assert _json(Context(paper())) == _json(Context(paper()))
+
+
+def test_claims_json_has_the_documented_shape():
+    doc = json.loads(_json(Context(paper())))
+    keys = {tuple(sorted(c)) for c in doc["claims"]}
+    assert (keys, sorted(doc)) == (
+        {("equations", "evidence", "id", "printed", "recomputed", "statement", "status")},
+        ["claims", "parameters", "provenance"])
+
+
+def test_equation_numbers_are_printed_without_parentheses():
+    assert all("(" not in e for c in all_claims() for e in c.equations)

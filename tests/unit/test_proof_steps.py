@@ -1,0 +1,65 @@
+"""The proof-step checkers: each must reject a wrong inequality."""
+import numpy as np
+import sympy as sp
+
+from analysis import proof
+from analysis.linear_response import depth_threshold, first_exit
+from analysis.lyapunov import companion, lyapunov_exact
+
+a_, b_ = sp.symbols("a b", nonnegative=True)
+A = np.array([[0, 1, 0], [0, 0, 1], [-1.5, -1.5, -1.5]])
+
+
+def test_young_with_the_right_constant_is_psd():
+    assert proof.psd_form(a_**2 + b_**2 / 4 - a_ * b_, [a_, b_])[0]
+
+
+def test_young_with_too_small_a_constant_is_not_psd():
+    assert not proof.psd_form(a_**2 + b_**2 / 8 - a_ * b_, [a_, b_])[0]
+
+
+def test_sampling_finds_a_counterexample_to_a_false_step():
+    assert proof.sampled(a_ * b_ + 1, a_**2 / 2 + 1) is not None
+
+
+def test_sampling_accepts_a_true_step():
+    assert proof.sampled(2 * a_ * b_, a_**2 + b_**2) is None
+
+
+def test_v1_identity_vanishes_for_the_lyapunov_solution():
+    a = companion([sp.Rational(3, 2)] * 3)
+    assert proof.v1_identity(a, lyapunov_exact(a), sp.Rational(1, 10)) == 0
+
+
+def test_v1_identity_fails_for_a_wrong_p():
+    a = companion([sp.Rational(3, 2)] * 3)
+    assert proof.v1_identity(a, sp.eye(3), sp.Rational(1, 10)) != 0
+
+
+def test_a_ball_is_invariant_for_a_negative_definite_system():
+    found = proof.attractor_51(-sp.eye(3), sp.Rational(1, 10), 1, 1, 1)
+    assert not found["leaves_B_r"]
+
+
+def test_alpha_star_is_zero_at_the_paper_radius():
+    steps = {s.label: s for s in proof.rate_52(*sp.symbols("N1 N2 w", positive=True))}
+    assert not steps["23d-alpha-zero"].holds
+
+
+def test_small_depth_offset_stays_inside_the_image():
+    assert first_exit(A, 0.1, np.array([0.1, -0.1, 0.0]), 1.0, 0.1, 1.54).time is None
+
+
+def test_large_depth_offset_demands_an_impossible_depth_rate():
+    assert first_exit(A, 0.1, np.array([1.0, -0.1, 0.0]), 1.0, 0.1, 1.54).time is not None
+
+
+def test_threshold_separates_the_two():
+    z = depth_threshold(A, 0.1, 1.0, 0.1, 1.54)
+    exits = [first_exit(A, 0.1, np.array([f * z, -0.1, 0.0]), 1.0, 0.1, 1.54).time is not None
+             for f in (0.99, 1.01)]
+    assert exits == [False, True]
+
+
+def test_slower_design_tolerates_larger_offsets():
+    assert depth_threshold(A, 0.5, 1.0, 0.1, 1.54) > depth_threshold(A, 0.1, 1.0, 0.1, 1.54)

@@ -1,0 +1,63 @@
+"""The symbolic machinery on systems whose answers are known."""
+import sympy as sp
+
+from analysis.diffeo import analyse
+from analysis.lie import error_dynamics_residual, relative_degree, tower, xi_map
+from analysis.lyapunov import companion, eigen_bounds, hurwitz_minors, is_positive_definite, lyapunov_exact
+from analysis.model import System, exact
+
+x, y, z = sp.symbols("x y z", real=True)
+CHAIN = System("triple integrator", (x, y, z), sp.ImmutableMatrix([y, z, 0]),
+               sp.ImmutableMatrix([0, 0, 1]), x, sp.ImmutableMatrix([0, 0, 1]))
+
+
+def test_exact_reads_the_printed_decimal():
+    assert exact(3.495) == sp.Rational(699, 200)
+
+
+def test_chain_has_relative_degree_three_everywhere():
+    rd = relative_degree(CHAIN)
+    assert (rd.r, rd.decoupling) == (3, 1)
+
+
+def test_relative_degree_two_when_input_enters_earlier():
+    s = System("double", (x, y, z), sp.ImmutableMatrix([y, 0, -z]), sp.ImmutableMatrix([0, 1, 0]),
+               x, sp.ImmutableMatrix([0, 0, 1]))
+    assert relative_degree(s).r == 2
+
+
+def test_tower_of_the_chain():
+    assert tower(CHAIN, 2) == [x, y, z]
+
+
+def test_linear_normal_form_is_global():
+    assert analyse(xi_map(CHAIN, 3), CHAIN.states).is_global
+
+
+def test_error_dynamics_identity_on_the_chain():
+    residual, _ = error_dynamics_residual(CHAIN, [1, 2, 3], sp.Rational(1, 2))
+    assert residual == sp.zeros(3, 1)
+
+
+def test_lyapunov_solution_has_zero_residual():
+    a = companion([2, 3, 4])
+    p = lyapunov_exact(a)
+    assert a.T * p + p * a + sp.eye(3) == sp.zeros(3, 3)
+
+
+def test_hurwitz_minors_detect_instability():
+    # s^3 + s^2 + s + 3: a1 a2 = 1 < 3 = a3
+    assert min(hurwitz_minors([3, 1, 1])) < 0
+
+
+def test_hurwitz_minors_accept_a_stable_polynomial():
+    assert min(hurwitz_minors([1, 3, 3])) > 0  # (s + 1)^3
+
+
+def test_eigen_bounds_enclose_known_eigenvalues():
+    bounds = eigen_bounds(sp.Matrix([[2, 1], [1, 2]]))
+    assert [lo <= v <= hi for (lo, hi), v in zip(bounds.intervals, (1, 3))] == [True, True]
+
+
+def test_positive_definiteness_is_exact():
+    assert not is_positive_definite(sp.Matrix([[1, 2], [2, 1]]))
