@@ -18,23 +18,7 @@ COMPLETED, PITCH_SINGULAR, CONTROL_BOUND, NONFINITE = 0, 1, 2, 3
 # columns of the `mon` output
 MON_SUP_D, MON_MAX_E1, MON_TAIL_E1, MON_TAIL_EBAR, MON_MAX_U, MON_MAX_X2, MON_SWITCH = range(7)
 N_MON = 7
-
-
-@njit(cache=True, inline="always")
-def _disturbance(b, t, t_mid, sin_amp, sin_freq, sin_phase, pc_val, pc_width):
-    """theta(t): a sum of sinusoids at t plus a piecewise-constant table read at the
-    step's midpoint t_mid (so a jump on the step grid is integrated exactly)."""
-    d = 0.0
-    for k in range(sin_amp.shape[1]):
-        d += sin_amp[b, k] * math.sin(sin_freq[b, k] * t + sin_phase[b, k])
-    w = pc_width[b]
-    if w > 0.0:
-        i = int(t_mid / w)
-        m = pc_val.shape[1]
-        if i >= m:
-            i = m - 1
-        d += pc_val[b, i]
-    return d
+RESYNC = 64  # steps between exact re-evaluations of rotated sines and cosines
 
 
 @njit(cache=True, inline="always")
@@ -54,33 +38,39 @@ def _bilinear(e, de, grid_e, grid_de, table):
 
 
 @njit(cache=True, inline="always")
-def _errors(x1, x2, x3, t, c, amp, freq):
-    """e = xi - (y, y', y'') with xi = (h, L_f h, L_f^2 h) of (64e)-(64f)."""
-    ys, yc = amp * math.sin(freq * t), amp * math.cos(freq * t)
-    return (x1 - ys, -c * math.sin(x2) - freq * yc, -c * x3 * math.cos(x2) + freq * freq * ys)
+def _sincos_shift(s, c, delta):
+    """(sin(x + delta), cos(x + delta)) from s = sin x, c = cos x.
+
+    For |delta| <= 0.05 Taylor series to delta^7 / delta^8 (truncation < 1e-17);
+    otherwise libm. A stage's pitch differs from the step's by h x3 / 2 or h x3.
+    """
+    if abs(delta) <= 0.05:
+        d2 = delta * delta
+        sd = delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)))
+        cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)))
+    else:
+        sd, cd = math.sin(delta), math.cos(delta)
+    return s * cd + c * sd, c * cd - s * sd
 
 
 @njit(cache=True, inline="always")
-def _control(x1, x2, x3, t, c, a, bb, k, n1, n2, n3, sig, amp, freq, cos_min,
-             fuzzy_on, grid_e, grid_de, table):
-    """Eq. (21) for the vehicle, plus the lookup-table term of (56) when fuzzy_on.
+def _control(x1, x3, s2, c2, ys, yc, c, ia, ib, ck, g1, g2, g3, freq, fuzzy_on, grid_e,
+             grid_de, table):
+    """Eq. (21) for the vehicle (with (64b)-(64f)), plus the lookup-table term of (56).
 
-    Returns (u, ok): ok is False where |cos x2| < cos_min (u is then 0).
+    s2, c2 = sin x2, cos x2; ys, yc = y_t and y_t'/freq; ck = L_g L_f^2 h / cos x2;
+    g_i = n_i / sigma^(4-i). Returns (u, e1, e2) with e2 = de1/dt.
     """
-    s2, c2 = math.sin(x2), math.cos(x2)
-    if abs(c2) < cos_min:
-        return 0.0, False
-    ys, yc = amp * math.sin(freq * t), amp * math.cos(freq * t)
     w2 = freq * freq
     e1 = x1 - ys
     e2 = -c * s2 - freq * yc
     e3 = -c * x3 * c2 + w2 * ys
-    lf3 = c * x3 * x3 * s2 - c * c2 * (x3 / a + s2 / bb)
-    v = -w2 * freq * yc - n1 / sig**3 * e1 - n2 / sig**2 * e2 - n3 / sig * e3
-    u = (-lf3 + v) / (-c * k * c2)
+    lf3 = c * x3 * x3 * s2 - c * c2 * (x3 * ia + s2 * ib)
+    v = -w2 * freq * yc - g1 * e1 - g2 * e2 - g3 * e3
+    u = (v - lf3) / (ck * c2)
     if fuzzy_on:
         u += _bilinear(e1, e2, grid_e, grid_de, table)
-    return u, True
+    return u, e1, e2, e3
 
 
 @njit(cache=True, parallel=True)
@@ -97,46 +87,90 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
     env (B,J,3) = (a, b, c) of |e1(t)| <= a exp(-b t) + c sup_{s<=t} |theta(s)|.
     Outputs: xs (B,S,3), us (B,S), ds (B,S), integ (B,2), reason (B,), t_exit (B,),
     x_exit (B,3), n_valid (B,), mon (B,N_MON), env_ratio (B,J).
+
+    Time functions (y_t and the sinusoids) are evaluated exactly at each t_n and
+    rotated by precomputed half/full-step angles for the later stages.
     """
     nb = x0.shape[0]
     nj = env.shape[1]
+    nk = sin_amp.shape[1]
+    nm = pc_val.shape[1]
     for b in prange(nb):
-        c, a, bb, k = model[b, 0], model[b, 1], model[b, 2], model[b, 3]
-        n1, n2, n3, sig = ctrl[b, 0], ctrl[b, 1], ctrl[b, 2], ctrl[b, 3]
+        c, ia, ib, k = model[b, 0], 1.0 / model[b, 1], 1.0 / model[b, 2], model[b, 3]
+        sig = ctrl[b, 3]
+        g1, g2, g3 = ctrl[b, 0] / sig**3, ctrl[b, 1] / sig**2, ctrl[b, 2] / sig
+        ck = -c * k
         amp, freq = ref[b, 0], ref[b, 1]
+        rh_c, rh_s = math.cos(0.5 * freq * h), math.sin(0.5 * freq * h)
+        rf_c, rf_s = math.cos(freq * h), math.sin(freq * h)
+        dh_c, dh_s = np.empty(nk), np.empty(nk)
+        df_c, df_s = np.empty(nk), np.empty(nk)
+        sk, cs = np.empty(nk), np.empty(nk)
+        for q in range(nk):
+            dh_c[q], dh_s[q] = math.cos(0.5 * sin_freq[b, q] * h), math.sin(0.5 * sin_freq[b, q] * h)
+            df_c[q], df_s[q] = math.cos(sin_freq[b, q] * h), math.sin(sin_freq[b, q] * h)
+        decay = np.empty(nj)
+        cur = np.ones(nj)
+        for j in range(nj):
+            decay[j] = math.exp(-env[b, j, 1] * h)
+            env_ratio[b, j] = 0.0
         y = np.empty(5)
         y[0], y[1], y[2], y[3], y[4] = x0[b, 0], x0[b, 1], x0[b, 2], 0.0, 0.0
         kk = np.empty((4, 5))
-        stage = np.empty(5)
         fuzzy_on = False
         rad = switch_radius[b]
         sup_d = 0.0
         for m in range(N_MON):
             mon[b, m] = 0.0
         mon[b, MON_SWITCH] = -1.0
-        for j in range(nj):
-            env_ratio[b, j] = 0.0
+        pcw = pc_width[b]
         code = COMPLETED
         t = 0.0
+        x2_prev = y[1]
+        s2, c2, ys, yc = 0.0, 1.0, 0.0, amp
         isave = 0
         n = 0
         while True:
             t = n * h
-            t_mid = t + 0.5 * h
-            # the state y at t_n is accepted: switch rule, monitors, samples
-            e1, e2, e3 = _errors(y[0], y[1], y[2], t, c, amp, freq)
+            # time functions and pitch trigonometry at t_n: exact every RESYNC steps,
+            # otherwise rotated from t_{n-1} (rounding drift < RESYNC * 1e-16)
+            if n % RESYNC == 0:
+                s2, c2 = math.sin(y[1]), math.cos(y[1])
+                ys, yc = amp * math.sin(freq * t), amp * math.cos(freq * t)
+                for q in range(nk):
+                    sk[q] = math.sin(sin_freq[b, q] * t + sin_phase[b, q])
+                    cs[q] = math.cos(sin_freq[b, q] * t + sin_phase[b, q])
+            else:
+                s2, c2 = _sincos_shift(s2, c2, y[1] - x2_prev)
+                ys, yc = ys * rf_c + yc * rf_s, yc * rf_c - ys * rf_s
+                for q in range(nk):
+                    sk[q], cs[q] = (sk[q] * df_c[q] + cs[q] * df_s[q],
+                                    cs[q] * df_c[q] - sk[q] * df_s[q])
+            x2_prev = y[1]
+            d_pc = 0.0
+            if pcw > 0.0:
+                d_pc = pc_val[b, min(int((t + 0.5 * h) / pcw), nm - 1)]
+            d0 = d_pc
+            for q in range(nk):
+                d0 += sin_amp[b, q] * sk[q]
+            sup_d = max(sup_d, abs(d0))
+            # the state y at t_n is accepted: switch rule, control, monitors, samples
+            e1 = y[0] - ys
+            e2 = -c * s2 - freq * yc
+            e3 = -c * y[2] * c2 + freq * freq * ys
             ebar = math.sqrt(e1 * e1 + (sig * e2) ** 2 + (sig * sig * e3) ** 2)
             if rad >= 0.0 and not fuzzy_on and ebar <= rad:
                 fuzzy_on = True
                 mon[b, MON_SWITCH] = t
-            u0, ok = _control(y[0], y[1], y[2], t, c, a, bb, k, n1, n2, n3, sig, amp, freq,
-                              cos_min, fuzzy_on, grid_e, grid_de, table)
-            d0 = _disturbance(b, t, t_mid, sin_amp, sin_freq, sin_phase, pc_val, pc_width)
-            sup_d = max(sup_d, abs(d0))
-            if not ok:
+            ok = abs(c2) >= cos_min
+            u0 = 0.0
+            if ok:
+                u0, _, _, _ = _control(y[0], y[2], s2, c2, ys, yc, c, ia, ib, ck, g1, g2, g3,
+                                       freq, fuzzy_on, grid_e, grid_de, table)
+                if not (abs(u0) <= u_max):
+                    code = CONTROL_BOUND
+            else:
                 code = PITCH_SINGULAR
-            elif not (abs(u0) <= u_max):
-                code = CONTROL_BOUND
             ae1 = abs(e1)
             mon[b, MON_MAX_E1] = max(mon[b, MON_MAX_E1], ae1)
             mon[b, MON_MAX_X2] = max(mon[b, MON_MAX_X2], abs(y[1]))
@@ -146,12 +180,13 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
                 mon[b, MON_TAIL_E1] = max(mon[b, MON_TAIL_E1], ae1)
                 mon[b, MON_TAIL_EBAR] = max(mon[b, MON_TAIL_EBAR], ebar)
             for j in range(nj):
-                den = env[b, j, 0] * math.exp(-env[b, j, 1] * t) + env[b, j, 2] * sup_d
+                den = env[b, j, 0] * cur[j] + env[b, j, 2] * sup_d
+                cur[j] *= decay[j]
                 if ae1 > 0.0:
                     env_ratio[b, j] = max(env_ratio[b, j], ae1 / max(den, 1e-300))
             if n % save_every == 0:
                 xs[b, isave, 0], xs[b, isave, 1], xs[b, isave, 2] = y[0], y[1], y[2]
-                us[b, isave] = u0 if ok else 0.0
+                us[b, isave] = u0
                 ds[b, isave] = d0
                 isave += 1
             if n == nsteps or code != COMPLETED:
@@ -159,44 +194,57 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
             # one RK4 step from t_n to t_n + h; stage 0 reuses (u0, d0)
             for s in range(4):
                 if s == 0:
-                    for i in range(5):
-                        stage[i] = y[i]
-                    u, d, ts = u0, d0, t
+                    x1s, x2s, x3s = y[0], y[1], y[2]
+                    ss, cc = s2, c2
+                    u, d, yss = u0, d0, ys
                 else:
                     fac = 1.0 if s == 3 else 0.5
-                    ts = t + fac * h
-                    for i in range(5):
-                        stage[i] = y[i] + fac * h * kk[s - 1, i]
-                    u, ok = _control(stage[0], stage[1], stage[2], ts, c, a, bb, k, n1, n2,
-                                     n3, sig, amp, freq, cos_min, fuzzy_on, grid_e, grid_de,
-                                     table)
-                    if not ok:
+                    x1s = y[0] + fac * h * kk[s - 1, 0]
+                    x2s = y[1] + fac * h * kk[s - 1, 1]
+                    x3s = y[2] + fac * h * kk[s - 1, 2]
+                    ss, cc = _sincos_shift(s2, c2, x2s - y[1])
+                    if abs(cc) < cos_min or cc * c2 <= 0.0:  # near or across cos x2 = 0
                         code = PITCH_SINGULAR
                         break
+                    if s == 3:
+                        yss, ycs = ys * rf_c + yc * rf_s, yc * rf_c - ys * rf_s
+                    else:
+                        yss, ycs = ys * rh_c + yc * rh_s, yc * rh_c - ys * rh_s
+                    u, _, _, _ = _control(x1s, x3s, ss, cc, yss, ycs, c, ia, ib, ck, g1, g2,
+                                          g3, freq, fuzzy_on, grid_e, grid_de, table)
                     if not (abs(u) <= u_max):
                         code = CONTROL_BOUND
                         break
-                    d = _disturbance(b, ts, t_mid, sin_amp, sin_freq, sin_phase, pc_val,
-                                     pc_width)
+                    d = d_pc
+                    for q in range(nk):
+                        if s == 3:
+                            d += sin_amp[b, q] * (sk[q] * df_c[q] + cs[q] * df_s[q])
+                        else:
+                            d += sin_amp[b, q] * (sk[q] * dh_c[q] + cs[q] * dh_s[q])
                     sup_d = max(sup_d, abs(d))
-                es1 = stage[0] - amp * math.sin(freq * ts)
-                kk[s, 0] = -c * math.sin(stage[1])
-                kk[s, 1] = stage[2]
-                kk[s, 2] = stage[2] / a + math.sin(stage[1]) / bb + k * u + d
+                es1 = x1s - yss
+                kk[s, 0] = -c * ss
+                kk[s, 1] = x3s
+                kk[s, 2] = x3s * ia + ss * ib + k * u + d
                 kk[s, 3] = es1 * es1
                 kk[s, 4] = d * d
             if code != COMPLETED:
                 break
             finite = True
             for i in range(5):
-                stage[i] = y[i] + h / 6.0 * (kk[0, i] + 2.0 * kk[1, i] + 2.0 * kk[2, i] + kk[3, i])
-                if not math.isfinite(stage[i]):
+                z = y[i] + h / 6.0 * (kk[0, i] + 2.0 * kk[1, i] + 2.0 * kk[2, i] + kk[3, i])
+                if not math.isfinite(z):
                     finite = False
+                kk[0, i] = z
             if not finite:
                 code = NONFINITE
                 break
+            _, cn = _sincos_shift(s2, c2, kk[0, 1] - y[1])
+            if abs(cn) < cos_min or cn * c2 <= 0.0:  # the step ends near or across cos x2 = 0
+                code = PITCH_SINGULAR
+                break
             for i in range(5):
-                y[i] = stage[i]
+                y[i] = kk[0, i]
             n += 1
         reason[b] = code
         t_exit[b] = t
