@@ -46,6 +46,8 @@ PARAMS = [  # (claim id, override, status after)
     ("n2-22a", {"controller": {"sigma": 1.0}}, Status.REFUTED),
     ("n1-23e", {"disturbance": {"amplitude": 1.0}}, Status.REFUTED),
     ("lie-64b", {"model": {"input_gain": 4.41749}}, Status.REFUTED),
+    ("sigma-example", {"controller": {"sigma": 0.5}}, Status.REFUTED),
+    ("iss-41", {"controller": {"sigma": 0.5}}, Status.REFUTED),
 ]
 
 
