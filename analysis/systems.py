@@ -239,3 +239,12 @@ def shipped_system(name: str) -> SystemSpec:
         raise SystemFileError(f"no shipped system {name!r}; known: {', '.join(shipped())}")
     text = resources.files("analysis").joinpath("systems", f"{name}.toml").read_text()
     return from_toml(text, f"analysis/systems/{name}.toml")
+
+
+def from_system(system: System, gains, sigma, theta_bound, domain=()) -> SystemSpec:
+    """Wrap a System (e.g. model.vehicle) with the data Theorem 4 needs; numbers made exact."""
+    return SystemSpec(name=system.name, source="analysis.model", system=system, constants=(),
+                      theta_bound=tuple(exact(b) for b in theta_bound),
+                      gains=tuple(exact(g) for g in gains), sigma=exact(sigma),
+                      domain=tuple((s, exact(lo), exact(hi)) for s, lo, hi in domain),
+                      eta=None, manifold=None, origin=system.name)

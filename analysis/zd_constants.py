@@ -223,3 +223,15 @@ def general_constants(nf: NormalForm, solver: str = "CLARABEL", cells: int = 6) 
         diffeomorphism=diffeomorphism_certified(nf, cells), certificate=cert, delta=delta,
         mu=mu, m11=m11, m22=m22, m22_printed=m22p, n1=n1, n2=n2, radius=radius_f,
         alpha_star=alpha, omega1=omega1, omega2=omega2)
+
+
+def linearisation_unstable(nf: NormalForm) -> tuple[bool, list[str]]:
+    """Whether d q22(eta, 0)/d eta at 0 has an eigenvalue with positive real part.
+
+    If so no C^1 V0 with (23a)-(23b) exists: (23a)-(23b) make eta = 0 asymptotically
+    stable, which an unstable linearisation forbids (Lyapunov's indirect method).
+    """
+    syms = nf.eta_symbols
+    jac = nf.q22_zero.jacobian(syms).subs({s: 0 for s in syms})
+    eig = [sp.nsimplify(e) for e in jac.eigenvals(multiple=True)]
+    return any(sp.re(e) > 0 for e in eig), [str(e) for e in eig]
