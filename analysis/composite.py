@@ -20,7 +20,7 @@ from scipy.integrate import solve_ivp
 
 from analysis import simulation as S
 from analysis.disturbances import Disturbances, sinusoids
-from analysis.fuzzy import FuzzyParams, RuleBase, default_rules, infer_normalised
+from analysis.fuzzy import FuzzyParams, RuleBase, default_rules, infer_normalised, u_fuzzy
 from analysis.params import Params
 
 # 3 * 80 + 1 points: spacing 1/120 of the unit half-width, every term peak (k/3) and
@@ -158,6 +158,18 @@ def measures(traj: S.Trajectories, radius: float, window: float, band: float = 0
             rate[i] = -np.polyfit(tt[fit] - tt[0], np.log(ni[fit]), 1)[0]
     return Measures(traj.completed.copy(), t1 >= 0, t1.copy(), ise, settle,
                     exits.astype(int), peak, rate)
+
+
+def switch_jump(traj: S.Trajectories, fp: FuzzyParams, rules: RuleBase | None = None) -> np.ndarray:
+    """|u(t1+) - u(t1-)| = |u_fuzzy(e1(t1), e2(t1))|, the step (56) puts into u at t1, (B,).
+
+    0 where B_r is never touched. At t1 = 0 it is the fuzzy part of the first input.
+    """
+    t1 = traj.monitor("switch_time")
+    idx = np.clip(np.rint(t1 / (traj.times[1] - traj.times[0])).astype(int), 0, len(traj.times) - 1)
+    e = traj.errors()[np.arange(len(t1)), idx]
+    jump = np.abs(u_fuzzy(e[:, 0], e[:, 1], fp, rules))
+    return np.where(t1 >= 0, jump, 0.0)
 
 
 def linear_rate(params: Params, fp: FuzzyParams | None, slopes: tuple[float, float],
