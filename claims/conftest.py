@@ -8,6 +8,7 @@ its evidence where it does not. `inconclusive` is a skip with its reason.
 """
 from __future__ import annotations
 
+import inspect
 import json
 
 import pytest
@@ -51,7 +52,7 @@ class ClaimItem(pytest.Item):
                 f"on the paper's defaults this claim was found {expect.value}, now "
                 f"{record.status.value}: {record.finding}\n{_dump(record)}")
         if record.status == Status.INCONCLUSIVE:
-            pytest.skip(f"inconclusive: {record.finding}")
+            raise pytest.skip.Exception(f"inconclusive: {record.finding}", _use_item_location=True)
         if not record.status.passes:
             raise ClaimFailed(f"{record.status.value}: {record.finding}\n{_dump(record)}")
 
@@ -61,7 +62,8 @@ class ClaimItem(pytest.Item):
         return super().repr_failure(excinfo)
 
     def reportinfo(self):
-        return self.path, None, f"claim {self.claim.id} ({', '.join(self.claim.equations)})"
+        line = inspect.getsourcelines(self.claim.check)[1] - 1
+        return self.path, line, f"claim {self.claim.id} ({', '.join(self.claim.equations)})"
 
 
 def _dump(record) -> str:
