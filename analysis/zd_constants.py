@@ -31,6 +31,8 @@ P_FLOOR = 1e-3
 # Relative back-offs of m3 (and d0) tried in turn before the exact check: they buy
 # the Gram matrix a positive margin larger than the 1e-9 rounding of the decision values.
 BACKOFFS = (1e-6, 1e-4, 1e-2)
+# An m3 below this is within the solvers' accuracy (about 1e-8) of zero: not evidence of m3 > 0.
+M3_MIN = 1e-7
 
 
 @dataclass(frozen=True)
@@ -100,8 +102,9 @@ def v0_certificate(nf: NormalForm, solver: str = "CLARABEL") -> V0Certificate:
     base = dict(status=sol.status, solver=solver, seconds=sol.seconds, n_monomials=gs.size)
     if sol.status != "optimal":
         return V0Certificate(verified=False, reason=f"solver status {sol.status}", **base)
-    if m3.value is None or m3.value <= 0:
-        return V0Certificate(verified=False, reason=f"best m3 = {m3.value} is not > 0", **base)
+    if m3.value is None or m3.value <= M3_MIN:
+        return V0Certificate(verified=False, reason=f"best m3 = {m3.value} is not > {M3_MIN} "
+                             "(solver accuracy)", **base)
     pr = [[frac(pv.value[i, j]) for j in range(k)] for i in range(k)]
     pr = [[(pr[i][j] + pr[j][i]) / 2 for j in range(k)] for i in range(k)]
     pexact = sp.Matrix(k, k, lambda i, j: sp.Rational(pr[i][j].numerator, pr[i][j].denominator))
@@ -117,6 +120,8 @@ def v0_certificate(nf: NormalForm, solver: str = "CLARABEL") -> V0Certificate:
     chk = None
     for b in BACKOFFS:
         m3r = frac(m3.value * (1 - b))
+        if m3r <= 0:
+            break
         exact_target = target.subs(subs).subs(m3s, sp.Rational(m3r.numerator, m3r.denominator))
         chk = recheck(q.value, sp.expand(exact_target), syms, gs, solver_target)
         if chk.exact_psd:
@@ -124,6 +129,8 @@ def v0_certificate(nf: NormalForm, solver: str = "CLARABEL") -> V0Certificate:
             return V0Certificate(verified=True, reason="exact rational Gram matrices PSD",
                                  p=tuple(tuple(row) for row in pr), m1=m1, m2=m2, m3=m3r,
                                  m4=2 * m2, d0=d0, backoff=b, checks=checks, **base)
+    if chk is None:
+        return V0Certificate(verified=False, reason="m3 rounds to <= 0", **base)
     return V0Certificate(verified=False, reason=f"exact Gram matrix not PSD (least pivot "
                          f"{chk.least_pivot:.3g}, numeric min eig {chk.min_eig:.3g})",
                          checks=(chk,), **base)
