@@ -29,7 +29,8 @@ from analysis.params import ParameterError
 
 N_TERMS = 2 * HALF + 1
 WIDTH = 1.0 / HALF                      # half-width of a triangle = spacing of the peaks
-PEAKS = np.linspace(-1.0, 1.0, N_TERMS)  # c_k, k = -3..3
+_CODES = np.arange(-HALF, HALF + 1, dtype=float)
+PEAKS = _CODES / HALF                    # c_k = k/3, k = -3..3
 
 
 @dataclass(frozen=True)
@@ -115,7 +116,8 @@ def memberships(x: np.ndarray) -> np.ndarray:
     x : ndarray, shape (...); returns shape (..., 7).
     """
     x = np.clip(np.asarray(x, dtype=float), -1.0, 1.0)
-    return np.maximum(0.0, 1.0 - np.abs(x[..., None] - PEAKS) / WIDTH)
+    # in units of the peak spacing, so a grade that is 0 or 1 on paper is exactly 0 or 1
+    return np.maximum(0.0, 1.0 - np.abs(HALF * x[..., None] - _CODES))
 
 
 def clip_levels(e_n: np.ndarray, edot_n: np.ndarray, rules: RuleBase) -> np.ndarray:
@@ -199,3 +201,55 @@ def slope_at_origin(rules: RuleBase | None = None, step: float = 1e-6) -> tuple[
     ye = infer_normalised(h, 0.0, rules)
     yd = infer_normalised(0.0, h, rules)
     return float((ye[0] - ye[1]) / (2 * step)), float((yd[0] - yd[1]) / (2 * step))
+
+
+@dataclass(frozen=True)
+class Rise:
+    """Largest increase of the normalised map along one input, on a grid (a Macvicar-Whelan
+    controller is meant to be non-increasing in e and in de/dt).
+
+    amount : max over grid lines and over grid points a < b along the input of
+        y(b) - y(a) (<= 0: non-increasing on the grid)
+    start, end : (e_n, edot_n) of a and b
+    """
+    amount: float
+    start: tuple[float, float]
+    end: tuple[float, float]
+
+
+def largest_rise(rules: RuleBase | None = None, points: int = 301) -> tuple[Rise, Rise]:
+    """Largest rise of y along e_n and along edot_n on a points x points grid of [-1, 1]^2."""
+    g = np.linspace(-1.0, 1.0, points)
+    ee, dd = np.meshgrid(g, g, indexing="ij")
+    y = infer_normalised(ee, dd, rules)
+    out = []
+    for axis in (0, 1):
+        line = np.moveaxis(y, axis, 0)                      # line[:, m] varies the input
+        rise = line - np.minimum.accumulate(line, axis=0)
+        b, m = np.unravel_index(int(np.argmax(rise)), rise.shape)
+        a = int(np.argmin(line[: b + 1, m]))
+        pt = (lambda k: (float(g[k]), float(g[m]))) if axis == 0 else \
+            (lambda k: (float(g[m]), float(g[k])))
+        out.append(Rise(float(rise[b, m]), pt(a), pt(b)))
+    return out[0], out[1]
+
+
+def sampled_centroid_bound(dx: float) -> float:
+    """Bound on |centroid of a sampled Mamdani output - exact centroid| (normalised units).
+
+    For a sampler (scikit-fuzzy) with universe spacing dx whose grid contains the
+    term peaks: input grades are exact (the triangles' kinks are samples) and the
+    aggregated set is exact at the samples; the sampled centroid is that of the
+    piecewise-linear interpolant. On each of the 6 intervals between peaks the set
+    is max(min(a, 1 - s), min(b, s)) with slopes in {0, -3, +3} taken in the order
+    0, -3, +3, 0 at most, so the slope varies by <= 12 there, <= 72 in all. A kink
+    of slope jump D inside a sample interval changes the area by <= D dx^2 / 8, so
+    the area error is eps <= 9 dx^2 and the moment error <= eps (|y| <= 1). Some rule
+    fires with strength >= 1/2 (two neighbouring grades sum to 1; the table must be
+    complete), so the area is
+    A >= 1/8 (an end term clipped at 1/2). Then |M/A - M'/A'| <= 2 eps / (A - eps).
+    """
+    eps = 9.0 * dx * dx
+    if eps >= 0.125:
+        raise ValueError(f"dx must be < {np.sqrt(0.125 / 9):.3f} for the bound, got {dx!r}")
+    return 2.0 * eps / (0.125 - eps)

@@ -1,5 +1,6 @@
 """Table 1: the printed rule base against the Macvicar-Whelan pattern, cell by cell."""
 from analysis import fuzzy_rules as R
+from analysis.fuzzy import RuleBase, largest_rise
 from claims import Status, Verdict, claim
 
 PRINTED = [list(row) for row in R.printed()]
@@ -13,6 +14,16 @@ def _flags(s: R.Structure) -> dict:
     return {"complete": s.complete, "antisymmetric": s.antisymmetric,
             "rows_monotone": s.rows_monotone, "columns_monotone": s.columns_monotone,
             "zero_diagonal": s.zero_diagonal}
+
+
+def _surface(table) -> dict:
+    """The table is monotone; whether the Mamdani surface it induces is (side finding)."""
+    along_e, along_de = largest_rise(RuleBase.from_table(table))
+    return {"note": "largest rise of the normalised Mamdani map (min, clip, max, centroid) along "
+                    "e and along de/dt on a 301 x 301 grid; > 0 means the surface is not "
+                    "monotone although the table is",
+            "along_e": {"amount": along_e.amount, "from": along_e.start, "to": along_e.end},
+            "along_de": {"amount": along_de.amount, "from": along_de.start, "to": along_de.end}}
 
 
 @claim(id="fuzzy-table1-macvicar-whelan", equations=["Table 1"],
@@ -66,4 +77,5 @@ def macvicar_whelan(ctx, printed=PRINTED):
                                 "simulations use this table",
                   "repaired_table": [[R.term(v) for v in row] for row in R.complete(repair, rows)],
                   "readings": results,
+                  "inferred_surface": _surface(R.complete(repair, rows)),
                   "rerun": "reproduce claim fuzzy-table1-macvicar-whelan"})
