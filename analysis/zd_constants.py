@@ -84,10 +84,15 @@ def _denominator_certificate(den, syms, solver):
 
 def v0_certificate(nf: NormalForm, solver: str = "CLARABEL") -> V0Certificate:
     """Maximise m3 over quadratic V0 subject to (23b) as SOS; re-verify exactly."""
-    syms, k = nf.eta_symbols, nf.n_eta
-    num, den = rational_parts(nf.q22_zero, syms)
+    return v0_program(nf.q22_zero, nf.eta_symbols, solver)
+
+
+def v0_program(q22_zero: sp.MatrixBase, syms, solver: str = "CLARABEL") -> V0Certificate:
+    """(23a)-(23c) for the vector field eta' = q22_zero(eta), shape (k, 1), rational in syms."""
+    k = len(syms)
+    num, den = rational_parts(q22_zero, syms)
     eta = sp.Matrix(syms)
-    psym, pvars = _sym(k)
+    psym, _ = _sym(k)
     m3s = sp.Symbol("m3")
     target = sp.expand((-2 * eta.T * psym * num)[0] - m3s * (eta.T * eta)[0] * den)
     pv = cp.Variable((k, k), symmetric=True)
