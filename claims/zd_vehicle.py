@@ -1,4 +1,7 @@
 """Theorem 4's zero-dynamics hypotheses for the vehicle (61): which are vacuous, and why."""
+from dataclasses import replace
+
+from analysis.constants import vehicle_constants
 from analysis.model import vehicle
 from analysis.systems import from_system
 from analysis.zero_dynamics import ZeroDynamicsError, normal_form
@@ -48,4 +51,12 @@ def vacuity_verdict(system, gains, sigma) -> Verdict:
                 "m11": 1.75, "N2": 1.75})
 def vacuous(ctx):
     c = ctx.params.controller
-    return vacuity_verdict(vehicle(ctx.params), c.gains, c.sigma)
+    verdict = vacuity_verdict(vehicle(ctx.params), c.gains, c.sigma)
+    if verdict.status != Status.HOLDS:
+        return verdict
+    k = ctx.memo("constants", lambda: vehicle_constants(ctx.params))
+    same = k.N2 == k.m11
+    return replace(verdict, status=Status.HOLDS if same else Status.REFUTED,
+                   recomputed={**verdict.recomputed, "m11": k.m11, "N2": k.N2},
+                   evidence={**verdict.evidence, "N2_equals_m11": same,
+                             "constants": "analysis.constants.vehicle_constants"})

@@ -1,0 +1,37 @@
+"""Theorem 4 on the shipped systems with zero dynamics: |e1| against the bound (47)."""
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from claims.zd_systems import analysed
+from analysis.systems import shipped_system
+from analysis.zd_check import bound_47, closed_loop, simulate
+from reproduce.figures import figure
+
+SYSTEMS = ("textbook", "heave_pitch")
+X0_DEPTH = 0.01   # initial output error; the other states start at 0 (chosen, in the domain)
+
+
+@figure("zd_bound47", caption="Shipped systems with zero dynamics (regulation, y_t = 0): "
+        "|e1(t)| (solid) and the bound (47) with the certified constants (dashed); "
+        "theta_i = bound_i sin t. The disturbance term of (47) dominates; for heave-pitch "
+        "(sigma = 0.1, L_k ~ 86) N2 ~ 1e-5 makes the bound vacuous.")
+def draw(ctx) -> Figure:
+    fig = Figure(figsize=(9, 3.4))
+    for k, name in enumerate(SYSTEMS):
+        spec = ctx.memo(f"zd.spec.{name}", lambda name=name: shipped_system(name))
+        nf, gc = ctx.memo(f"zd.analysed.{name}", lambda spec=spec: analysed(spec))
+        cl = closed_loop(nf, gc)
+        bound = np.array([float(b) for b in spec.theta_bound])
+        x0 = np.zeros(spec.system.n)
+        x0[0] = X0_DEPTH
+        tr = simulate(cl, x0, lambda t: bound * np.sin(t), 10.0)
+        ax = fig.add_subplot(1, 2, k + 1)
+        ax.semilogy(tr.t, np.maximum(np.abs(tr.e1), 1e-12), label="|e1|")
+        ax.semilogy(tr.t, bound_47(cl, tr, float(np.sqrt(bound @ bound))), "--", label="(47)")
+        ax.set_title(f"{name}: N2 = {float(gc.n2):.3g}")
+        ax.set_xlabel("t [s]")
+        ax.legend(loc="best")
+    fig.tight_layout()
+    return fig
