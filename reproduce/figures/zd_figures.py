@@ -16,7 +16,7 @@ X0_DEPTH = 0.01   # initial output error; the other states start at 0 (chosen, i
 @figure("zd_bound47", caption="Shipped systems with zero dynamics (regulation, y_t = 0): "
         "|e1(t)| (solid) and the bound (47) with the certified constants (dashed); "
         "theta_i = bound_i sin t. The disturbance term of (47) dominates; for heave-pitch "
-        "(sigma = 0.1, L_k ~ 86) N2 ~ 1e-5 makes the bound vacuous.")
+        "sigma = 0.1 makes L_k ~ sigma^(1-r) large and N2 tiny, so the bound is vacuous.")
 def draw(ctx) -> Figure:
     fig = Figure(figsize=(9, 3.4))
     for k, name in enumerate(SYSTEMS):
