@@ -18,9 +18,9 @@ def radius(ctx) -> float:
     return ctx.memo("constants", lambda: vehicle_constants(ctx.params)).r
 
 
-def sweep(ctx, spec: SweepSpec | None = None):
-    if spec is not None:
-        return run_sweep(ctx.params, radius(ctx), spec, fuzzy_params(ctx.params))
+def sweep(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = None):
+    if spec is not None or base is not None:
+        return run_sweep(ctx.params, radius(ctx), spec, base or fuzzy_params(ctx.params))
     return ctx.memo("fuzzy.sweep", lambda: run_sweep(
         ctx.params, radius(ctx), SweepSpec(), fuzzy_params(ctx.params)))
 
@@ -40,10 +40,10 @@ def default_index(res, base: FuzzyParams) -> int | None:
                  "crossings of the ball's boundary.",
        printed={"switch": "u_s(t - t1), t1 = first time the error touches B_r",
                 "radius": "r = sqrt(N1/N2)"})
-def ball(ctx, spec: SweepSpec | None = None):
-    res = sweep(ctx, spec)
+def ball(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = None):
+    res = sweep(ctx, spec, base)
     r = radius(ctx)
-    base = fuzzy_params(ctx.params)
+    base = base or fuzzy_params(ctx.params)
     i = default_index(res, base)
     exits, done = res.exits(), res.completed()
     fail = [k for k in range(len(res.configs)) if exits[k] or not done[k]]
@@ -90,9 +90,9 @@ def ball(ctx, spec: SweepSpec | None = None):
                  "tracking error than the feedback-linearization controller (21) alone.",
        printed={"claim": "the fuzzy controller can be significantly utilized to obtain the better "
                          "convergence rate of tracking error dynamics"})
-def convergence(ctx, spec: SweepSpec | None = None):
-    res = sweep(ctx, spec)
-    base = fuzzy_params(ctx.params)
+def convergence(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = None):
+    res = sweep(ctx, spec, base)
+    base = base or fuzzy_params(ctx.params)
     i = default_index(res, base)
     better = res.improves()
     rate, ise, settle = res.rate_ratio(), res.ise_ratio(), res.settle_ratio()
