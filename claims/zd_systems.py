@@ -8,6 +8,8 @@ reading (y_t = 0): see analysis.zero_dynamics. These systems do not depend on
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import sympy as sp
 
@@ -16,7 +18,8 @@ from analysis.sos import ldl_psd
 from analysis.systems import shipped_system
 from analysis.zd_check import SLACK, bound_47, bound_49, closed_loop, gap_41, quadratic_form_at_origin, simulate
 from analysis.zd_constants import _r, general_constants, linearisation_unstable
-from analysis.zero_dynamics import diffeomorphism_certified, normal_form
+from analysis.interval import DomainError
+from analysis.zero_dynamics import ZeroDynamicsError, diffeomorphism_certified, normal_form
 from claims import Status, Verdict, claim
 
 SEED = 5  # initial states and disturbance phases of the trajectory claim
@@ -40,6 +43,19 @@ def _held(spec):
     return Status.CONDITIONAL if spec.domain else Status.HOLDS
 
 
+def _guarded(fn):
+    """A system outside what the suite supports gives `inconclusive` with the reason."""
+    @functools.wraps(fn)
+    def wrapped(spec, *args, **kwargs):
+        try:
+            return fn(spec, *args, **kwargs)
+        except (DomainError, ZeroDynamicsError) as exc:
+            return Verdict(Status.INCONCLUSIVE, recomputed=None, finding=f"unsupported: {exc}",
+                           evidence={"reason": str(exc)})
+    return wrapped
+
+
+@_guarded
 def normal_form_verdict(spec, pre=None) -> Verdict:
     nf = pre[0] if pre else normal_form(spec)
     residual, _ = error_dynamics_residual(spec.system, list(spec.gains), spec.sigma)
@@ -61,6 +77,7 @@ def normal_form_verdict(spec, pre=None) -> Verdict:
                             "arithmetic on the box; (34b) residual simplified to 0"})
 
 
+@_guarded
 def v0_verdict(spec, pre=None) -> Verdict:
     nf, gc = pre or analysed(spec)
     unstable, eig = linearisation_unstable(nf)
@@ -92,6 +109,7 @@ def v0_verdict(spec, pre=None) -> Verdict:
                             f"form itself holds on {_where(spec)}"})
 
 
+@_guarded
 def lk_verdict(spec, pre=None) -> Verdict:
     nf, gc = pre or analysed(spec)
     return Verdict(
@@ -104,6 +122,7 @@ def lk_verdict(spec, pre=None) -> Verdict:
                   "note": "e_i = sigma^{1-i} e_bar_i, so L_k grows like sigma^{1-r} as sigma -> 0"})
 
 
+@_guarded
 def n2_verdict(spec, pre=None) -> Verdict:
     nf, gc = pre or analysed(spec)
     cert = gc.certificate
@@ -127,6 +146,7 @@ def n2_verdict(spec, pre=None) -> Verdict:
                   "domain": _where(spec)})
 
 
+@_guarded
 def m22_verdict(spec, pre=None) -> Verdict:
     """(41) near the origin with m22 as printed (22c) and as derived, exactly."""
     nf, gc = pre or analysed(spec)
@@ -168,10 +188,16 @@ def m22_verdict(spec, pre=None) -> Verdict:
         evidence={"counterexample": {"x": [str(v) for v in xpt], "theta": [str(v) for v in th.values()],
                                      "gap_printed": float(gap_printed), "gap_derived": float(gap_derived)},
                   "corrected": "m22 = mu m3 - (mu m4 L_k)^2 - (mu m4 ||Phi_eta||)^2",
+                  "constants": {"delta": str(gc.delta), "mu": str(gc.mu), "m11": str(gc.m11),
+                                "P0": [[str(x) for x in row] for row in gc.certificate.p],
+                                "V": "sigma delta e_bar' P_pd e_bar + mu eta' P0 eta, e_bar_i = "
+                                     "sigma^(i-1) L_f^(i-1) h (y_t = 0)"},
                   "largest_eigenvalue_printed": float(w[-1]),
-                  "rerun": f"reproduce claim zd-{spec.origin.split('/')[-1][:-5]}-41-m22"})
+                  "rerun": (f"reproduce claim zd-{spec.origin.rsplit('/', 1)[-1][:-5]}-41-m22"
+                            if spec.origin.endswith(".toml") else spec.origin)})
 
 
+@_guarded
 def trajectories_verdict(spec, pre=None, n_runs: int = 3, t_final: float = 10.0) -> Verdict:
     """(47) and (49) along closed-loop trajectories from seeded small initial states."""
     nf, gc = pre or analysed(spec)
@@ -232,7 +258,12 @@ def _register(name: str, expect_m22: str | None):
     ]
     for suffix, eqs, fn, expect, statement in table:
         def check(ctx, fn=fn):
-            return fn(spec_fn(ctx), pre_fn(ctx))
+            spec = spec_fn(ctx)
+            try:
+                pre = pre_fn(ctx)
+            except (DomainError, ZeroDynamicsError):
+                pre = None  # the verdict function reports the reason
+            return fn(spec, pre)
         check.__module__ = __name__
         claim(id=f"zd-{name}-{suffix}", equations=eqs, statement=f"[{name}] {statement}",
               printed=None if suffix != "41-m22" else "(22c): mu m3 - (mu L_k m4)^2 - (mu L_k m4 ||Phi_eta||)^2",

@@ -62,3 +62,10 @@ def test_trajectory_bounds_refuted_when_N2_is_overstated():
     nf, gc = analysed(spec)
     inflated = replace(gc, n2=gc.n2 * 10**4)
     assert trajectories_verdict(spec, (nf, inflated), n_runs=1, t_final=5.0).status == Status.REFUTED
+
+
+def test_a_domain_too_small_for_the_system_is_inconclusive_with_the_reason():
+    # dq22/de_bar depends on x3 here, and the textbook file bounds no state
+    spec = textbook(F3, '"-a*x3 - x3**3 + k1*x1*x3**2"')
+    verdict = lk_verdict(spec)
+    assert (verdict.status, "unbounded" in verdict.finding) == (Status.INCONCLUSIVE, True)
