@@ -34,9 +34,11 @@ def _compile(expr: sp.Expr) -> Callable[[dict], object]:
     """A closure evaluating `expr` on a dict {symbol: interval}."""
     if expr.is_Symbol:
         return lambda env: env[expr]
-    if expr.is_number:
-        c = _const(sp.nsimplify(expr)) if not expr.is_Rational else _const(expr)
+    if expr.is_Rational or expr is sp.pi:
+        c = _const(expr)
         return lambda env: c
+    if expr.is_Float:
+        raise ValueError(f"float constant {expr} in an exact expression: give it as a rational")
     args = [_compile(a) for a in expr.args]
     if expr.is_Add:
         def add(env):

@@ -101,3 +101,8 @@ def test_interval_refuses_an_unbounded_variable():
 
 def test_interval_of_a_constant_is_exact():
     assert enclose(sp.Rational(1, 2), {}) == (Fraction(1, 2), Fraction(1, 2))
+
+
+def test_interval_encloses_irrational_constants():
+    lo, hi = enclose(sp.sqrt(2) * X + sp.pi, {X: (sp.Integer(0), sp.Integer(1))})
+    assert float(lo) <= np.pi and np.sqrt(2) + np.pi <= float(hi)
