@@ -29,6 +29,7 @@ from analysis.params import ParameterError
 
 N_TERMS = 2 * HALF + 1
 WIDTH = 1.0 / HALF                      # half-width of a triangle = spacing of the peaks
+CHUNK = 4096
 _CODES = np.arange(-HALF, HALF + 1, dtype=float)
 PEAKS = _CODES / HALF                    # c_k = k/3, k = -3..3
 
@@ -89,20 +90,20 @@ class RuleBase:
     """A rule table compiled for vectorised inference.
 
     table : 7x7 codes (rows de/dt, columns e), None = no rule
-    masks : bool ndarray, shape (7, 49): masks[k, 7 i + j] iff cell (i, j) -> term k
+    consequents : int ndarray, shape (7, 7): column index 0..6 of the output term
+        of cell (i, j), or -1 where there is no rule
     """
     table: Table
-    masks: np.ndarray
+    consequents: np.ndarray
 
     @classmethod
     def from_table(cls, table: Table) -> "RuleBase":
-        masks = np.zeros((N_TERMS, N_TERMS * N_TERMS), dtype=bool)
-        for i, row in enumerate(table):
-            for j, k in enumerate(row):
-                if k is not None:
-                    masks[k + HALF, N_TERMS * i + j] = True
-        masks.flags.writeable = False
-        return cls(table=table, masks=masks)
+        cons = np.array([[-1 if k is None else k + HALF for k in row] for row in table],
+                        dtype=np.intp)
+        if cons.shape != (N_TERMS, N_TERMS):
+            raise ValueError(f"table must be {N_TERMS}x{N_TERMS}, got shape {cons.shape}")
+        cons.flags.writeable = False
+        return cls(table=table, consequents=cons)
 
 
 def default_rules() -> RuleBase:
@@ -120,27 +121,44 @@ def memberships(x: np.ndarray) -> np.ndarray:
     return np.maximum(0.0, 1.0 - np.abs(HALF * x[..., None] - _CODES))
 
 
+def _cell(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Index m (0..5) of the interval [c_m, c_{m+1}] holding x (saturated) and the
+    grade of term m+1 there (that of term m is 1 minus it; all others are 0)."""
+    z = HALF * (np.clip(x, -1.0, 1.0) + 1.0)
+    m = np.minimum(np.floor(z), N_TERMS - 2).astype(np.intp)
+    return m, z - m
+
+
 def clip_levels(e_n: np.ndarray, edot_n: np.ndarray, rules: RuleBase) -> np.ndarray:
     """Clipping level of each output term: max over its rules of min(grade_de, grade_e).
 
+    Only the four rules of the cell holding (e_n, edot_n) have non-zero strength.
     e_n, edot_n : ndarray, shape (B,), normalised inputs; returns shape (B, 7).
     """
-    strength = np.minimum(memberships(edot_n)[:, :, None], memberships(e_n)[:, None, :])
-    strength = strength.reshape(len(strength), -1)
-    levels = np.zeros((len(strength), N_TERMS))
-    for k in range(N_TERMS):
-        if rules.masks[k].any():
-            levels[:, k] = strength[:, rules.masks[k]].max(axis=1)
-    return levels
+    i, q = _cell(np.asarray(edot_n, float))
+    j, p = _cell(np.asarray(e_n, float))
+    rows = np.arange(len(i))
+    levels = np.zeros((len(i), N_TERMS + 1))  # last column collects cells without a rule
+    for di, gi in ((0, 1.0 - q), (1, q)):
+        for dj, gj in ((0, 1.0 - p), (1, p)):
+            k = rules.consequents[i + di, j + dj]
+            levels[rows, k] = np.maximum(levels[rows, k], np.minimum(gi, gj))
+    return levels[:, :N_TERMS]
 
 
 def _aggregate_on_segments(levels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Kink points s (sorted, shape (B, 6, 7)) and the aggregated set g(s) there."""
-    a, b = levels[:, :-1, None], levels[:, 1:, None]
-    half = np.full_like(a, 0.5)
-    cand = np.concatenate([np.zeros_like(a), np.ones_like(a), 1 - a, b, a, 1 - b, half], axis=-1)
-    s = np.sort(np.clip(cand, 0.0, 1.0), axis=-1)
-    g = np.maximum(np.minimum(a, 1 - s), np.minimum(b, s))
+    """Breakpoints s (ordered, shape (B, 6, 5)) of the aggregated set and g(s) there.
+
+    On a segment g = max(f1, f2), f1 = min(a, 1 - s) non-increasing, f2 = min(b, s)
+    non-decreasing; they meet at s* = min(a, 1/2) if a <= b, else 1 - min(b, 1/2),
+    so g = f1 on [0, s*] (kink at 1 - a) and f2 on [s*, 1] (kink at b).
+    """
+    a, b = levels[:, :-1], levels[:, 1:]
+    star = np.where(a <= b, np.minimum(a, 0.5), 1.0 - np.minimum(b, 0.5))
+    k1, k2 = np.minimum(1.0 - a, star), np.maximum(b, star)
+    s = np.stack([np.zeros_like(a), k1, star, k2, np.ones_like(a)], axis=-1)
+    g = np.stack([a, np.minimum(a, 1.0 - k1), np.minimum(a, 1.0 - star), np.minimum(b, k2), b],
+                 axis=-1)
     return s, g
 
 
@@ -154,9 +172,8 @@ def area_and_moment(levels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     ds = s1 - s0
     int_g = np.sum(0.5 * (g0 + g1) * ds, axis=-1)                               # (B, 6)
     int_sg = np.sum(ds / 6.0 * (g0 * (2 * s0 + s1) + g1 * (s0 + 2 * s1)), axis=-1)
-    left = PEAKS[:-1]
     area = WIDTH * int_g.sum(axis=-1)
-    moment = WIDTH * np.sum(left * int_g + WIDTH * int_sg, axis=-1)
+    moment = WIDTH * np.sum(PEAKS[:-1] * int_g + WIDTH * int_sg, axis=-1)
     return area, moment
 
 
@@ -175,9 +192,12 @@ def infer_normalised(e_n, edot_n, rules: RuleBase | None = None) -> np.ndarray:
     """
     rules = default_rules() if rules is None else rules
     e_n, edot_n = np.broadcast_arrays(np.asarray(e_n, float), np.asarray(edot_n, float))
-    shape = e_n.shape
-    y = centroid(clip_levels(e_n.ravel(), edot_n.ravel(), rules))
-    return y.reshape(shape)
+    e, d = e_n.ravel(), edot_n.ravel()
+    y = np.empty(e.shape)
+    for lo in range(0, len(e), CHUNK):  # chunks keep the (chunk, 6, 5) temporaries in cache
+        hi = lo + CHUNK
+        y[lo:hi] = centroid(clip_levels(e[lo:hi], d[lo:hi], rules))
+    return y.reshape(e_n.shape)
 
 
 def u_fuzzy(e, edot, fp: FuzzyParams | None = None, rules: RuleBase | None = None) -> np.ndarray:

@@ -131,3 +131,27 @@ def test_the_map_is_not_monotone_although_the_table_is():
 @pytest.mark.parametrize("dx", [1e-2, 1 / 300, 1e-3])
 def test_sampled_centroid_bound_is_second_order(dx):
     assert F.sampled_centroid_bound(dx) == pytest.approx(144 * dx**2, rel=0.1)
+
+
+def _levels_from_all_49_rules(e_n, edot_n, table):
+    """Every rule's strength min(grade_de, grade_e), max per output term (no shortcut)."""
+    strength = np.minimum(F.memberships(edot_n)[:, :, None], F.memberships(e_n)[:, None, :])
+    levels = np.zeros((len(e_n), F.N_TERMS))
+    for i, row in enumerate(table):
+        for j, k in enumerate(row):
+            if k is not None:
+                levels[:, k + R.HALF] = np.maximum(levels[:, k + R.HALF], strength[:, i, j])
+    return levels
+
+
+@pytest.mark.parametrize("reading", [R.pattern_reading(), R.Reading(6, None), R.Reading(0, 3)],
+                         ids=lambda r: r.name)
+def test_four_rule_shortcut_equals_all_49_rules(reading):
+    rng = np.random.default_rng(5)
+    pts = np.concatenate([rng.uniform(-1.2, 1.2, (500, 2)),
+                          np.array([(a, b) for a in np.arange(-6, 7) / 6 for b in (-1, 0, 0.5, 1)])])
+    table = R.complete(reading)
+    got = F.clip_levels(pts[:, 0], pts[:, 1], F.RuleBase.from_table(table))
+    # the two round the grades differently (z - m against 1 - |3x - k|): a few ulps
+    assert np.allclose(got, _levels_from_all_49_rules(pts[:, 0], pts[:, 1], table), rtol=0,
+                       atol=1e-15)
