@@ -141,3 +141,42 @@ def bound_49(cl: ClosedLoop, traj: Trajectory) -> np.ndarray:
     """Eq. (49): V(t0)/N2 + (1/(2 N2)) int ||theta||^2."""
     n2 = float(cl.gc.n2)
     return traj.V[0] / n2 + traj.int_theta_sq / (2 * n2)
+
+
+@dataclass(frozen=True)
+class TrackingViolation:
+    """The largest value of grad V0' q(c(t), eta) + m3 ||eta||^2 found ((23b) says <= 0)."""
+    value: float
+    eta: tuple[sp.Rational, ...]
+    t: sp.Rational
+
+
+def tracking_23b_search(nf: NormalForm, gc: GeneralConstants, q_track: sp.Matrix, c, amplitude,
+                        frequency, radii=(sp.Rational(1, 1000), sp.Rational(1, 100),
+                                          sp.Rational(1, 10)), n_t: int = 64) -> TrackingViolation:
+    """(23b) along y_t = A sin(w t): search eta = +-radius e_k and t over one period.
+
+    y_t^(k) = A w^k sin(w t + k pi/2). Each candidate is evaluated with 30 significant
+    digits (sympy evalf), so the sign of a value far above 1e-25 is certain.
+    """
+    eta = sp.Matrix(nf.eta_symbols)
+    p0 = sp.Matrix([[_r(x) for x in row] for row in gc.certificate.p])
+    t = sp.Symbol("t", real=True)
+    a, w = sp.nsimplify(amplitude), sp.nsimplify(frequency)
+    ref = {ci: a * w**k * sp.sin(w * t + k * sp.pi / 2) for k, ci in enumerate(c)}
+    expr = (2 * eta.T * p0 * q_track.subs(ref))[0] + _r(gc.certificate.m3) * (eta.T * eta)[0]
+    period = 2 * sp.pi / w if w != 0 else sp.Integer(1)
+    fn = sp.lambdify([nf.eta_symbols, t], expr, "math")
+    candidates = []
+    for k in range(n_t):
+        tk = sp.nsimplify(sp.N(period * k / n_t, 20), rational=True)
+        for rad in radii:
+            for i in range(nf.n_eta):
+                for sign in (1, -1):
+                    point = [sp.Integer(0)] * nf.n_eta
+                    point[i] = sign * rad
+                    candidates.append((fn([float(v) for v in point], float(tk)), tuple(point), tk))
+    _, point, tk = max(candidates, key=lambda c: c[0])
+    # the float search picks the point; its value is then taken with 30 digits
+    value = float(expr.subs({**dict(zip(nf.eta_symbols, point)), t: tk}).evalf(30))
+    return TrackingViolation(value, point, tk)

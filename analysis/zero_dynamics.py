@@ -179,3 +179,27 @@ def rational_parts(q22: sp.MatrixBase, syms) -> tuple[sp.Matrix, sp.Expr]:
         raise ZeroDynamicsError(f"q22(eta, 0) has a pole at eta = 0: denominator {den}")
     # D(0) = 1: well-scaled coefficients for the solver, and D > 0 near 0
     return (nums / d00).applyfunc(sp.expand), sp.expand(den / d00)
+
+
+def tracking_zero_dynamics(nf: NormalForm) -> tuple[sp.Matrix, tuple[sp.Symbol, ...]]:
+    """q(xi, eta) at xi = c = (y_t, y_t', ..., y_t^(r-1)): the zero dynamics under tracking.
+
+    The paper's q22(eta, e_bar) = q(xi, eta) hides the reference: at e_bar = 0 the
+    eta-dynamics are q(c(t), eta), time-varying unless y_t = 0. Returns (q, c symbols);
+    needs polynomial xi, eta and a unique sympy solution of xi(x) = c, eta(x) = eta,
+    else ZeroDynamicsError.
+    """
+    states = nf.spec.system.states
+    c = tuple(sp.symbols(f"c1:{nf.r + 1}", real=True))
+    if not all(e.is_polynomial(*states) for e in list(nf.xi) + list(nf.eta)):
+        raise ZeroDynamicsError(f"{nf.spec.name}: xi or eta is not polynomial in the states; "
+                                "the tracking zero dynamics need xi(x) = c solved, unsupported here")
+    eqs = [x - ci for x, ci in zip(nf.xi, c)] + [e - s for e, s in zip(nf.eta, nf.eta_symbols)]
+    try:
+        sols = sp.solve(eqs, states, dict=True)
+    except NotImplementedError:
+        sols = []
+    if len(sols) != 1 or set(sols[0]) != set(states):
+        raise ZeroDynamicsError(f"{nf.spec.name}: xi(x) = c, eta(x) = eta not solved uniquely by "
+                                f"sympy ({len(sols)} solutions); tracking zero dynamics unsupported")
+    return sp.Matrix([sp.simplify(v.subs(sols[0])) for v in nf.q_x]), c

@@ -2,7 +2,8 @@
 
 For each system: the normal form, V0 and m1..m4 (23a)-(23c) by SOS, L_k (17),
 N2 > 0 with delta, mu maximising it (22a)-(22c), r and alpha* (23d), (41) with
-m22 as printed and as derived, and (47), (49) on trajectories. Regulation
+m22 as printed and as derived, (23b) under the paper's reference, and (47), (49) on
+trajectories. Regulation
 reading (y_t = 0): see analysis.zero_dynamics. These systems do not depend on
 --params; their data are their TOML files.
 """
@@ -16,10 +17,12 @@ import sympy as sp
 from analysis.lie import error_dynamics_residual
 from analysis.sos import ldl_psd
 from analysis.systems import shipped_system
-from analysis.zd_check import SLACK, bound_47, bound_49, closed_loop, gap_41, quadratic_form_at_origin, simulate
+from analysis.zd_check import (SLACK, bound_47, bound_49, closed_loop, gap_41, quadratic_form_at_origin,
+                               simulate, tracking_23b_search)
 from analysis.zd_constants import _r, general_constants, linearisation_unstable
 from analysis.interval import DomainError
-from analysis.zero_dynamics import ZeroDynamicsError, diffeomorphism_certified, normal_form
+from analysis.zero_dynamics import (ZeroDynamicsError, diffeomorphism_certified, normal_form,
+                                     tracking_zero_dynamics)
 from claims import Status, Verdict, claim
 
 SEED = 5  # initial states and disturbance phases of the trajectory claim
@@ -198,6 +201,35 @@ def m22_verdict(spec, pre=None) -> Verdict:
 
 
 @_guarded
+def tracking_verdict(spec, pre=None, amplitude=1.0, frequency=0.1) -> Verdict:
+    """(23b) under the paper's reference y_t = A sin(w t) instead of y_t = 0."""
+    nf, gc = pre or analysed(spec)
+    if gc.certificate is None or not gc.certificate.verified:
+        return Verdict(Status.INCONCLUSIVE, recomputed=None, finding="no certified V0",
+                       evidence={})
+    q_track, c = tracking_zero_dynamics(nf)
+    worst = tracking_23b_search(nf, gc, q_track, c, amplitude, frequency)
+    rec = {"q_at_e_bar_0": [str(v) for v in q_track], "max_found": worst.value,
+           "eta": [str(v) for v in worst.eta], "t": str(worst.t)}
+    if worst.value > 0:
+        return Verdict(
+            Status.REFUTED, recomputed=rec,
+            finding=(f"with y_t = {amplitude} sin({frequency} t) the zero dynamics at e_bar = 0 are "
+                     f"q(c(t), eta) = {list(q_track)} (c = y_t derivatives): (23b) fails, grad V0' q + "
+                     f"m3||eta||^2 = {worst.value:.3g} > 0 at eta = {[str(v) for v in worst.eta]}, "
+                     f"t = {float(worst.t):.4g}"),
+            evidence={"counterexample": rec, "why": "q22(eta, e_bar) = q(xi, eta) in (17) drops the "
+                      "reference: at e_bar = 0, xi = (y_t, ..., y_t^(r-1)), not 0, so eta = 0 is not an "
+                      "equilibrium when q depends on xi at eta = 0",
+                      "V0": "the certified V0 of zd-*-v0-23abc; any V0 fails near eta = 0 since "
+                            "grad V0(0) = 0 while q(c(t), 0) != 0 at some t",
+                      "rerun": "reproduce claim zd-textbook-23b-tracking"})
+    return Verdict(_held(spec), recomputed=rec,
+                   finding=f"(23b) holds at every sampled eta, t under y_t = {amplitude} sin({frequency} t)",
+                   evidence={"method": "eta = +-r e_k, r in {1e-3, 1e-2, 1e-1}, 64 times per period"})
+
+
+@_guarded
 def trajectories_verdict(spec, pre=None, n_runs: int = 3, t_final: float = 10.0) -> Verdict:
     """(47) and (49) along closed-loop trajectories from seeded small initial states."""
     nf, gc = pre or analysed(spec)
@@ -235,7 +267,7 @@ def trajectories_verdict(spec, pre=None, n_runs: int = 3, t_final: float = 10.0)
                   "reference": "y_t = 0 (regulation reading)"})
 
 
-def _register(name: str, expect_m22: str | None):
+def _register(name: str, expect_m22: str | None, expect_tracking: str | None):
     def spec_fn(ctx):
         return ctx.memo(f"zd.spec.{name}", lambda: shipped_system(name))
 
@@ -253,6 +285,8 @@ def _register(name: str, expect_m22: str | None):
          "N2 = min{m11, m22} > 0 for suitable delta, mu; r = sqrt(N1/N2); rate alpha*/2."),
         ("41-m22", ["41", "22c"], m22_verdict, expect_m22,
          "(41) V' <= -m11||e_bar||^2 - m22||eta||^2 + ||theta||^2/2 with m22 as printed in (22c)."),
+        ("23b-tracking", ["23b", "17", "34a"], tracking_verdict, expect_tracking,
+         "(23b) holds for q22(eta, 0) when the reference is the paper's y_t = sin 0.1t."),
         ("47-49", ["47", "49"], trajectories_verdict, None,
          "The bounds (47) and (49) hold along closed-loop trajectories."),
     ]
@@ -263,6 +297,9 @@ def _register(name: str, expect_m22: str | None):
                 pre = pre_fn(ctx)
             except (DomainError, ZeroDynamicsError):
                 pre = None  # the verdict function reports the reason
+            if fn is tracking_verdict:
+                ref = ctx.params.reference
+                return fn(spec, pre, ref.amplitude, ref.frequency)
             return fn(spec, pre)
         check.__module__ = __name__
         claim(id=f"zd-{name}-{suffix}", equations=eqs, statement=f"[{name}] {statement}",
@@ -270,5 +307,5 @@ def _register(name: str, expect_m22: str | None):
               expect=expect)(check)
 
 
-_register("textbook", "corrected")
-_register("heave_pitch", None)
+_register("textbook", "corrected", "refuted")
+_register("heave_pitch", None, None)

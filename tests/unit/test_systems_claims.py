@@ -8,6 +8,7 @@ from analysis.params import paper
 from analysis.systems import from_toml
 from claims import Context, Status, get, run
 from claims.zd_systems import (analysed, lk_verdict, m22_verdict, n2_verdict, normal_form_verdict,
+                               tracking_verdict,
                                trajectories_verdict, v0_verdict)
 from claims.zd_vehicle import vacuity_verdict
 
@@ -69,3 +70,15 @@ def test_a_domain_too_small_for_the_system_is_inconclusive_with_the_reason():
     spec = textbook(F3, '"-a*x3 - x3**3 + k1*x1*x3**2"')
     verdict = lk_verdict(spec)
     assert (verdict.status, "unbounded" in verdict.finding) == (Status.INCONCLUSIVE, True)
+
+
+@pytest.mark.parametrize("old, new, status", [
+    (None, None, Status.REFUTED),                                   # k1 y_t forces eta at e_bar = 0
+    ("k1 = 0.5", "k1 = 0.0", Status.HOLDS),                         # no coupling: autonomous again
+], ids=["coupled", "uncoupled"])
+def test_23b_under_the_papers_reference_follows_the_coupling(old, new, status):
+    assert tracking_verdict(textbook(old, new), None, 1.0, 0.1).status == status
+
+
+def test_23b_under_regulation_holds_for_the_coupled_system():
+    assert tracking_verdict(textbook(), None, 0.0, 0.1).status == Status.HOLDS
