@@ -2,10 +2,10 @@
 
 For each system: the normal form, V0 and m1..m4 (23a)-(23c) by SOS, L_k (17),
 N2 > 0 with delta, mu maximising it (22a)-(22c), r and alpha* (23d), (41) with
-m22 as printed and as derived, (23b) under the paper's reference, and (47), (49) on
-trajectories. Regulation
-reading (y_t = 0): see analysis.zero_dynamics. These systems do not depend on
---params; their data are their TOML files.
+m22 as printed and as derived, (23b) under the paper's reference, and (47), (49)
+on trajectories. Regulation reading (y_t = 0) except in the tracking claim: see
+analysis.zero_dynamics. These systems do not depend on --params (only the
+tracking claim reads params.reference); their data are their TOML files.
 """
 from __future__ import annotations
 
