@@ -129,3 +129,13 @@ def run_sweep(params: Params, radius: float, spec: SweepSpec | None = None,
     base_linear = C.linear_rate(params, None, slopes)
     return SweepResult(spec, x0, configs, base_d, base_s, tuple(r[0] for r in runs),
                        tuple(r[1] for r in runs), linear, base_linear)
+
+
+def depth_starts(params: Params, radius: float, offsets=(1.01, 1.2, 1.5)) -> list[dict]:
+    """Under (21) alone, from x1(0) = offset * r (x2 = x3 = 0, outside B_r): does the
+    trajectory touch B_r before leaving the controller's domain? One dict per offset."""
+    x0 = np.array([[k * radius, 0.0, 0.0] for k in offsets])
+    tr = C.simulate(params, None, x0, radius, t_final=2.0)
+    t1 = tr.monitor("switch_time")
+    return [{"x0": x0[i].tolist(), "t1": float(t1[i]), "touched": bool(t1[i] >= 0),
+             "exit": tr.exit(i).reason, "exit_time": tr.exit(i).time} for i in range(len(x0))]

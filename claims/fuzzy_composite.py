@@ -2,16 +2,18 @@
 import numpy as np
 
 from analysis import composite as C
-from analysis.composite_sweep import SweepSpec, run_sweep
+from analysis.composite_sweep import SweepSpec, depth_starts, run_sweep
 from analysis.constants import vehicle_constants
 from analysis.fuzzy import FuzzyParams, fuzzy_params
 from claims import Status, Verdict, claim
 
 RERUN = "reproduce claim {}"
-CHOICES = ("fuzzy scalings are not in the paper (Figure 2 is lost): FuzzyParams defaults "
-           "e_range 0.25 m ~ r, edot_range 2.5 m/s = e_range/sigma, u_range 1, sign +1 as "
-           "printed in (56); the sweep multiplies them (SweepSpec); initial states: "
-           "params.simulation.initial_state and composite_sweep.EXTRA_STATES")
+_D = FuzzyParams()
+CHOICES = (f"fuzzy scalings are not in the paper (Figure 2 is lost): FuzzyParams defaults "
+           f"e_range {_D.e_range} m (about r), edot_range {_D.edot_range} m/s (e_range / sigma), "
+           f"u_range {_D.u_range}, sign {_D.sign:+d} (as printed in (56)); the sweep multiplies "
+           "them (SweepSpec); initial states: params.simulation.initial_state and "
+           "composite_sweep.EXTRA_STATES")
 
 
 def radius(ctx) -> float:
@@ -82,6 +84,7 @@ def ball(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = None):
                                 "step at t1 and no chattering; repeated crossings are the exits",
                   "default_jump_at_t1_max": float(jump.max()),
                   "baseline_peak_ratio_after_t1": float(res.baseline.peak_ratio.max()),
+                  "depth_starts_outside_B_r": depth_starts(ctx.params, r),
                   "counterexamples": examples, "rerun": RERUN.format("fuzzy-56-ball")})
 
 
