@@ -134,6 +134,8 @@ def n2_verdict(spec, pre=None) -> Verdict:
                        finding="N2 not computed: (23a)-(23c) not certified",
                        evidence={"reason": cert.reason if cert else "no zero dynamics"})
     positive = gc.n2 > 0
+    widths = [float(hi - lo) / 2 for _, lo, hi in spec.domain]
+    outside = bool(widths) and gc.radius > max(widths)
     rec = {"N2": str(gc.n2), "N2_float": _q(gc.n2), "m11": _q(gc.m11), "m22": _q(gc.m22),
            "delta": _q(gc.delta), "mu": _q(gc.mu), "L_k": _q(gc.lk), "phi_xi_sup": _q(gc.phi_xi_sup),
            "phi_eta_sup": _q(gc.phi_eta_sup), "N1": _q(gc.n1), "r": gc.radius,
@@ -142,11 +144,13 @@ def n2_verdict(spec, pre=None) -> Verdict:
         _held(spec) if positive else Status.REFUTED, recomputed=rec,
         finding=(f"N2 = min(m11, m22) = {_q(gc.n2):.6g} > 0 (exact rational lower bound; delta, mu "
                  f"maximise it), r = sqrt(N1/N2) = {gc.radius:.6g}, alpha* = {gc.alpha_star}"
+                 + (" (B_r exceeds the domain box: the ball conclusion is empty there)" if outside else "")
                  if positive else f"N2 = {_q(gc.n2):.6g} <= 0: the theorem gives no bound"),
         evidence={"alpha_star_note": "with r = sqrt(N1/N2), (23d) is N2/w2 - N1/(w2 r^2) = 0 identically",
                   "m22_form": "(41) as derived: mu m3 - (mu m4 L_k)^2 - (mu m4 ||Phi_eta||)^2",
                   "maximisers": "delta = 1/(2c), c = (2 ||Phi_xi|| ||P||)^2; mu = m3/(2 m4^2 (L_k^2 + ||Phi_eta||^2))",
-                  "domain": _where(spec)})
+                  "domain": _where(spec), "ball_exceeds_domain": outside,
+                  "domain_half_widths": widths})
 
 
 @_guarded
