@@ -84,7 +84,7 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
     x0 (B,3); model (B,4) = (c, a, b, k) of (61); ctrl (B,4) = (n1, n2, n3, sigma);
     ref (B,2) = (amplitude, frequency); sin_* (B,K); pc_val (B,M); pc_width (B,);
     grid_e (Ne,), grid_de (Nd,), table (Ne,Nd); switch_radius (B,) (< 0: never);
-    env (B,J,3) = (a, b, c) of |e1(t)| <= a exp(-b t) + c sup_{s<=t} |theta(s)|.
+    env (B,J,4) = (a, b, c, f) of |e1(t)| <= a exp(-b t) + c sup_{s<=t} |theta(s)| + f.
     Outputs: xs (B,S,3), us (B,S), ds (B,S), integ (B,2), reason (B,), t_exit (B,),
     x_exit (B,3), n_valid (B,), mon (B,N_MON), env_ratio (B,J).
 
@@ -180,7 +180,7 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
                 mon[b, MON_TAIL_E1] = max(mon[b, MON_TAIL_E1], ae1)
                 mon[b, MON_TAIL_EBAR] = max(mon[b, MON_TAIL_EBAR], ebar)
             for j in range(nj):
-                den = env[b, j, 0] * cur[j] + env[b, j, 2] * sup_d
+                den = env[b, j, 0] * cur[j] + env[b, j, 2] * sup_d + env[b, j, 3]
                 cur[j] *= decay[j]
                 if ae1 > 0.0:
                     env_ratio[b, j] = max(env_ratio[b, j], ae1 / max(den, 1e-300))

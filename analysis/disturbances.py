@@ -126,3 +126,32 @@ def concatenate(parts) -> Disturbances:
         np.concatenate([pad(p.sin_phase, k, False) for p in parts]),
         np.concatenate([pad(p.pc_values, m, True) for p in parts]),
         np.concatenate([p.pc_width for p in parts]))
+
+
+def random_mix(rng: np.random.Generator, size: int, bound: float, t_final: float,
+               dt: float) -> Disturbances:
+    """`size` disturbances cycling through four shapes, each with sup |theta| <= bound:
+    the paper's sinusoid shape at a random amplitude and phase, a random sum of three
+    sinusoids, a step, and a random piecewise-constant signal. Jump times are
+    multiples of dt (integrated exactly by the kernel)."""
+    kinds = np.arange(size) % 4
+    amp = np.zeros((size, 3))
+    freq = rng.uniform(0.05, 5.0, (size, 3))
+    phase = rng.uniform(0, 2 * np.pi, (size, 3))
+    one = kinds == 0
+    amp[one, 0] = bound * rng.uniform(0.5, 1.0, one.sum())
+    freq[one, 0] = 1.0
+    many = kinds == 1
+    w = rng.dirichlet(np.ones(3), many.sum())
+    amp[many] = bound * w * rng.choice([-1.0, 1.0], (many.sum(), 3))
+    m = 64
+    pc = np.zeros((size, m))
+    width = np.zeros(size)
+    steps = kinds == 2
+    t_step = dt * np.maximum(1, np.round(rng.uniform(0, 0.5 * t_final, steps.sum()) / dt))
+    pc[steps, 1:] = (bound * rng.uniform(-1, 1, steps.sum()))[:, None]
+    width[steps] = t_step
+    rand = kinds == 3
+    width[rand] = dt * np.maximum(1, np.round(rng.uniform(0.5, 10.0, rand.sum()) / dt))
+    pc[rand] = bound * rng.uniform(-1, 1, (rand.sum(), m))
+    return Disturbances(amp, freq, phase, pc, width)

@@ -30,6 +30,7 @@ cos x2 = 0 of (64b)), |u| > u_max, or the state stops being finite.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -79,8 +80,9 @@ class Batch:
     ctrl : (B, 4) (n1, n2, n3, sigma) of (14) and (11)
     ref : (B, 2) amplitude and frequency of y_t = A sin(w t)
     disturbance : Disturbances of size B
-    envelopes : (B, J, 3) rows (a, b, c) of bounds |e1(t)| <= a e^{-bt} + c sup|theta|,
-        monitored at every step (`Trajectories.envelope_ratio`)
+    envelopes : (B, J, 4) rows (a, b, c, f) of bounds |e1(t)| <= a e^{-bt} + c S(t) + f,
+        S(t) = sup_{s<=t} |theta(s)| over the evaluated stages; the ratio |e1| / bound
+        is maximised at every step (`Trajectories.envelope_ratio`)
     """
     x0: np.ndarray
     model: np.ndarray
@@ -93,7 +95,7 @@ class Batch:
     cos_min: float = 1e-3
     u_max: float = 1e6
     t_tail: float = 0.0
-    envelopes: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, 3)))
+    envelopes: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, 4)))
     lookup: LookupTable = _NO_TABLE
     switch_radius: np.ndarray | None = None
 
@@ -118,8 +120,9 @@ class Batch:
             raise ParameterError(f"save_every must divide the {round(steps)} steps, got "
                                  f"{self.save_every!r}")
         env = np.asarray(self.envelopes)
-        if env.size and (env.shape[0] != b or env.shape[2] != 3 or not np.all(np.isfinite(env))):
-            raise ParameterError(f"envelopes must be finite with shape ({b}, J, 3), got {env.shape}")
+        if env.size and (env.ndim != 3 or env.shape[0] != b or env.shape[2] != 4
+                         or not np.all(np.isfinite(env))):
+            raise ParameterError(f"envelopes must be finite with shape ({b}, J, 4), got {env.shape}")
 
     @property
     def size(self) -> int:
@@ -157,7 +160,7 @@ def batch(params: Params, *, x0=None, sigma=None, gains=None, disturbance=None,
     ref = np.tile([p.reference.amplitude, p.reference.frequency], (b, 1))
     if dist.size == 1 and b > 1:
         dist = dist.take(np.zeros(b, dtype=int))
-    env = np.zeros((b, 0, 3)) if envelopes is None else \
+    env = np.zeros((b, 0, 4)) if envelopes is None else \
         np.broadcast_to(np.asarray(envelopes, float), (b,) + np.shape(envelopes)[1:]).copy()
     radius = None if switch_radius is None else \
         np.broadcast_to(np.asarray(switch_radius, float), (b,)).copy()
@@ -215,19 +218,31 @@ class Trajectories:
         return s, w * c, -w**2 * s, -w**3 * c
 
     def errors(self) -> np.ndarray:
-        """e of (9)-(10): xi - (y_t, y_t', y_t''), shape (B, S, 3)."""
+        """e of (9)-(10): xi - (y_t, y_t', y_t''), shape (B, S, 3) (computed once)."""
+        return self._errors
+
+    @cached_property
+    def _errors(self) -> np.ndarray:
         c = self.batch.model[:, :1]
         x1, x2, x3 = np.moveaxis(self.x, -1, 0)
         y0, y1, y2, _ = self._reference()
         return np.stack([x1 - y0, -c * np.sin(x2) - y1, -c * x3 * np.cos(x2) - y2], axis=-1)
 
     def ebar(self) -> np.ndarray:
-        """e_bar of (11): e_i sigma^(i-1), shape (B, S, 3)."""
+        """e_bar of (11): e_i sigma^(i-1), shape (B, S, 3) (computed once)."""
+        return self._ebar
+
+    @cached_property
+    def _ebar(self) -> np.ndarray:
         s = self.batch.sigma[:, None, None]
         return self.errors() * np.concatenate([np.ones_like(s), s, s**2], axis=-1)
 
     def ebar_dot(self) -> np.ndarray:
         """d e_bar / dt from the state derivative (61) with the saved u and theta, (B, S, 3)."""
+        return self._ebar_dot
+
+    @cached_property
+    def _ebar_dot(self) -> np.ndarray:
         c, a, b, k = (self.batch.model[:, i:i + 1] for i in range(4))
         x1, x2, x3 = np.moveaxis(self.x, -1, 0)
         _, y1, y2, y3 = self._reference()
@@ -253,7 +268,7 @@ def simulate(b: Batch) -> Trajectories:
     """Integrate every trajectory of `b` (RK4, step b.dt); see the module docstring."""
     n, nsave = b.size, b.nsteps // b.save_every + 1
     d = b.disturbance
-    env = np.ascontiguousarray(b.envelopes if b.envelopes.size else np.zeros((n, 0, 3)))
+    env = np.ascontiguousarray(b.envelopes if b.envelopes.size else np.zeros((n, 0, 4)))
     radius = np.full(n, -1.0) if b.switch_radius is None else b.switch_radius
     lk = b.lookup
     xs, us, ds = np.empty((n, nsave, 3)), np.empty((n, nsave)), np.empty((n, nsave))

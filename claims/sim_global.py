@@ -1,0 +1,235 @@
+"""Theorem 4's global statements checked on simulated trajectories: the final
+attractor B_r (50)-(51), the rate (55), "globally solvable", "without restricting
+the pitch angle", and attenuation by N2; plus the actuator finding (not a claim of
+the paper)."""
+from __future__ import annotations
+
+import numpy as np
+
+from analysis import simulation as S
+from analysis.sim_scenarios import MC_SEED, NEAR_BOX, WIDE_BOX
+from claims import Status, Verdict, claim
+from claims._sim_common import (ACTUATOR_LIMIT_DEG, MC_SIZE, SWEEP_SIGMAS, depth_limits,
+                                fig5, montecarlo, roa, sweep, worst)
+
+
+def _counterexample(ctx, e1):
+    """The level start x0 = (e1, 0, 0) just beyond the depth limit, simulated."""
+    tr = S.simulate(S.batch(ctx.params, x0=[e1, 0.0, 0.0], save_every=100))
+    return tr.exit(0)
+
+
+def _limits(ctx):
+    lo, hi = depth_limits(ctx)
+    step = 2 * 2.0 / 400**2   # resolution of analysis.sim_scenarios.depth_limits
+    return lo, hi, step
+
+
+@claim(id="sim-attractor-50-51", equations=["50", "51", "23e"],
+       statement="The ball B_r, r = sqrt(N1/N2), is a global final attractor: every trajectory "
+                 "ends in ||e_bar|| <= r.",
+       printed={"N1": 0.125, "N2": 1.75}, expect="refuted")
+def attractor(ctx):
+    s = montecarlo(ctx)
+    r = s.radius[:, 0]
+    done = s.completed
+    tail, k = worst(s.tail_ebar / r, done)
+    lo, hi, step = _limits(ctx)
+    ex = _counterexample(ctx, hi + step)
+    ebar0 = float(np.hypot(hi + step, ctx.params.controller.sigma * ctx.params.reference.amplitude
+                           * ctx.params.reference.frequency))
+    inside = bool(ebar0 <= r[0])
+    refuted = bool(ex.reason != "completed" or tail > 1.0)
+    return Verdict(
+        Status.REFUTED if refuted else Status.HOLDS,
+        recomputed={"r": float(r[0]), "worst_tail_ebar_over_r_completed": tail,
+                    "exited_fraction": float(1 - done.mean())},
+        finding=(f"trajectories that stay in the domain end deep inside B_r (worst tail ||e_bar||/r = "
+                 f"{tail:.3g}), but {int((~done).sum())} of {len(done)} leave the domain first; "
+                 f"from x0 = ({hi + step:.5g}, 0, 0), ||e_bar(0)|| = {ebar0:.3g} "
+                 f"{'<' if inside else '>'} r = {r[0]:.3g}, the loop reaches "
+                 f"{ex.reason} at t = {ex.time:.3g} s") if refuted else
+                f"every trajectory ends in B_r (worst tail ||e_bar||/r = {tail:.3g})",
+        evidence={"counterexample": {"x0": [hi + step, 0.0, 0.0], "exit": ex.reason,
+                                     "t_exit": ex.time, "state_at_exit": list(ex.state),
+                                     "ebar0_norm": ebar0, "starts_inside_B_r": inside,
+                                     "rerun": "reproduce claim sim-attractor-50-51"},
+                  "tail": "max ||e_bar|| over t in [50, 100] s",
+                  "monte_carlo": {"size": MC_SIZE, "seed": MC_SEED, "near_box": NEAR_BOX,
+                                  "wide_box": WIDE_BOX},
+                  "worst_tail_trajectory": k},
+        figures=("sim_roa",))
+
+
+@claim(id="sim-55-rate", equations=["55", "52", "53", "23d"],
+       statement="Outside B_r, ||e_bar(t)|| <= sqrt(omega2/omega1) ||e_bar(t0)|| exp(-alpha* t/2): "
+                 "the convergence rate toward B_r is alpha*/2.",
+       printed={"alpha_star": "(23d) with r = sqrt(N1/N2)"})
+def rate_55(ctx, alpha=None):
+    s = montecarlo(ctx)
+    from analysis import sim_checks as C
+    from claims._sim_common import readings
+    outside = s.ebar0 > s.radius[:, 0]
+    k0 = readings(ctx, np.array([ctx.params.controller.sigma]))[0]
+    alpha_used = float(k0.alpha_star[0]) if alpha is None else float(alpha)
+    if alpha is None:
+        ratio = s.ratio_55[:, 0]
+    else:  # rescale the stored ratios: only the exponential factor depends on alpha
+        ratio = _ratio_with_alpha(ctx, alpha, outside)
+    value, k = worst(ratio, outside)
+    ok = value <= 1.0
+    return Verdict(
+        Status.HOLDS if ok else Status.REFUTED,
+        recomputed={"alpha_star": alpha_used, "worst_ratio": value,
+                    "trajectories_starting_outside_B_r": int(outside.sum())},
+        finding=(f"holds on the {int(outside.sum())} trajectories starting outside B_r "
+                 f"({int((outside & s.completed).sum())} of them stay in the domain; worst "
+                 f"||e_bar|| / bound = {value:.3g}), but alpha* = {alpha_used:.3g}: with r = "
+                 f"sqrt(N1/N2) (23d) is identically 0, so (55) promises no decay at all")
+                if ok and abs(alpha_used) < 1e-12 else
+                (f"worst ||e_bar|| / bound = {value:.3g} with alpha* = {alpha_used:.3g}"),
+        evidence={"worst_trajectory": k, "x0": [float(v) for v in s.x0[k]] if k >= 0 else None,
+                  "alpha_star_note": "N2/omega2 - N1/(omega2 r^2) = 0 at r^2 = N1/N2; (52) also "
+                                     "divides N1 by omega2 ||y||^2 where V <= omega2 ||y||^2 "
+                                     "needs omega1, so its direction is unsupported",
+                  "tolerance": f"bound + {C.STATE_TOL}",
+                  "rerun": "reproduce claim sim-55-rate"})
+
+
+def _ratio_with_alpha(ctx, alpha, outside):
+    """(55) ratios for a given alpha on the starts outside B_r (re-simulated, dense)."""
+    from analysis import sim_checks as C
+    from analysis import sim_scenarios as SC
+    from claims._sim_common import readings
+    s = montecarlo(ctx)
+    idx = np.nonzero(outside)[0][:200]
+    b = S.batch(ctx.params, x0=s.x0[idx], disturbance=None, save_every=10)
+    k = readings(ctx, b.sigma)[0]
+    out = np.zeros(len(s.reason))
+    out[idx] = C.ratio_55(S.simulate(b), k, alpha=alpha)
+    return out
+
+
+@claim(id="sim-global-solvable", equations=["21", "47", "49"],
+       statement="Theorem 4: the tracking problem is globally solvable by (21) for the vehicle "
+                 "(every initial state, every bounded disturbance).",
+       printed="globally solvable", expect="refuted")
+def global_solvable(ctx):
+    s = montecarlo(ctx)
+    lo, hi, step = _limits(ctx)
+    ex = _counterexample(ctx, hi + step)
+    reasons = {S.REASONS[i]: int((s.reason == i).sum()) for i in range(len(S.REASONS))}
+    refuted = ex.reason != "completed" or not s.completed.all()
+    return Verdict(
+        Status.REFUTED if refuted else Status.HOLDS,
+        recomputed={"depth_error_limits_m": [lo, hi], "outcomes": reasons},
+        finding=(f"from a level start the loop tracks only for initial depth errors in "
+                 f"[{lo:.3g}, {hi:.3g}] m (sigma = {ctx.params.controller.sigma}); x0 = "
+                 f"({hi + step:.5g}, 0, 0) reaches {ex.reason} at t = {ex.time:.3g} s; "
+                 f"{reasons.get('pitch_singular', 0)} of {len(s.reason)} Monte-Carlo "
+                 f"trajectories hit |cos x2| < {ctx.params.simulation.cos_min}")
+                if refuted else "every simulated trajectory completes",
+        evidence={"counterexample": {"x0": [hi + step, 0.0, 0.0], "exit": ex.reason,
+                                     "t_exit": ex.time, "state_at_exit": list(ex.state),
+                                     "theta": "paper's d_q = 0.5 sin t",
+                                     "rerun": "reproduce claim sim-global-solvable"},
+                  "limits_method": "level starts x0 = (e1, 0, 0) on a 400-point grid over [0, 2] m "
+                                   "each way, refined once inside the first failing bracket; 30 s",
+                  "hypothesis": "tests/property/test_sim_global.py shrinks to the same boundary; "
+                                "kept counterexamples in tests/fixtures/sim_global_counterexamples.json",
+                  "domain_exit_rule": "stop when |cos x2| < cos_min or cos x2 changes sign in a step"},
+        figures=("sim_roa",))
+
+
+@claim(id="sim-pitch-unrestricted", equations=["61", "64b"],
+       statement="The controller tracks without restricting the pitch angle.",
+       printed="without restricting constraint on the small pitch angle")
+def pitch(ctx):
+    s = montecarlo(ctx)
+    maps = roa(ctx)
+    from claims._sim_common import ROA_DEPTHS, ROA_PITCHES
+    ok, _ = maps[ctx.params.controller.sigma] if ctx.params.controller.sigma in maps else \
+        next(iter(maps.values()))
+    zero = int(np.argmin(np.abs(ROA_DEPTHS)))
+    level_ok = ok[zero]
+    max_pitch_deg = float(np.degrees(np.abs(ROA_PITCHES[level_ok])).max()) if level_ok.any() else 0.0
+    crossed = int((s.reason == S.REASONS.index("pitch_singular")).sum())
+    return Verdict(
+        Status.CONDITIONAL,
+        recomputed={"max_initial_pitch_tracked_deg": max_pitch_deg,
+                    "trajectories_reaching_cos_x2_0": crossed},
+        finding=(f"large pitch is fine inside |x2| < 90 deg (from zero depth error, initial pitch up to "
+                 f"{max_pitch_deg:.0f} deg is tracked) but no trajectory can pass +-90 deg: "
+                 f"{crossed} of {len(s.reason)} Monte-Carlo runs stop there"),
+        evidence={"condition": "|x2(t)| < pi/2 for all t (u_d = -23.889 cos x2 of (64b) vanishes at "
+                               "+-pi/2)", "map": "sim_roa figure (depth error x pitch)",
+                  "rerun": "reproduce claim sim-pitch-unrestricted"},
+        figures=("sim_roa",))
+
+
+@claim(id="sim-attenuation-N2", equations=["22a", "47"],
+       statement="The influence of disturbances on the tracking error can be arbitrarily attenuated "
+                 "by adjusting N2.",
+       printed="arbitrarily attenuated by adjusting N2")
+def attenuation(ctx):
+    sw = sweep(ctx)
+    sig = np.array(sw["sigma"])
+    rule = np.array(sw["delta_rule"])
+    meas = np.array(sw["measured_tail_e1"])
+    bound = np.array(sw["bound_disturbance_term"])
+    done = np.array(sw["completed"])
+    fixed = rule == str(2.0)
+    best = rule == "maximise_N2"
+    order = np.argsort(-sig[best])
+    m_best, b_best = meas[best][order], bound[best][order]
+    measured_falls = bool(np.all(np.diff(m_best) < 0))
+    bound_falls = bool(np.all(np.diff(b_best) < 0))
+    slope = float(np.polyfit(np.log(sig[best]), np.log(m_best), 1)[0])
+    within = bool(np.all(meas <= bound))
+    n2_fixed = np.array(sw["N2"])[fixed]
+    ok = measured_falls and bound_falls and within and bool(done.all())
+    return Verdict(
+        Status.CONDITIONAL if ok else Status.REFUTED,
+        recomputed={k: v for k, v in sw.items()},
+        finding=(f"as sigma falls {SWEEP_SIGMAS[0]} -> {SWEEP_SIGMAS[-1]} the measured worst tail |e1| "
+                 f"falls as sigma^{slope:.2f} and the bound's disturbance term falls with N2 when delta "
+                 f"maximises N2; with delta fixed at 2, N2 <= {n2_fixed.max():.3g} and the bound does not "
+                 f"shrink; the price: the largest trackable initial depth error falls "
+                 f"{sw['depth_limit_m'][0]:.3g} -> {sw['depth_limit_m'][-1]:.3g} m") if ok else
+                (f"attenuation not seen: measured falls {measured_falls}, bound falls {bound_falls}, "
+                 f"measured within bound {within}, all completed {bool(done.all())}"),
+        evidence={"condition": "N2 raised by lowering sigma with delta re-chosen (maximise_N2), "
+                               "initial state inside the (shrinking) region of attraction",
+                  "measured": "max |e1| over t in [50, 100] s, paper's d_q, x0 on the reference (e_bar(0) = 0)",
+                  "rerun": "reproduce claim sim-attenuation-N2"},
+        figures=("sim_attenuation",))
+
+
+@claim(id="finding-actuator-limit", equations=["61c", "64a"],
+       statement="Not a claim of the paper: the commanded stern-plane angle u = delta_q stays within "
+                 f"+-{ACTUATOR_LIMIT_DEG:.0f} deg, a typical limit for vehicles of this class.",
+       printed={"claim_of_paper": False, "limit_deg": ACTUATOR_LIMIT_DEG})
+def actuator(ctx):
+    tr, _ = fig5(ctx)
+    s = montecarlo(ctx)
+    peak = float(np.degrees(tr.monitor("max_abs_u")[0]))
+    done = s.completed
+    deg = np.degrees(s.max_u)
+    within = int((deg[done] <= ACTUATOR_LIMIT_DEG).sum())
+    late = np.degrees(np.abs(tr.u[0][tr.times >= 10.0])).max()
+    gain = ctx.params.controller.gains[0] / ctx.params.controller.sigma**3
+    e_lim = float(np.radians(ACTUATOR_LIMIT_DEG) * abs(ctx.params.model.depth_coef
+                                                        * ctx.params.model.input_gain) / gain)
+    return Verdict(
+        Status.CONDITIONAL,
+        recomputed={"fig5_peak_deg": peak, "fig5_peak_after_10s_deg": float(late),
+                    "mc_completed_within_limit": within, "mc_completed": int(done.sum()),
+                    "mc_median_peak_deg": float(np.median(deg[done]))},
+        finding=(f"the Fig. 5 run commands {peak:.0f} deg at t = 0 ({late:.2g} deg after 10 s); only "
+                 f"{within} of {int(done.sum())} completed Monte-Carlo runs stay within "
+                 f"+-{ACTUATOR_LIMIT_DEG:.0f} deg: the limit holds only for depth errors below about "
+                 f"{e_lim:.2g} m (n1/sigma^3 e1 alone saturates it)"),
+        evidence={"condition": f"|e1(0)| <~ {e_lim:.2g} m, level start", "not_a_claim_of_the_paper": True,
+                  "u_units": "u of (61c) is the stern-plane command delta_q in rad; shown in degrees",
+                  "rerun": "reproduce claim finding-actuator-limit"},
+        figures=("sim_fig5_panels",))
