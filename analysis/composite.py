@@ -94,9 +94,11 @@ def simulate(params: Params, fp: FuzzyParams | None, x0: np.ndarray, radius: flo
     """Trajectories from x0 (B, 3) under (56); fp None = feedback only (21).
 
     Both record the switch time t1 (`monitor("switch_time")`, -1 if never) for
-    the ball of `radius`. dt = 0.005 s: half the simulation module's default,
-    so t1 is late by < 5 ms and the stiffest composite loop of the sweep
-    (|lambda| dt < 0.5, far inside RK4's stability interval) stays accurate.
+    the ball of `radius`. dt = 0.005 s: half the simulation module's default, so t1
+    is late by < 5 ms; the stiffest composite loop of the sweep has poles up to
+    |lambda| ~ 64 1/s linearised at e = 0 (|lambda| dt ~ 0.32), and the map's
+    steepest slope (~2.7x that at the origin) keeps |lambda| dt < 1, inside RK4's
+    stability interval (2.78).
     """
     x0 = np.atleast_2d(np.asarray(x0, float))
     lk = None if fp is None else lookup(fp, tabulate() if table is None else table)

@@ -20,11 +20,16 @@ def radius(ctx) -> float:
     return ctx.memo("constants", lambda: vehicle_constants(ctx.params)).r
 
 
+def table(ctx) -> C.NormalisedMap:
+    return ctx.memo("fuzzy.table", C.tabulate)
+
+
 def sweep(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = None):
     if spec is not None or base is not None:
-        return run_sweep(ctx.params, radius(ctx), spec, base or fuzzy_params(ctx.params))
+        return run_sweep(ctx.params, radius(ctx), spec, base or fuzzy_params(ctx.params),
+                         table(ctx))
     return ctx.memo("fuzzy.sweep", lambda: run_sweep(
-        ctx.params, radius(ctx), SweepSpec(), fuzzy_params(ctx.params)))
+        ctx.params, radius(ctx), SweepSpec(), fuzzy_params(ctx.params), table(ctx)))
 
 
 def _config(fp: FuzzyParams) -> dict:
@@ -51,7 +56,8 @@ def ball(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = None):
     fail = [k for k in range(len(res.configs)) if exits[k] or not done[k]]
     base_exits = int(res.baseline.exits.sum() + res.baseline_still.exits.sum())
     base_done = bool(res.baseline.completed.all() and res.baseline_still.completed.all())
-    traj = C.simulate(ctx.params, base, res.states, r, t_final=res.spec.t_final, dt=res.spec.dt)
+    traj = C.simulate(ctx.params, base, res.states, r, table=table(ctx), t_final=res.spec.t_final,
+                      dt=res.spec.dt)
     jump = C.switch_jump(traj, base)
     examples = [{**_config(res.configs[k]), "exits_of_B_r": int(exits[k]),
                  "left_domain": bool(not done[k]),

@@ -11,7 +11,7 @@ from matplotlib.patches import Rectangle
 from analysis import composite as C
 from analysis.fuzzy import PEAKS, fuzzy_params, memberships
 from analysis.fuzzy_rules import TERMS
-from claims.fuzzy_composite import radius, sweep
+from claims.fuzzy_composite import radius, sweep, table
 from reproduce.figures import figure
 
 
@@ -40,13 +40,13 @@ def fig2(ctx):
         "the universe's edges.")
 def surface(ctx):
     fp = fuzzy_params(ctx.params)
-    table = ctx.memo("fuzzy.table", C.tabulate)
+    grid_map = table(ctx)
     fig = Figure(figsize=(5.5, 4.5))
     ax = fig.subplots()
-    g = table.grid
-    cs = ax.contourf(fp.e_range * g, fp.edot_range * g, fp.u_range * table.values.T, levels=29,
+    g = grid_map.grid
+    cs = ax.contourf(fp.e_range * g, fp.edot_range * g, fp.u_range * grid_map.values.T, levels=29,
                      cmap="RdBu_r")
-    ax.contour(fp.e_range * g, fp.edot_range * g, table.values.T, levels=[0.0], colors="k",
+    ax.contour(fp.e_range * g, fp.edot_range * g, grid_map.values.T, levels=[0.0], colors="k",
                linewidths=0.8)
     fig.colorbar(cs, ax=ax, label="u_fuzzy")
     ax.set_xlabel("e(t) [m]")
@@ -70,7 +70,7 @@ def tracking(ctx):
     fig = Figure(figsize=(9, 3.5))
     ax1, ax2 = fig.subplots(1, 2)
     for label, fp in runs:
-        tr = C.simulate(ctx.params, fp, x0, r, table=ctx.memo("fuzzy.table", C.tabulate),
+        tr = C.simulate(ctx.params, fp, x0, r, table=table(ctx),
                         t_final=res.spec.t_final, dt=res.spec.dt)
         ax1.plot(tr.times, tr.errors()[0, :, 0], lw=1, label=label)
         ax2.semilogy(tr.times, np.maximum(np.linalg.norm(tr.ebar()[0], axis=-1), 1e-12), lw=1)
