@@ -34,7 +34,7 @@ GRID_POINTS = 241
 RATE_FLOOR = 1e-9
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class NormalisedMap:
     """The exact map y(e_n, edot_n) on the grid g x g of [-1, 1]^2.
 
@@ -107,7 +107,7 @@ def simulate(params: Params, fp: FuzzyParams | None, x0: np.ndarray, radius: flo
     return S.simulate(b)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Measures:
     """Convergence measures after the switch time t1, per trajectory (shape (B,)).
 

@@ -54,7 +54,7 @@ class SweepSpec:
                      for ef in self.e_factors for df in self.edot_factors)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SweepResult:
     """Measures of the baseline and of every configuration (C configurations, B states).
 

@@ -19,7 +19,7 @@ no universes or scaling gains: `FuzzyParams` holds them, with stated defaults.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from typing import Any, Mapping
 
 import numpy as np
@@ -32,6 +32,7 @@ WIDTH = 1.0 / HALF                      # half-width of a triangle = spacing of 
 CHUNK = 4096
 _CODES = np.arange(-HALF, HALF + 1, dtype=float)
 PEAKS = _CODES / HALF                    # c_k = k/3, k = -3..3
+_CODES.flags.writeable = PEAKS.flags.writeable = False
 
 
 @dataclass(frozen=True)
@@ -94,7 +95,7 @@ class RuleBase:
         of cell (i, j), or -1 where there is no rule
     """
     table: Table
-    consequents: np.ndarray
+    consequents: np.ndarray = field(compare=False, repr=False)
 
     @classmethod
     def from_table(cls, table: Table) -> "RuleBase":

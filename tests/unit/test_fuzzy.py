@@ -1,4 +1,7 @@
 """analysis.fuzzy: parameters, memberships, the exact centroid, the Mamdani map."""
+import json
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -155,3 +158,13 @@ def test_four_rule_shortcut_equals_all_49_rules(reading):
     # the two round the grades differently (z - m against 1 - |3x - k|): a few ulps
     assert np.allclose(got, _levels_from_all_49_rules(pts[:, 0], pts[:, 1], table), rtol=0,
                        atol=1e-15)
+
+
+_SURFACE = json.loads((Path(__file__).parents[1] / "fixtures" / "fuzzy_counterexamples.json")
+                      .read_text())["surface"]["pairs"]
+
+
+@pytest.mark.parametrize("pair", _SURFACE, ids=[p["along"] for p in _SURFACE])
+def test_kept_surface_rise_still_rises(pair):
+    (ea, da), (eb, db) = pair["from"], pair["to"]
+    assert F.infer_normalised(eb, db) > F.infer_normalised(ea, da)
