@@ -64,6 +64,12 @@ class BoundConstants:
     def r(self) -> np.ndarray:
         return np.sqrt(self.N1 / self.N2)
 
+    def repeat(self, size: int) -> "BoundConstants":
+        """The constants of a one-trajectory reading repeated for `size` trajectories."""
+        rep = lambda a: np.repeat(np.asarray(a)[:1], size)  # noqa: E731
+        return BoundConstants(self.label, self.P, rep(self.sigma), rep(self.delta), self.lam_min,
+                              self.lam_max, rep(self.N2), rep(self.N1), rep(self.alpha_star))
+
 
 def constants(params: Params, sigma, bound, *, P=None, N2=None, delta=None,
               label: str = "suite") -> BoundConstants:

@@ -121,6 +121,17 @@ def depth_limits(ctx):
                     lambda: SC.depth_limits(ctx.params, ctx.params.controller.sigma))
 
 
+def rest_start(ctx) -> SC.Summary:
+    """x0 = (0, 0, 0), theta = 0, 20 s, every step sampled: the minimal counterexample
+    hypothesis shrank (41) and (46) with the printed P to (tests/fixtures/sim_bound_counterexamples.json)."""
+    def compute():
+        from analysis.disturbances import sinusoids
+        b = S.batch(ctx.params, x0=[0.0, 0.0, 0.0], t_final=20.0,
+                    disturbance=sinusoids(np.zeros((1, 1)), np.ones((1, 1))))
+        return SC.run_and_summarise(b, readings(ctx, b.sigma, 0.0))
+    return ctx.memo("sim.rest_start", compute)
+
+
 def worst(summary_array, mask):
     """(max, argmax) of summary_array over mask, as plain floats/ints (0, -1 if empty)."""
     if not mask.any():

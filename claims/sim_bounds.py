@@ -13,11 +13,20 @@ import numpy as np
 from analysis.sim_checks import STATE_TOL
 from analysis.sim_scenarios import MC_SAVE_DT, MC_SEED, Summary
 from claims import Status, Verdict, claim
-from claims._sim_common import MC_SIZE, PRINTED_N2, montecarlo, worst
+from claims._sim_common import MC_SIZE, PRINTED_N2, montecarlo, rest_start, worst
 
 # (41) is algebraic in (e_bar, x2, theta): its two sides are sums of O(10) float terms,
 # so a relative excess below 1e-9 is rounding; any real violation seen is O(1e-2) or more.
 REL_TOL_41 = 1e-9
+
+
+def _minimal(ctx, values_of) -> dict:
+    """The shrunk counterexample (start at rest, no disturbance) rerun at ctx's parameters."""
+    m = rest_start(ctx)
+    return {"x0": [0.0, 0.0, 0.0], "theta": 0.0, "t_final": 20.0,
+            "value_per_reading": dict(zip(m.labels, (float(v) for v in values_of(m)[0]))),
+            "source": "hypothesis find + shrink, tests/fixtures/sim_bound_counterexamples.json",
+            "rerun": "pytest tests/property/test_sim_bounds.py -k kept"}
 
 
 def _case(s: Summary, j: int, k: int) -> dict:
@@ -99,6 +108,8 @@ def derivative_41(ctx):
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
                    evidence={"per_reading": per,
+                             "minimal_counterexample": _minimal(
+                                 ctx, lambda m: m.excess_41 / np.maximum(m.scale_41, 1e-300)),
                              "measure": "max over samples of dV/dt - (-N2 ||e_bar||^2 + theta^2/2), "
                                         "relative to max(|dV/dt| + |rhs|); > 0 is a violation",
                              "dV_dt": "2 sigma delta e_bar^T P de_bar/dt with de_bar/dt from (61) at the "
@@ -119,7 +130,9 @@ def lyapunov_46(ctx):
     status, finding, per = judge(s, s.ratio_46, 1.0, "V / bound", "sim-46-lyapunov")
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
-                   evidence={"per_reading": per, "tightness": "worst observed / bound (1 at t = 0 "
+                   evidence={"per_reading": per,
+                             "minimal_counterexample": _minimal(ctx, lambda m: m.ratio_46),
+                             "tightness": "worst observed / bound (1 at t = 0 "
                                                               "by construction)",
                              "tolerance": f"bound + 2 sqrt(omega2 V) {STATE_TOL} + omega2 {STATE_TOL}^2",
                              "sampling": f"every {MC_SAVE_DT} s; sup |theta| over the samples",

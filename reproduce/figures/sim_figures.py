@@ -56,11 +56,11 @@ def panels(ctx) -> Figure:
     ax.set_xlabel("t [s]")
     ax.set_ylabel("pitch x2 [deg]")
     ax = fig.add_subplot(1, 3, 2)
-    ax.plot(tr.times, np.degrees(tr.u[0]), lw=0.8)
+    ax.semilogx(tr.times[1:], np.degrees(tr.u[0, 1:]), lw=0.8)
     for sgn in (-1, 1):
         ax.axhline(sgn * ACTUATOR_LIMIT_DEG, ls="--", color="k", lw=0.7)
-    ax.set_xscale("symlog", linthresh=1.0)
-    ax.set_xlabel("t [s] (log beyond 1 s)")
+    ax.set_title(f"u(0) = {np.degrees(tr.u[0, 0]):.0f} deg", fontsize=9)
+    ax.set_xlabel("t [s]")
     ax.set_ylabel("stern plane delta_q [deg]")
     ax = fig.add_subplot(1, 3, 3)
     sup = np.maximum.accumulate(np.abs(tr.theta[0]))
@@ -77,22 +77,21 @@ def panels(ctx) -> Figure:
     return fig
 
 
-@figure("sim_roa", caption="Region of attraction: level-rate starts x0 = (e1(0), x2(0), 0) from which "
-        "(21) tracks for 30 s without |cos x2| -> 0 (white) for three sigma; colour: time of the "
-        "domain exit. Not a question the paper asks.")
+@figure("sim_roa", caption="Region of attraction: starts x0 = (e1(0), x2(0), 0) from which (21) "
+        "tracks for 30 s (white) or reaches |cos x2| -> 0 (black), for three sigma; d_q = 0.5 sin t. "
+        "Not a question the paper asks.")
 def region(ctx) -> Figure:
     maps = roa(ctx)
-    fig = Figure(figsize=(12, 3.6))
+    fig = Figure(figsize=(12, 3.6), layout="constrained")
     extent = [np.degrees(ROA_PITCHES[0]), np.degrees(ROA_PITCHES[-1]), ROA_DEPTHS[0], ROA_DEPTHS[-1]]
-    for i, (sigma, (ok, t_exit)) in enumerate(maps.items()):
+    for i, (sigma, (ok, _)) in enumerate(maps.items()):
         ax = fig.add_subplot(1, len(maps), i + 1)
-        shown = np.where(ok, 30.0, t_exit)
-        im = ax.imshow(shown, origin="lower", aspect="auto", extent=extent, cmap="magma",
-                       vmin=0.0, vmax=30.0)
-        ax.set_title(f"sigma = {sigma:g}: {ok.mean():.0%} tracked")
+        ax.imshow(ok.astype(float), origin="lower", aspect="auto", extent=extent, cmap="gray",
+                  vmin=0.0, vmax=1.0)
+        ax.set_title(f"sigma = {sigma:g}: {ok.mean():.0%} of the grid tracked", fontsize=9)
         ax.set_xlabel("initial pitch [deg]")
-        ax.set_ylabel("initial depth error [m]")
-    fig.colorbar(im, ax=fig.axes, label="exit time [s] (30 = tracked)")
+        if i == 0:
+            ax.set_ylabel("initial depth error [m]")
     return fig
 
 

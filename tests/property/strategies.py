@@ -1,0 +1,89 @@
+"""Hypothesis strategies shared by the property tests (one module, one section per topic).
+
+Simulation section (owned by the simulation tests): each example is a *batch*, so
+one example covers many trajectories. Disturbances are built so that
+sup_t |theta(t)| <= the declared bound; jump times are multiples of the step dt.
+Other topics append their own clearly marked section below; never edit another's.
+"""
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import strategies as st
+
+from analysis import disturbances as D
+
+# --- simulation ---------------------------------------------------------------------
+SIM_DT = 0.01          # the simulation module's default step
+SIM_T_FINAL = 20.0     # long enough for the transient (slowest pole ~1/s at sigma = 0.1) to decay
+BATCH = 12             # trajectories per example
+
+sigmas = st.sampled_from([0.2, 0.1, 0.05])
+bounds = st.sampled_from([0.0, 0.1, 0.5, 1.0])
+_unit = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False)
+_freq = st.floats(0.05, 5.0, allow_nan=False)
+
+
+@st.composite
+def sinusoid_sum(draw, bound):
+    """A sum of 1-3 sinusoids whose amplitudes sum to at most bound: (amp, freq, phase)."""
+    k = draw(st.integers(1, 3))
+    w = np.array(draw(st.lists(st.floats(0.0, 1.0), min_size=k, max_size=k)))
+    w = w / max(w.sum(), 1.0)
+    amp = np.zeros(3)
+    amp[:k] = bound * w * np.array(draw(st.lists(st.sampled_from([-1.0, 1.0]), min_size=k,
+                                                 max_size=k)))
+    freq = np.array(draw(st.lists(_freq, min_size=3, max_size=3)))
+    phase = np.array(draw(st.lists(st.floats(0.0, 2 * np.pi), min_size=3, max_size=3)))
+    return D.sinusoids(amp[None], freq[None], phase[None])
+
+
+@st.composite
+def step(draw, bound):
+    level = bound * draw(_unit)
+    t_step = SIM_DT * draw(st.integers(1, int(SIM_T_FINAL / SIM_DT) - 1))
+    return D.step([level], [t_step])
+
+
+@st.composite
+def piecewise_constant(draw, bound):
+    m = draw(st.integers(1, 16))
+    values = bound * np.array(draw(st.lists(_unit, min_size=m, max_size=m)))
+    width = SIM_DT * draw(st.integers(1, 1000))
+    return D.piecewise_constant(values[None], [width])
+
+
+def one_disturbance(bound):
+    return st.one_of(sinusoid_sum(bound), step(bound), piecewise_constant(bound))
+
+
+@st.composite
+def disturbance_batch(draw, size, bound):
+    """`size` disturbances of mixed shapes, each with declared_bound <= bound."""
+    return D.concatenate([draw(one_disturbance(bound)) for _ in range(size)])
+
+
+@st.composite
+def states(draw, size, box):
+    """`size` initial states uniform-ish in box = ((lo, hi),) * 3 via hypothesis floats."""
+    rows = [[draw(st.floats(lo, hi, allow_nan=False)) for lo, hi in box] for _ in range(size)]
+    return np.array(rows)
+
+
+# level-ish starts well inside the region of attraction at sigma (depth limits scale ~ sigma)
+def near_box(sigma):
+    s = sigma / 0.1
+    return ((-0.1 * s, 0.1 * s), (-0.2, 0.2), (-0.3, 0.3))
+
+
+@st.composite
+def sim_examples(draw, size=BATCH):
+    """(sigma, declared bound, x0 (size, 3), Disturbances) for one batch inside the domain."""
+    sigma = draw(sigmas)
+    bound = draw(bounds)
+    return sigma, bound, draw(states(size, near_box(sigma))), draw(disturbance_batch(size, bound))
+
+
+# level starts x0 = (e1, 0, 0) with any depth error up to 2 m: Theorem 4 claims all are
+# tracked. Drawn in whole millimetres so hypothesis shrinks toward the smallest failing |e1|.
+level_depths = st.integers(-2000, 2000).map(lambda mm: mm / 1000.0)
+# ------------------------------------------------------------------------------------
