@@ -26,6 +26,15 @@ from analysis.params import Params
 # 3 * 80 + 1 points: spacing 1/120 of the unit half-width, every term peak (k/3) and
 # every half-grade point (k/3 + 1/6) on a grid line; see `interpolation_error`.
 GRID_POINTS = 241
+# Near e = 0 the map is conewise linear, not differentiable: y ~ -(1.5 max + 2.5 min)
+# of the normalised inputs when they share a sign, -1.5 (e + edot) otherwise. A
+# bilinear cell around the origin would flatten that to -1.5 (e + edot), 25 % off on
+# the diagonal, and decay rates probe exactly that regime. So the grid adds points
+# x0 / GEOMETRIC_RATIO^k down to GEOMETRIC_FLOOR, x0 = step / (ratio - 1) (below RATE_FLOOR scaled by the
+# smallest range), making the cells near 0 self-similar: a cell [x, 1.2 x]^2 on the
+# kink errs by <= ~2 % of |y| there (`interpolation_error(relative=True)`).
+GEOMETRIC_RATIO = 1.2
+GEOMETRIC_FLOOR = 1e-11
 
 # ||e_bar|| below this is not used by the rate fit: the errors are differences of
 # O(1) quantities (x1 - y_t), so below ~1e-12 they are rounding noise; 1e-9 keeps
@@ -44,9 +53,20 @@ class NormalisedMap:
     values: np.ndarray
 
 
-def tabulate(rules: RuleBase | None = None, points: int = GRID_POINTS) -> NormalisedMap:
-    """Tabulate the exact Mamdani map on the normalised square."""
-    g = np.linspace(-1.0, 1.0, points)
+def grid(points: int = GRID_POINTS, ratio: float = GEOMETRIC_RATIO,
+         floor: float = GEOMETRIC_FLOOR) -> np.ndarray:
+    """Uniform grid of [-1, 1] plus geometric points toward 0 (see GEOMETRIC_RATIO)."""
+    uniform = np.linspace(-1.0, 1.0, points)
+    top = (uniform[1] - uniform[0]) / (ratio - 1.0)  # above it the uniform step is < (ratio - 1) x
+    k = np.arange(0, int(np.log(top / floor) / np.log(ratio)) + 1)
+    geo = top * ratio ** -k.astype(float)
+    return np.unique(np.concatenate([uniform, geo, -geo, [0.0]]))
+
+
+def tabulate(rules: RuleBase | None = None, points: int = GRID_POINTS,
+             ratio: float = GEOMETRIC_RATIO) -> NormalisedMap:
+    """Tabulate the exact Mamdani map on `grid(points, ratio)` squared."""
+    g = grid(points, ratio)
     ee, dd = np.meshgrid(g, g, indexing="ij")
     return NormalisedMap(g, infer_normalised(ee, dd, rules))
 
@@ -71,11 +91,20 @@ def bilinear(table: NormalisedMap, e_n: np.ndarray, edot_n: np.ndarray) -> np.nd
 
 
 def interpolation_error(table: NormalisedMap, rules: RuleBase | None = None,
-                        samples: int = 20000, seed: int = 0) -> float:
+                        samples: int = 20000, seed: int = 0, relative: bool = False) -> float:
     """Estimated sup |bilinear - exact| of the normalised map (an estimate, not a bound):
     the max over uniform random points and over every cell centre, where bilinear
-    interpolation errs most for smooth parts."""
+    interpolation errs most for smooth parts. relative=True: sup |bilinear - exact| / |exact|
+    over log-uniform random points of magnitude 1e-9..1e-1 around the origin (any
+    direction), where the map is conewise linear."""
     rng = np.random.default_rng(seed)
+    if relative:
+        rad = 10.0 ** rng.uniform(-9, -1, samples)
+        ang = rng.uniform(0, 2 * np.pi, samples)
+        e_n, d_n = rad * np.cos(ang), rad * np.sin(ang)
+        exact = infer_normalised(e_n, d_n, rules)
+        keep = np.abs(exact) > 1e-3 * rad  # away from the zero line e = -edot
+        return float(np.max(np.abs(bilinear(table, e_n, d_n) - exact)[keep] / np.abs(exact[keep])))
     mid = 0.5 * (table.grid[1:] + table.grid[:-1])
     ce, cd = (a.ravel() for a in np.meshgrid(mid, mid, indexing="ij"))
     e_n = np.concatenate([rng.uniform(-1, 1, samples), ce])
@@ -155,11 +184,28 @@ def measures(traj: S.Trajectories, radius: float, window: float, band: float = 0
         inside = ni <= radius
         exits[i] = np.count_nonzero(inside[:-1] & ~inside[1:])
         peak[i] = ni.max() / radius
-        fit = ni >= RATE_FLOOR
-        if fit.sum() >= 2:
-            rate[i] = -np.polyfit(tt[fit] - tt[0], np.log(ni[fit]), 1)[0]
+        rate[i] = decay_rate(tt, ni)
     return Measures(traj.completed.copy(), t1 >= 0, t1.copy(), ise, settle,
                     exits.astype(int), peak, rate)
+
+
+def decay_rate(times: np.ndarray, norm: np.ndarray) -> float:
+    """Least-squares slope of -log(norm) against time over the samples with
+    norm >= RATE_FLOOR (0 if fewer than two). times, norm : ndarray, shape (S,)."""
+    fit = norm >= RATE_FLOOR
+    if fit.sum() < 2:
+        return 0.0
+    return float(-np.polyfit(times[fit] - times[0], np.log(norm[fit]), 1)[0])
+
+
+def ebar_norm(params: Params, x: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """||e_bar|| of (11) from states x (S, 3) at `times` (S,) (for reference solutions)."""
+    c, sig = params.model.depth_coef, params.controller.sigma
+    amp, w = params.reference.amplitude, params.reference.frequency
+    e1 = x[:, 0] - amp * np.sin(w * times)
+    e2 = -c * np.sin(x[:, 1]) - amp * w * np.cos(w * times)
+    e3 = -c * x[:, 2] * np.cos(x[:, 1]) + amp * w * w * np.sin(w * times)
+    return np.sqrt(e1**2 + (sig * e2) ** 2 + (sig**2 * e3) ** 2)
 
 
 def switch_jump(traj: S.Trajectories, fp: FuzzyParams, rules: RuleBase | None = None) -> np.ndarray:
@@ -176,10 +222,12 @@ def switch_jump(traj: S.Trajectories, fp: FuzzyParams, rules: RuleBase | None = 
 
 def linear_rate(params: Params, fp: FuzzyParams | None, slopes: tuple[float, float],
                 pitch: float = 0.0) -> float:
-    """Decay rate of the composite loop linearised at e = 0 (min -Re of its poles).
+    """Decay rate (min -Re of the poles) of the axis-slope linear model of the loop.
 
-    Near e = 0, u_fuzzy ~ u_range (s_e e / e_range + s_d e2 / edot_range) with
-    `slopes` (s_e, s_d) of the normalised map at the origin; it enters e1''' through
+    For (21) alone (fp None) this is the exact rate of the linear error dynamics.
+    With the fuzzy term it is a heuristic: the map is conewise linear at e = 0, not
+    differentiable, and the model keeps only its slopes along the axes,
+    u_fuzzy ~ u_range (s_e e / e_range + s_d e2 / edot_range); it enters e1''' through
     L_g L_f^2 h = -c k cos(pitch), so the loop is
     e1''' = -(n3/sigma) e1'' - (n2/sigma^2 - g s_d / edot_range) e1' - (n1/sigma^3 - g s_e / e_range) e1
     with g = sign * u_range * (-c k cos(pitch)); fp None gives (21) alone (g = 0).

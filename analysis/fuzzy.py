@@ -212,11 +212,12 @@ def u_fuzzy(e, edot, fp: FuzzyParams | None = None, rules: RuleBase | None = Non
 
 
 def slope_at_origin(rules: RuleBase | None = None, step: float = 1e-6) -> tuple[float, float]:
-    """d y / d e_n and d y / d edot_n of the normalised map at (0, 0).
+    """Slopes of the normalised map at (0, 0) along the e_n and the edot_n axis.
 
-    Central differences of the exact map: the map is piecewise smooth and
-    differentiable at the origin for a symmetric table, so the O(step^2)
-    truncation error is far below the 1e-9 resolution anyone reads these at.
+    The map is not differentiable at the origin: it is conewise linear there
+    (y(t, t) / t -> -4 while each axis slope is -1.5 for Table 1), so these are
+    directional derivatives along the axes, by central differences (the map is odd,
+    so the one-sided slopes agree and the O(step^2) error is ~0 on a linear piece).
     """
     h = np.array([step, -step])
     ye = infer_normalised(h, 0.0, rules)

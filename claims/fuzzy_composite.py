@@ -107,7 +107,8 @@ def convergence(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = N
     rate, ise, settle = res.rate_ratio(), res.ise_ratio(), res.settle_ratio()
     rows = [{**_config(fp), "improves": bool(better[k]), "completed": bool(res.completed()[k]),
              "min_rate_ratio": float(rate[k].min()), "max_ise_ratio": float(ise[k].max()),
-             "max_settle_ratio": float(settle[k].max()), "linear_rate": float(res.linear[k])}
+             "max_settle_ratio": float(settle[k].max()),
+             "axis_linear_model_rate": float(res.linear[k])}
             for k, fp in enumerate(res.configs)]
     signs = np.array([fp.sign for fp in res.configs])
     n_plus, n_minus = int(better[signs == 1].sum()), int(better[signs == -1].sum())
@@ -139,6 +140,12 @@ def convergence(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = N
                               "with the paper's d_q; settling: time to stay within 5 % of r",
                   "baseline_rate_fitted": fitted, "baseline_rate_linear": res.baseline_linear,
                   "baseline_ise": res.baseline.ise.tolist(), "choices": CHOICES,
+                  "axis_linear_model": "decay rate of the loop with u_fuzzy replaced by its axis "
+                                       "slopes at e = 0; a heuristic only: the Mamdani map is "
+                                       "conewise linear there, not differentiable",
+                  "table": "the exact map tabulated on a uniform grid plus geometric points "
+                           "toward 0 (analysis.composite.grid); rates checked against the exact "
+                           "map by solve_ivp in tests/unit/test_fuzzy_composite.py",
                   "sign_note": "L_g L_f^2 h = -23.889 cos x2 < 0 while Table 1 has the servo sign "
                                "(e > 0 -> u < 0): with sign +1 the fuzzy term lowers the loop's "
                                "gains on e1 and e1', with sign -1 it raises them",

@@ -97,3 +97,22 @@ def test_kept_counterexample_still_fails(case):
         assert base.completed[0] and not comp.completed[0]
     else:
         assert comp.rate[0] < base.rate[0]
+
+
+def test_table_is_accurate_relative_to_the_map_near_the_origin():
+    # the geometric cells [x, 1.2 x]^2 on the diagonal kink err by ~0.2 x * 0.25 / (4 x)
+    # ~ 1.3 % of |y|; 3 % leaves room for sampling
+    assert C.interpolation_error(TABLE, samples=5000, relative=True) < 0.03
+
+
+def test_decay_rate_with_table_matches_exact_map_reference():
+    # a near-cancelling scaling (sign +1 lowers the e1 gain 1500 -> ~70 along the axis)
+    # is the most sensitive to the map's gain near 0; the table's <= 3 % relative error
+    # there moves this rate by ~0.1 %; 2 % is the claim's 10 % margin with room
+    fp = FuzzyParams(e_range=0.25, edot_range=5.0, u_range=10.0, sign=1)
+    x0, still = np.array([[0.1, 0.0, 0.0]]), C.zero_disturbance(1)
+    tr = C.simulate(P, fp, x0, R, table=TABLE, disturbance=still, t_final=8.0)
+    ref = C.reference_solution(P, fp, x0[0], 0.0, tr.times, disturbance=still, rtol=1e-11,
+                               atol=1e-13)
+    rate = C.measures(tr, R, 8.0).rate[0]
+    assert rate == pytest.approx(C.decay_rate(tr.times, C.ebar_norm(P, ref, tr.times)), rel=0.02)
