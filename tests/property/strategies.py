@@ -87,3 +87,22 @@ def sim_examples(draw, size=BATCH):
 # tracked. Drawn in whole millimetres so hypothesis shrinks toward the smallest failing |e1|.
 level_depths = st.integers(-2000, 2000).map(lambda mm: mm / 1000.0)
 # ------------------------------------------------------------------------------------
+
+
+# --- fuzzy (section owned by tests/property/test_fuzzy_props.py) --------------------
+from analysis.fuzzy import N_TERMS, FuzzyParams  # noqa: E402  (section-local import)
+
+fuzzy_inputs = st.floats(-1.5, 1.5, allow_nan=False)     # normalised inputs, past both edges
+fuzzy_levels = st.lists(st.floats(0.0, 1.0, allow_nan=False), min_size=N_TERMS,
+                        max_size=N_TERMS).filter(lambda v: max(v) > 0.05)
+# states near the paper's scenario, inside the controller's domain
+fuzzy_near_states = st.tuples(st.floats(-0.25, 0.25), st.floats(-0.3, 0.3),
+                              st.floats(-25.0, 25.0))
+# pitch-rate offsets that start outside B_r (||e_bar(0)|| > r ~ 0.27) and touch it later
+fuzzy_outside_states = st.tuples(st.floats(-0.05, 0.05), st.just(0.0),
+                                 st.one_of(st.floats(18.0, 22.0), st.floats(-22.0, -18.0)))
+# scalings of the composite controller (56), around FuzzyParams' defaults, both signs
+fuzzy_choices = st.builds(FuzzyParams, e_range=st.sampled_from([0.125, 0.25, 0.5]),
+                          edot_range=st.sampled_from([0.625, 2.5, 10.0]),
+                          u_range=st.sampled_from([0.3, 1.0, 3.0]), sign=st.sampled_from([1, -1]))
+# ------------------------------------------------------------------------------------
