@@ -107,7 +107,7 @@ class SweepResult:
 def run_sweep(params: Params, radius: float, spec: SweepSpec | None = None,
               base: FuzzyParams | None = None, table: C.NormalisedMap | None = None,
               states: np.ndarray | None = None) -> SweepResult:
-    """Run the baseline and every configuration of `spec` on the comparison states."""
+    """Run the baseline and every configuration of `spec` (and `base`) on the comparison states."""
     spec = SweepSpec() if spec is None else spec
     base = FuzzyParams() if base is None else base
     table = C.tabulate() if table is None else table
@@ -123,6 +123,8 @@ def run_sweep(params: Params, radius: float, spec: SweepSpec | None = None,
 
     base_d, base_s = both(None)
     configs = spec.configs(base)
+    if base not in configs:  # the base (e.g. a [fuzzy] section's choice) is always measured
+        configs = (base,) + configs
     runs = [both(fp) for fp in configs]
     slopes = slope_at_origin()
     linear = np.array([C.linear_rate(params, fp, slopes) for fp in configs])

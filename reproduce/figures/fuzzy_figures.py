@@ -1,6 +1,8 @@
 """Figure 2 rebuilt, the control surface, (21) against (56), and the scaling sweep."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -94,21 +96,21 @@ def sweep_figure(ctx):
     ratio = res.rate_ratio().min(axis=1)
     done, better = res.completed(), res.improves()
     rows = [(ef, df) for ef in spec.e_factors for df in spec.edot_factors]
+    base = fuzzy_params(ctx.params)
     fig = Figure(figsize=(10, 5))
     axes = fig.subplots(1, len(spec.signs), sharey=True)
     for ax, sign in zip(np.atleast_1d(axes), spec.signs):
         grid = np.zeros((len(rows), len(spec.u_ranges)))
         mask = np.ones_like(grid, dtype=bool)
-        k = 0  # configs are ordered sign, u_range, e_factor, edot_factor (SweepSpec.configs)
-        for s in spec.signs:
-            for j in range(len(spec.u_ranges)):
-                for i in range(len(rows)):
-                    if s == sign:
-                        grid[i, j], mask[i, j] = ratio[k], not done[k]
-                        if better[k]:
-                            ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, lw=1.5,
-                                                   ec="k"))
-                    k += 1
+        index = {fp: k for k, fp in enumerate(res.configs)}
+        for j, u in enumerate(spec.u_ranges):
+            for i, (ef, df) in enumerate(rows):
+                fp = replace(base, sign=sign, u_range=u, e_range=base.e_range * ef,
+                             edot_range=base.edot_range * ef * df)
+                k = index[fp]
+                grid[i, j], mask[i, j] = ratio[k], not done[k]
+                if better[k]:
+                    ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, lw=1.5, ec="k"))
         masked = np.ma.masked_array(grid, mask)
         cmap = matplotlib.colormaps["viridis"].with_extremes(bad="0.8")
         im = ax.imshow(masked, cmap=cmap, vmin=0, vmax=max(float(ratio.max()), 1.0),

@@ -41,6 +41,7 @@ SPECS = [  # (claim, spec, base FuzzyParams, status)
                         edot_factors=(1.0, 4.0)), None, Status.CONDITIONAL),
     (fc.ball, SweepSpec(signs=(1,), u_ranges=(30.0,), e_factors=(1.0,), edot_factors=(1.0,)),
      FuzzyParams(edot_range=10.0, u_range=30.0), Status.REFUTED),
+    (fc.ball, SweepSpec(signs=(1,), **ONE), FuzzyParams(u_range=0.5), Status.HOLDS),
     (fc.convergence, SweepSpec(signs=(1,), **ONE), None, Status.REFUTED),
     (fc.convergence, SweepSpec(signs=(-1,), u_ranges=(3.0,), e_factors=(1.0,),
                                edot_factors=(0.5,)), None, Status.CONDITIONAL),
@@ -48,7 +49,7 @@ SPECS = [  # (claim, spec, base FuzzyParams, status)
 
 
 @pytest.mark.parametrize("check, spec, base, status", SPECS,
-                         ids=["ball_default", "ball_sweep", "ball_bad_default",
+                         ids=["ball_default", "ball_sweep", "ball_bad_default", "ball_base_off_grid",
                               "convergence_default_only", "convergence_flipped"])
 def test_composite_claims_follow_the_fuzzy_choices(check, spec, base, status):
     assert check(CTX, spec=spec, base=base).status == status
