@@ -3,8 +3,9 @@
 Integrated by the batch RK4 kernel of `analysis.simulation`, whose additive term
 is a bilinear lookup table in (e1, de1): the exact Mamdani map of
 `analysis.fuzzy` is tabulated once on the normalised square [-1, 1]^2, on a grid
-whose lines contain the term peaks, and scaled per `FuzzyParams` (the table's
-edge clamp is the inputs' saturation). The kernel switches the term on at the
+whose lines contain the term peaks and which is refined geometrically toward 0
+(see GEOMETRIC_RATIO), and scaled per `FuzzyParams` (the table's edge clamp is the
+inputs' saturation). Tests check runs against the exact map integrated by solve_ivp. The kernel switches the term on at the
 first step end t1 with ||e_bar(t1)|| <= r, so t1 is late by less than one step;
 feedback-only and composite runs coincide up to t1, hence share it.
 
@@ -29,10 +30,11 @@ GRID_POINTS = 241
 # Near e = 0 the map is conewise linear, not differentiable: y ~ -(1.5 max + 2.5 min)
 # of the normalised inputs when they share a sign, -1.5 (e + edot) otherwise. A
 # bilinear cell around the origin would flatten that to -1.5 (e + edot), 25 % off on
-# the diagonal, and decay rates probe exactly that regime. So the grid adds points
-# x0 / GEOMETRIC_RATIO^k down to GEOMETRIC_FLOOR, x0 = step / (ratio - 1) (below RATE_FLOOR scaled by the
-# smallest range), making the cells near 0 self-similar: a cell [x, 1.2 x]^2 on the
-# kink errs by <= ~2 % of |y| there (`interpolation_error(relative=True)`).
+# the diagonal, and decay rates probe exactly that regime. So `grid` adds the points
+# x_top / GEOMETRIC_RATIO^k, x_top = step / (ratio - 1) (beyond it the uniform step is
+# below (ratio - 1) x), down to GEOMETRIC_FLOOR, far below any error the measures
+# resolve: the cells near 0 are self-similar, and one on the diagonal kink errs by
+# ~1-2 % of |y| (`interpolation_error(relative=True)`).
 GEOMETRIC_RATIO = 1.2
 GEOMETRIC_FLOOR = 1e-11
 
