@@ -1,5 +1,6 @@
 """analysis.composite: (56) through the batch kernel, its measures, and kept counterexamples."""
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -116,3 +117,13 @@ def test_decay_rate_with_table_matches_exact_map_reference():
                                atol=1e-13)
     rate = C.measures(tr, R, 8.0).rate[0]
     assert rate == pytest.approx(C.decay_rate(tr.times, C.ebar_norm(P, ref, tr.times)), rel=0.02)
+
+
+def test_sweep_verdicts_do_not_depend_on_the_step():
+    # the printed-sign scalings that improve sit closest to the 10 % margin; halving dt
+    # (t1 then late by < 2.5 ms, RK4 error / 16) must not move any across it
+    from analysis.composite_sweep import SweepSpec, run_sweep
+    spec = SweepSpec(signs=(1,), u_ranges=(1.0, 3.0), e_factors=(0.5, 1.0), edot_factors=(2.0, 4.0))
+    coarse = run_sweep(P, R, spec, table=TABLE)
+    fine = run_sweep(P, R, replace(spec, dt=0.0025), table=TABLE)
+    assert np.array_equal(coarse.improves(), fine.improves())
