@@ -63,6 +63,12 @@ def _delta(key: str, value: Any) -> float | str:
     return _positive(key, value)
 
 
+def _sign(key: str, value: Any) -> int:
+    if isinstance(value, bool) or value not in (1, -1):
+        raise ParameterError(f"{key} must be 1 or -1, got {value!r}")
+    return int(value)
+
+
 def _pitch(key: str, value: Any) -> float:
     value = _positive(key, value)
     if value >= math.pi / 2:
@@ -138,6 +144,15 @@ class Simulation:
     u_max: float
 
 
+@dataclass(frozen=True)
+class Fuzzy:
+    """Section 2.2's Mamdani controller; the universes (Figure 2) are lost, so all chosen."""
+    e_range: float
+    edot_range: float
+    u_range: float
+    sign: int
+
+
 _SCHEMA: dict[str, tuple[type, dict[str, Any]]] = {
     "physical": (Physical, dict(m_q=_positive, F_q=_finite, u0=_positive,
                                 theta1=_finite, theta7=_finite)),
@@ -151,6 +166,7 @@ _SCHEMA: dict[str, tuple[type, dict[str, Any]]] = {
     "domain": (Domain, dict(pitch_max=_pitch)),
     "simulation": (Simulation, dict(t_final=_positive, initial_state=_vector(3),
                                     cos_min=_positive, u_max=_positive)),
+    "fuzzy": (Fuzzy, dict(e_range=_positive, edot_range=_positive, u_range=_positive, sign=_sign)),
 }
 
 
@@ -165,6 +181,7 @@ class Params:
     proof: Proof
     domain: Domain
     simulation: Simulation
+    fuzzy: Fuzzy
 
     def to_dict(self) -> dict[str, dict[str, Any]]:
         out = {}

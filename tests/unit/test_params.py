@@ -31,6 +31,8 @@ BAD = [
     ("[domain]\npitch_max = 1.6", "domain.pitch_max must be < pi/2"),
     ("[simulation]\ninitial_state = [0.1, 0.0]", "simulation.initial_state must have 3 entries"),
     ("[controller\nsigma = 0.1", "is not valid TOML"),
+    ("[fuzzy]\nsign = 0", "fuzzy.sign must be 1 or -1, got 0"),
+    ("[fuzzy]\nu_range = -1.0", "fuzzy.u_range must be > 0"),
 ]
 
 
