@@ -167,7 +167,9 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
             if ok:
                 u0, _, _, _ = _control(y[0], y[2], s2, c2, ys, yc, c, ia, ib, ck, g1, g2, g3,
                                        freq, fuzzy_on, grid_e, grid_de, table)
-                if not (abs(u0) <= u_max):
+                if not math.isfinite(u0):
+                    code = NONFINITE
+                elif abs(u0) > u_max:
                     code = CONTROL_BOUND
             else:
                 code = PITCH_SINGULAR
@@ -176,7 +178,7 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
             mon[b, MON_MAX_X2] = max(mon[b, MON_MAX_X2], abs(y[1]))
             if code == COMPLETED:
                 mon[b, MON_MAX_U] = max(mon[b, MON_MAX_U], abs(u0))
-            if t >= t_tail:
+            if t >= t_tail and math.isfinite(ebar):
                 mon[b, MON_TAIL_E1] = max(mon[b, MON_TAIL_E1], ae1)
                 mon[b, MON_TAIL_EBAR] = max(mon[b, MON_TAIL_EBAR], ebar)
             for j in range(nj):
@@ -186,7 +188,7 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
                     env_ratio[b, j] = max(env_ratio[b, j], ae1 / max(den, 1e-300))
             if n % save_every == 0:
                 xs[b, isave, 0], xs[b, isave, 1], xs[b, isave, 2] = y[0], y[1], y[2]
-                us[b, isave] = u0
+                us[b, isave] = u0 if code == COMPLETED else 0.0  # no control at an exit sample
                 ds[b, isave] = d0
                 isave += 1
             if n == nsteps or code != COMPLETED:
@@ -212,7 +214,10 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
                         yss, ycs = ys * rh_c + yc * rh_s, yc * rh_c - ys * rh_s
                     u, _, _, _ = _control(x1s, x3s, ss, cc, yss, ycs, c, ia, ib, ck, g1, g2,
                                           g3, freq, fuzzy_on, grid_e, grid_de, table)
-                    if not (abs(u) <= u_max):
+                    if not math.isfinite(u):
+                        code = NONFINITE
+                        break
+                    if abs(u) > u_max:
                         code = CONTROL_BOUND
                         break
                     d = d_pc

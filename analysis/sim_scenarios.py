@@ -15,11 +15,18 @@ from analysis import simulation as S
 from analysis.disturbances import random_mix
 from analysis.params import Params
 
-# Monte-Carlo initial-state boxes (chosen): half near the reference (inside the
-# depth region of attraction found for sigma = 0.1), half wide, so that starts
-# outside B_r (needed by (55)) and domain exits are both represented.
+# Monte-Carlo parts (chosen): starts near the reference (inside the depth region of
+# attraction found for sigma = 0.1) over the full horizon, and wide starts (exits, starts
+# outside B_r for (55)) over 30 s, by which the slowest closed-loop mode (~1/s) has decayed
+# to e^-30. RK4 steps: each part's accuracy estimate (`accuracy`, Richardson, most violent
+# completed starts) stays below sim_checks.STATE_TOL = 1e-6 at these steps: near 2.0e-7 at
+# 0.005 s (4.3e-6 at 0.01 s), wide ~4e-7 at 0.001 s (1.0e-6 at 0.00125 s, 1.6e-5 at 0.0025 s).
 NEAR_BOX = ((-0.15, 0.15), (-0.3, 0.3), (-0.5, 0.5))
 WIDE_BOX = ((-0.6, 0.6), (-1.5, 1.5), (-15.0, 15.0))
+MC_PARTS = (  # (name, box, share of the trajectories, dt [s], horizon [s] or None = params)
+    ("near", NEAR_BOX, 0.8, 0.005, None),
+    ("wide", WIDE_BOX, 0.2, 0.001, 30.0),
+)
 MC_SEED = 20261213
 MC_SAVE_DT = 0.1  # sample spacing for (41), (46), (55) on the Monte-Carlo runs [s]
 
@@ -39,20 +46,19 @@ def with_envelopes(b: S.Batch, readings) -> S.Batch:
 
 
 def montecarlo_batches(params: Params, size: int = 10_000, chunk: int = 1_000,
-                       seed: int = MC_SEED, dt: float = S.DEFAULT_DT):
-    """`size` trajectories over params.simulation.t_final in batches of `chunk`:
-    initial states half NEAR_BOX, half WIDE_BOX; disturbances `random_mix` with
-    sup |theta| <= params.disturbance.bound. Yields Batch objects (no envelopes)."""
+                       seed: int = MC_SEED):
+    """`size` trajectories split over MC_PARTS, in batches of at most `chunk`; disturbances
+    `random_mix` with sup |theta| <= params.disturbance.bound. Yields (part name, Batch)."""
     rng = np.random.default_rng(seed)
-    t_final = params.simulation.t_final
-    save_every = int(round(MC_SAVE_DT / dt))
-    for start in range(0, size, chunk):
-        n = min(chunk, size - start)
-        near = initial_states(rng, n // 2, NEAR_BOX, params)
-        wide = initial_states(rng, n - n // 2, WIDE_BOX, params)
-        dist = random_mix(rng, n, params.disturbance.bound, t_final, dt)
-        yield S.batch(params, x0=np.vstack([near, wide]), disturbance=dist, dt=dt,
-                      save_every=save_every, t_tail=0.5 * t_final)
+    for name, box, share, dt, horizon in MC_PARTS:
+        t_final = params.simulation.t_final if horizon is None else horizon
+        total = int(round(share * size))
+        for start in range(0, total, chunk):
+            n = min(chunk, total - start)
+            x0 = initial_states(rng, n, box, params)
+            dist = random_mix(rng, n, params.disturbance.bound, t_final, dt)
+            yield name, S.batch(params, x0=x0, disturbance=dist, dt=dt, t_final=t_final,
+                                save_every=int(round(MC_SAVE_DT / dt)), t_tail=0.5 * t_final)
 
 
 @dataclass(frozen=True)
@@ -141,3 +147,22 @@ def depth_limits(params: Params, sigma: float, t_final: float = 30.0, span: floa
             lo, hi = grid[max(k - 1, 0)], grid[k]
         out.append(sign * lo)
     return out[0], out[1]
+
+
+def accuracy(b: S.Batch, count: int = 50, t_final: float = 20.0) -> tuple[float, int]:
+    """Richardson estimate of max ||e_bar error|| of RK4 at b.dt on [0, t_final] over the
+    `count` starts of b with the largest ||e_bar(0)|| (the most violent transients) that
+    stay in the domain in both runs: 16/15 max |e_bar(dt) - e_bar(dt/2)|. t_final = 20 s
+    covers the transient (slowest closed-loop mode ~1/s); afterwards errors only shrink.
+
+    Runs that leave the domain are left out: near |cos x2| = 0 the loop's rates grow
+    without bound and no fixed step is accurate there. Returns (estimate, runs used)."""
+    idx = np.argsort(-np.linalg.norm(C.initial_ebar(b), axis=1))[:4 * count]
+    every = int(round(MC_SAVE_DT / b.dt))
+    none = np.zeros((len(idx), 0, 4))
+    coarse = S.simulate(b.take(idx, t_final=t_final, save_every=every, envelopes=none))
+    fine = S.simulate(b.take(idx, t_final=t_final, dt=b.dt / 2, save_every=2 * every,
+                             envelopes=none))
+    keep = np.nonzero(coarse.completed & fine.completed)[0][:count]
+    diff = np.abs(coarse.ebar()[keep] - fine.ebar()[keep])
+    return float(16 / 15 * diff.max()) if len(keep) else 0.0, int(len(keep))

@@ -24,11 +24,14 @@ switched on from the first step end t1 with ||e_bar(t1)|| <= switch_radius
 (-1 if never). Build the table from the Mamdani rule base (Table 1) outside.
 
 Domain exits are outcomes: a trajectory stops at the last accepted step t_n when,
-within the step to t_n + dt, |cos x2| < cos_min (the controller's singular set
-cos x2 = 0 of (64b)), |u| > u_max, or the state stops being finite.
+within the step to t_n + dt, |cos x2| < cos_min or cos x2 changes sign (the
+controller's singular set cos x2 = 0 of (64b)), |u| > u_max, or u or the state
+stops being finite (reasons in REASONS).
 """
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -128,6 +131,17 @@ class Batch:
     def size(self) -> int:
         return self.x0.shape[0]
 
+    def take(self, index, **changes) -> "Batch":
+        """The sub-batch at `index` (ints), with scalar fields optionally changed."""
+        index = np.asarray(index, dtype=int)
+        rows = {f: getattr(self, f)[index] for f in ("x0", "model", "ctrl", "ref")}
+        if self.envelopes.size:
+            rows["envelopes"] = self.envelopes[index]
+        if self.switch_radius is not None:
+            rows["switch_radius"] = self.switch_radius[index]
+        return dataclasses.replace(self, disturbance=self.disturbance.take(index),
+                                   **{**rows, **changes})
+
     @property
     def sigma(self) -> np.ndarray:
         return self.ctrl[:, 3]
@@ -182,7 +196,8 @@ class Exit:
 class Trajectories:
     """Outputs of `simulate`; S = nsteps // save_every + 1 samples.
 
-    times : (S,); x : (B, S, 3); u : (B, S) control (rad); theta : (B, S)
+    times : (S,); x : (B, S, 3); u : (B, S) control (rad; 0 at a sample where the state
+        is already outside the domain); theta : (B, S)
     valid : (B, S) True up to the exit time; reason : (B,) index into REASONS
     t_exit : (B,); x_exit : (B, 3); integrals : (B, 2) = (int e1^2, int theta^2) to t_exit
     monitors : (B, len(MONITORS)) evaluated at every step; envelope_ratio : (B, J)
@@ -288,20 +303,28 @@ def simulate(b: Batch) -> Trajectories:
 
 
 def closed_loop_rhs(b: Batch, i: int):
-    """f(t, x) of (61) under (21) for trajectory i, in numpy (no lookup term), for solve_ivp."""
-    c, a, bb, k = b.model[i]
-    n1, n2, n3, sig = b.ctrl[i]
-    amp, w = b.ref[i]
-    dist = b.disturbance.take(np.array([i]))
+    """f(t, x) of (61) under (21) for trajectory i, scalar Python (no lookup term), for
+    solve_ivp: the reference of the accuracy tests and the benchmark's baseline."""
+    c, a, bb, k = (float(v) for v in b.model[i])
+    n1, n2, n3, sig = (float(v) for v in b.ctrl[i])
+    amp, w = (float(v) for v in b.ref[i])
+    d = b.disturbance
+    terms = [(float(A), float(f), float(p)) for A, f, p in
+             zip(d.sin_amp[i], d.sin_freq[i], d.sin_phase[i]) if A != 0.0]
+    width = float(d.pc_width[i])
+    values = [float(v) for v in d.pc_values[i]]
+    g1, g2, g3, w3 = n1 / sig**3, n2 / sig**2, n3 / sig, w**3
 
     def rhs(t, x):
-        s2, c2 = np.sin(x[1]), np.cos(x[1])
-        ys, yc = amp * np.sin(w * t), amp * np.cos(w * t)
+        s2, c2 = math.sin(x[1]), math.cos(x[1])
+        ys, yc = amp * math.sin(w * t), amp * math.cos(w * t)
         e1, e2, e3 = x[0] - ys, -c * s2 - w * yc, -c * x[2] * c2 + w * w * ys
         lf3 = c * x[2] ** 2 * s2 - c * c2 * (x[2] / a + s2 / bb)
-        v = -w**3 * yc - n1 / sig**3 * e1 - n2 / sig**2 * e2 - n3 / sig * e3
-        u = (-lf3 + v) / (-c * k * c2)
-        return [-c * s2, x[2], x[2] / a + s2 / bb + k * u + dist(t)[0]]
+        u = (-lf3 - w3 * yc - g1 * e1 - g2 * e2 - g3 * e3) / (-c * k * c2)
+        theta = sum(A * math.sin(f * t + p) for A, f, p in terms)
+        if width > 0:
+            theta += values[min(int(t / width), len(values) - 1)]
+        return [-c * s2, x[2], x[2] / a + s2 / bb + k * u + theta]
     return rhs
 
 

@@ -7,6 +7,8 @@ Readings of the constants of (41)-(55):
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from analysis import sim_checks as C
@@ -51,18 +53,35 @@ def fig5_family(ctx):
     return ctx.memo("sim.fig5_family", compute)
 
 
-def montecarlo(ctx) -> SC.Summary:
-    """MC_SIZE trajectories (seed SC.MC_SEED), summarised against both readings."""
+@dataclass(frozen=True)
+class MonteCarlo:
+    """The Monte-Carlo summary, which part each trajectory came from, and each part's
+    integrator accuracy estimate (analysis.sim_scenarios.accuracy)."""
+    summary: SC.Summary
+    part: np.ndarray
+    accuracy: dict
+
+    @property
+    def accurate(self) -> bool:
+        return all(a["estimate"] <= C.STATE_TOL for a in self.accuracy.values())
+
+
+def montecarlo(ctx) -> MonteCarlo:
+    """MC_SIZE trajectories (seed SC.MC_SEED, parts SC.MC_PARTS), both readings."""
     def compute():
         chunk = 1_000
+        rd, parts, names, acc = None, [], [], {}
         batches = SC.montecarlo_batches(ctx.params, MC_SIZE, chunk)
-        rd = None
-        parts = []
-        for b in progress(batches, "monte carlo", total=-(-MC_SIZE // chunk)):
+        for name, b in progress(batches, "monte carlo", total=-(-MC_SIZE // chunk)):
             if rd is None or len(rd[0].sigma) != b.size:
                 rd = readings(ctx, b.sigma)
             parts.append(SC.run_and_summarise(b, rd))
-        return SC.Summary.concatenate(parts)
+            names += [name] * b.size
+            if name not in acc:
+                est, used = SC.accuracy(b)
+                acc[name] = {"dt": b.dt, "t_final": b.t_final, "estimate": est,
+                             "runs_used": used, "tolerance": C.STATE_TOL}
+        return MonteCarlo(SC.Summary.concatenate(parts), np.array(names), acc)
     return ctx.memo("sim.montecarlo", compute)
 
 

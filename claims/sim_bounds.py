@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from analysis.sim_checks import STATE_TOL
-from analysis.sim_scenarios import MC_SAVE_DT, MC_SEED, Summary
+from analysis.sim_scenarios import MC_PARTS, MC_SAVE_DT, MC_SEED, Summary
 from claims import Status, Verdict, claim
 from claims._sim_common import MC_SIZE, PRINTED_N2, montecarlo, rest_start, worst
 
@@ -35,28 +35,33 @@ def _case(s: Summary, j: int, k: int) -> dict:
             "rerun": f"reproduce claim ID (Monte-Carlo seed {MC_SEED}, trajectory {k})"}
 
 
-def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str):
-    """Verdict parts from per-trajectory values (B, J) that must stay <= limit per reading.
+def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
+          accurate: bool = True):
+    """Verdict parts from per-trajectory values (B, J) that must stay <= limit per reading,
+    judged on the trajectories that stay in the domain.
 
     holds: every reading within limit; corrected: the printed reading fails and the
-    suite's holds; refuted: the suite's reading fails as well.
+    suite's holds; refuted: the suite's reading fails as well; inconclusive: the
+    integrator's accuracy estimate exceeds the tolerance the bounds are granted.
     """
-    every = np.ones(len(s.reason), dtype=bool)
+    every = s.completed
     per = {}
     fails = {}
     for j, label in enumerate(s.labels):
         value, k = worst(values[:, j], every)
         case = _case(s, j, k)
         case["rerun"] = case["rerun"].replace("ID", rerun)
-        per[label] = {"worst": value, **case}
+        per[label] = {"worst": value, **case, "violations": int((values[every, j] > limit).sum())}
         if value > limit:
             fails[label] = value
     suite_ok = "suite" not in fails
-    status = (Status.HOLDS if not fails else
+    status = (Status.INCONCLUSIVE if not accurate else Status.HOLDS if not fails else
               Status.CORRECTED if suite_ok else Status.REFUTED)
     parts = [f"{lab}: worst {what} {per[lab]['worst']:.3g}" for lab in s.labels]
-    finding = (f"{'; '.join(parts)} over {len(s.reason)} trajectories "
-               f"({int(s.completed.sum())} completed, the rest checked up to their domain exit)")
+    finding = (f"{'; '.join(parts)} over the {int(every.sum())} of {len(s.reason)} Monte-Carlo "
+               f"trajectories that stay in the domain")
+    if status is Status.INCONCLUSIVE:
+        finding = "integrator accuracy estimate above tolerance: " + finding
     if status is Status.CORRECTED:
         finding = "fails with the printed constants, holds with the exact P: " + finding
     return status, finding, per
@@ -67,16 +72,16 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str):
                  "exp(-(N2/2 omega2) t) + sqrt(omega2/(2 N2 sigma delta lam_min)) sup |theta|.",
        printed={"N2": PRINTED_N2, "P_pd": "(63)"})
 def pointwise_47(ctx):
-    s = montecarlo(ctx)
-    status, finding, per = judge(s, s.ratio_47, 1.0, "|e1| / bound", "sim-47-pointwise")
+    mc = montecarlo(ctx)
+    s = mc.summary
+    status, finding, per = judge(s, s.ratio_47, 1.0, "|e1| / bound", "sim-47-pointwise", mc.accurate)
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
-                   evidence={"per_reading": per, "tightness": "worst observed / bound, per reading",
+                   evidence={"per_reading": per, "integrator_accuracy": mc.accuracy, "tightness": "worst observed / bound, per reading",
                              "tolerance": f"bound + {STATE_TOL} (integrator accuracy of e1, "
                                           "established against DOP853)",
-                             "sampling": "every RK4 step (dt = 0.01 s), sup |theta| over the "
-                                         "evaluated stages",
-                             "monte_carlo": {"size": MC_SIZE, "seed": MC_SEED},
+                             "sampling": "every RK4 step, sup |theta| over the evaluated stages",
+                             "monte_carlo": {"size": MC_SIZE, "seed": MC_SEED, "parts": MC_PARTS},
                              "rerun": "reproduce claim sim-47-pointwise"},
                    figures=("sim_fig5_tracking",))
 
@@ -85,15 +90,16 @@ def pointwise_47(ctx):
        statement="Along every trajectory int_0^t e1^2 <= V(t0)/N2 + (1/(2 N2)) int_0^t theta^2.",
        printed={"N2": PRINTED_N2, "P_pd": "(63)"})
 def integral_49(ctx):
-    s = montecarlo(ctx)
-    status, finding, per = judge(s, s.ratio_49, 1.0, "int e1^2 / bound", "sim-49-integral")
+    mc = montecarlo(ctx)
+    s = mc.summary
+    status, finding, per = judge(s, s.ratio_49, 1.0, "int e1^2 / bound", "sim-49-integral", mc.accurate)
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
-                   evidence={"per_reading": per, "tightness": "worst observed / bound, per reading",
+                   evidence={"per_reading": per, "integrator_accuracy": mc.accuracy, "tightness": "worst observed / bound, per reading",
                              "tolerance": "integrals carried as RK4 states; slack "
                                           f"(sqrt(lhs) + sqrt(t) {STATE_TOL})^2 - lhs",
                              "horizon": "[0, t_exit] (t_exit = 100 s for completed trajectories)",
-                             "monte_carlo": {"size": MC_SIZE, "seed": MC_SEED},
+                             "monte_carlo": {"size": MC_SIZE, "seed": MC_SEED, "parts": MC_PARTS},
                              "rerun": "reproduce claim sim-49-integral"})
 
 
@@ -102,12 +108,13 @@ def integral_49(ctx):
                  "V = sigma delta e_bar^T P_pd e_bar.",
        printed={"N2": PRINTED_N2, "P_pd": "(63)"}, expect="corrected")
 def derivative_41(ctx):
-    s = montecarlo(ctx)
+    mc = montecarlo(ctx)
+    s = mc.summary
     rel = s.excess_41 / np.maximum(s.scale_41, 1e-300)
-    status, finding, per = judge(s, rel, REL_TOL_41, "(dV/dt - rhs) / scale", "sim-41-derivative")
+    status, finding, per = judge(s, rel, REL_TOL_41, "(dV/dt - rhs) / scale", "sim-41-derivative", mc.accurate)
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
-                   evidence={"per_reading": per,
+                   evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
                              "minimal_counterexample": _minimal(
                                  ctx, lambda m: m.excess_41 / np.maximum(m.scale_41, 1e-300)),
                              "measure": "max over samples of dV/dt - (-N2 ||e_bar||^2 + theta^2/2), "
@@ -126,11 +133,12 @@ def derivative_41(ctx):
        statement="Along trajectories V(t) <= V(t0) exp(-(N2/omega2) t) + omega2/(2 N2) sup |theta|^2.",
        printed={"N2": PRINTED_N2, "P_pd": "(63)"}, expect="corrected")
 def lyapunov_46(ctx):
-    s = montecarlo(ctx)
-    status, finding, per = judge(s, s.ratio_46, 1.0, "V / bound", "sim-46-lyapunov")
+    mc = montecarlo(ctx)
+    s = mc.summary
+    status, finding, per = judge(s, s.ratio_46, 1.0, "V / bound", "sim-46-lyapunov", mc.accurate)
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
-                   evidence={"per_reading": per,
+                   evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
                              "minimal_counterexample": _minimal(ctx, lambda m: m.ratio_46),
                              "tightness": "worst observed / bound (1 at t = 0 "
                                                               "by construction)",

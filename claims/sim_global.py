@@ -7,10 +7,11 @@ from __future__ import annotations
 import numpy as np
 
 from analysis import simulation as S
-from analysis.sim_scenarios import MC_SEED, NEAR_BOX, WIDE_BOX
+from analysis.sim_scenarios import MC_PARTS, MC_SEED
 from claims import Status, Verdict, claim
-from claims._sim_common import (ACTUATOR_LIMIT_DEG, MC_SIZE, SWEEP_SIGMAS, depth_limits,
-                                fig5, montecarlo, roa, sweep, worst)
+from claims._sim_common import (ACTUATOR_LIMIT_DEG, MC_SIZE, ROA_DEPTHS, ROA_PITCHES,
+                                SWEEP_SIGMAS, depth_limits, fig5, montecarlo, readings, roa,
+                                sweep, worst)
 
 
 def _counterexample(ctx, e1):
@@ -30,7 +31,8 @@ def _limits(ctx):
                  "ends in ||e_bar|| <= r.",
        printed={"N1": 0.125, "N2": 1.75}, expect="refuted")
 def attractor(ctx):
-    s = montecarlo(ctx)
+    mc = montecarlo(ctx)
+    s = mc.summary
     r = s.radius[:, 0]
     done = s.completed
     tail, k = worst(s.tail_ebar / r, done)
@@ -54,9 +56,9 @@ def attractor(ctx):
                                      "t_exit": ex.time, "state_at_exit": list(ex.state),
                                      "ebar0_norm": ebar0, "starts_inside_B_r": inside,
                                      "rerun": "reproduce claim sim-attractor-50-51"},
-                  "tail": "max ||e_bar|| over t in [50, 100] s",
-                  "monte_carlo": {"size": MC_SIZE, "seed": MC_SEED, "near_box": NEAR_BOX,
-                                  "wide_box": WIDE_BOX},
+                  "tail": "max ||e_bar|| over the second half of each run's horizon",
+                  "monte_carlo": {"size": MC_SIZE, "seed": MC_SEED, "parts": MC_PARTS,
+                                  "integrator_accuracy": mc.accuracy},
                   "worst_tail_trajectory": k},
         figures=("sim_roa",))
 
@@ -65,49 +67,32 @@ def attractor(ctx):
        statement="Outside B_r, ||e_bar(t)|| <= sqrt(omega2/omega1) ||e_bar(t0)|| exp(-alpha* t/2): "
                  "the convergence rate toward B_r is alpha*/2.",
        printed={"alpha_star": "(23d) with r = sqrt(N1/N2)"})
-def rate_55(ctx, alpha=None):
-    s = montecarlo(ctx)
-    from analysis import sim_checks as C
-    from claims._sim_common import readings
-    outside = s.ebar0 > s.radius[:, 0]
-    k0 = readings(ctx, np.array([ctx.params.controller.sigma]))[0]
-    alpha_used = float(k0.alpha_star[0]) if alpha is None else float(alpha)
-    if alpha is None:
-        ratio = s.ratio_55[:, 0]
-    else:  # rescale the stored ratios: only the exponential factor depends on alpha
-        ratio = _ratio_with_alpha(ctx, alpha, outside)
-    value, k = worst(ratio, outside)
+def rate_55(ctx):
+    from analysis.sim_checks import STATE_TOL
+    mc = montecarlo(ctx)
+    s = mc.summary
+    outside = (s.ebar0 > s.radius[:, 0]) & s.completed
+    alpha = float(readings(ctx, np.array([ctx.params.controller.sigma]))[0].alpha_star[0])
+    value, k = worst(s.ratio_55[:, 0], outside)
     ok = value <= 1.0
+    status = Status.INCONCLUSIVE if not mc.accurate else Status.HOLDS if ok else Status.REFUTED
     return Verdict(
-        Status.HOLDS if ok else Status.REFUTED,
-        recomputed={"alpha_star": alpha_used, "worst_ratio": value,
-                    "trajectories_starting_outside_B_r": int(outside.sum())},
-        finding=(f"holds on the {int(outside.sum())} trajectories starting outside B_r "
-                 f"({int((outside & s.completed).sum())} of them stay in the domain; worst "
-                 f"||e_bar|| / bound = {value:.3g}), but alpha* = {alpha_used:.3g}: with r = "
-                 f"sqrt(N1/N2) (23d) is identically 0, so (55) promises no decay at all")
-                if ok and abs(alpha_used) < 1e-12 else
-                (f"worst ||e_bar|| / bound = {value:.3g} with alpha* = {alpha_used:.3g}"),
+        status,
+        recomputed={"alpha_star": alpha, "worst_ratio": value,
+                    "completed_trajectories_starting_outside_B_r": int(outside.sum())},
+        finding=(f"holds on the {int(outside.sum())} completed trajectories starting outside B_r "
+                 f"(worst ||e_bar|| / bound = {value:.3g}), but alpha* = {alpha:.3g}: with r = "
+                 f"sqrt(N1/N2), (23d) is identically 0, so (55) promises no decay at all")
+                if ok and abs(alpha) < 1e-12 else
+                (f"worst ||e_bar|| / bound = {value:.3g} with alpha* = {alpha:.3g} on "
+                 f"{int(outside.sum())} completed starts outside B_r"),
         evidence={"worst_trajectory": k, "x0": [float(v) for v in s.x0[k]] if k >= 0 else None,
                   "alpha_star_note": "N2/omega2 - N1/(omega2 r^2) = 0 at r^2 = N1/N2; (52) also "
                                      "divides N1 by omega2 ||y||^2 where V <= omega2 ||y||^2 "
                                      "needs omega1, so its direction is unsupported",
-                  "tolerance": f"bound + {C.STATE_TOL}",
+                  "checked_while": "||e_bar|| > r, from t = 0 to the first entry into B_r",
+                  "tolerance": f"bound + {STATE_TOL}", "integrator_accuracy": mc.accuracy,
                   "rerun": "reproduce claim sim-55-rate"})
-
-
-def _ratio_with_alpha(ctx, alpha, outside):
-    """(55) ratios for a given alpha on the starts outside B_r (re-simulated, dense)."""
-    from analysis import sim_checks as C
-    from analysis import sim_scenarios as SC
-    from claims._sim_common import readings
-    s = montecarlo(ctx)
-    idx = np.nonzero(outside)[0][:200]
-    b = S.batch(ctx.params, x0=s.x0[idx], disturbance=None, save_every=10)
-    k = readings(ctx, b.sigma)[0]
-    out = np.zeros(len(s.reason))
-    out[idx] = C.ratio_55(S.simulate(b), k, alpha=alpha)
-    return out
 
 
 @claim(id="sim-global-solvable", equations=["21", "47", "49"],
@@ -115,7 +100,7 @@ def _ratio_with_alpha(ctx, alpha, outside):
                  "(every initial state, every bounded disturbance).",
        printed="globally solvable", expect="refuted")
 def global_solvable(ctx):
-    s = montecarlo(ctx)
+    s = montecarlo(ctx).summary
     lo, hi, step = _limits(ctx)
     ex = _counterexample(ctx, hi + step)
     reasons = {S.REASONS[i]: int((s.reason == i).sum()) for i in range(len(S.REASONS))}
@@ -145,9 +130,8 @@ def global_solvable(ctx):
        statement="The controller tracks without restricting the pitch angle.",
        printed="without restricting constraint on the small pitch angle")
 def pitch(ctx):
-    s = montecarlo(ctx)
+    s = montecarlo(ctx).summary
     maps = roa(ctx)
-    from claims._sim_common import ROA_DEPTHS, ROA_PITCHES
     ok, _ = maps[ctx.params.controller.sigma] if ctx.params.controller.sigma in maps else \
         next(iter(maps.values()))
     zero = int(np.argmin(np.abs(ROA_DEPTHS)))
@@ -211,7 +195,7 @@ def attenuation(ctx):
        printed={"claim_of_paper": False, "limit_deg": ACTUATOR_LIMIT_DEG})
 def actuator(ctx):
     tr, _ = fig5(ctx)
-    s = montecarlo(ctx)
+    s = montecarlo(ctx).summary
     peak = float(np.degrees(tr.monitor("max_abs_u")[0]))
     done = s.completed
     deg = np.degrees(s.max_u)
