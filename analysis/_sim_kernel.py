@@ -1,10 +1,11 @@
-"""Compiled batch kernel: classical RK4 on the closed loop (61) + (21) (+ optional
-additive lookup-table term for (56)).  Private; call it through
+"""Compiled batch kernel: a fixed-step explicit Runge-Kutta method (tableau passed in:
+classical RK4 by default, or DOP853's 8th-order weights) on the closed loop (61) + (21)
+(+ optional additive lookup-table term for (56)).  Private; call it through
 `analysis.simulation.simulate`, which validates shapes and wraps the outputs.
 
 One trajectory per `prange` iteration, so a batch spreads over the cores. The
 integrated state is augmented with z1' = e1^2 and z2' = theta^2, so the two
-integrals of (49) are as accurate as the state (RK4, order 4).
+integrals of (49) are as accurate as the state (same order).
 """
 from __future__ import annotations
 
@@ -18,10 +19,11 @@ COMPLETED, PITCH_SINGULAR, CONTROL_BOUND, NONFINITE = 0, 1, 2, 3
 # columns of the `mon` output
 MON_SUP_D, MON_MAX_E1, MON_TAIL_E1, MON_TAIL_EBAR, MON_MAX_U, MON_MAX_X2, MON_SWITCH = range(7)
 N_MON = 7
+FAST = {"contract", "arcp", "nsz"}  # fused multiply-add, reciprocal; no nnan/ninf: exits test isfinite
 RESYNC = 64  # steps between exact re-evaluations of rotated sines and cosines
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def _bilinear(e, de, grid_e, grid_de, table):
     """Bilinear interpolation of table[i, j] on (grid_e[i], grid_de[j]), clamped at the edges."""
     ne, nd = grid_e.shape[0], grid_de.shape[0]
@@ -37,7 +39,7 @@ def _bilinear(e, de, grid_e, grid_de, table):
             + (1 - se) * sd * table[i, j + 1] + se * sd * table[i + 1, j + 1])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def _sincos_shift(s, c, delta):
     """(sin(x + delta), cos(x + delta)) from s = sin x, c = cos x.
 
@@ -53,7 +55,7 @@ def _sincos_shift(s, c, delta):
     return s * cd + c * sd, c * cd - s * sd
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def _control(x1, x3, s2, c2, ys, yc, c, ia, ib, ck, g1, g2, g3, freq, fuzzy_on, grid_e,
              grid_de, table):
     """Eq. (21) for the vehicle (with (64b)-(64f)), plus the lookup-table term of (56).
@@ -73,41 +75,47 @@ def _control(x1, x3, s2, c2, ys, yc, c, ia, ib, ck, g1, g2, g3, freq, fuzzy_on, 
     return u, e1, e2, e3
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, fastmath=FAST)
 def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_width,
-              grid_e, grid_de, table, switch_radius, env, h, nsteps, save_every, t_tail,
-              cos_min, u_max, xs, us, ds, integ, reason, t_exit, x_exit, n_valid, mon,
-              env_ratio):
+              grid_e, grid_de, table, switch_radius, env, tab_a, tab_b, tab_c, h, nsteps,
+              save_every, t_tail, cos_min, u_max, xs, us, ds, integ, reason, t_exit, x_exit,
+              n_valid, mon, env_ratio):
     """Integrate every trajectory of the batch; outputs are written in place.
 
     Shapes (B trajectories, S = nsteps // save_every + 1 saved samples, J envelopes):
     x0 (B,3); model (B,4) = (c, a, b, k) of (61); ctrl (B,4) = (n1, n2, n3, sigma);
     ref (B,2) = (amplitude, frequency); sin_* (B,K); pc_val (B,M); pc_width (B,);
     grid_e (Ne,), grid_de (Nd,), table (Ne,Nd); switch_radius (B,) (< 0: never);
-    env (B,J,4) = (a, b, c, f) of |e1(t)| <= a exp(-b t) + c sup_{s<=t} |theta(s)| + f.
+    env (B,J,4) = (a, b, c, f) of |e1(t)| <= a exp(-b t) + c sup_{s<=t} |theta(s)| + f;
+    tab_a (S,S), tab_b (S,), tab_c (S,): an explicit Runge-Kutta tableau (c_0 = 0).
     Outputs: xs (B,S,3), us (B,S), ds (B,S), integ (B,2), reason (B,), t_exit (B,),
     x_exit (B,3), n_valid (B,), mon (B,N_MON), env_ratio (B,J).
 
-    Time functions (y_t and the sinusoids) are evaluated exactly at each t_n and
-    rotated by precomputed half/full-step angles for the later stages.
+    Time functions (y_t and the sinusoids) are evaluated exactly every RESYNC steps,
+    rotated by precomputed angles c_s h for the stages and h between steps.
     """
     nb = x0.shape[0]
     nj = env.shape[1]
     nk = sin_amp.shape[1]
     nm = pc_val.shape[1]
+    ns = tab_b.shape[0]
     for b in prange(nb):
         c, ia, ib, k = model[b, 0], 1.0 / model[b, 1], 1.0 / model[b, 2], model[b, 3]
         sig = ctrl[b, 3]
         g1, g2, g3 = ctrl[b, 0] / sig**3, ctrl[b, 1] / sig**2, ctrl[b, 2] / sig
         ck = -c * k
         amp, freq = ref[b, 0], ref[b, 1]
-        rh_c, rh_s = math.cos(0.5 * freq * h), math.sin(0.5 * freq * h)
         rf_c, rf_s = math.cos(freq * h), math.sin(freq * h)
-        dh_c, dh_s = np.empty(nk), np.empty(nk)
+        st_c, st_s = np.empty(ns), np.empty(ns)      # reference rotated to stage times
+        dt_c, dt_s = np.empty((ns, nk)), np.empty((ns, nk))   # sinusoids at stage times
         df_c, df_s = np.empty(nk), np.empty(nk)
         sk, cs = np.empty(nk), np.empty(nk)
+        for s in range(ns):
+            st_c[s], st_s[s] = math.cos(freq * tab_c[s] * h), math.sin(freq * tab_c[s] * h)
+            for q in range(nk):
+                dt_c[s, q] = math.cos(sin_freq[b, q] * tab_c[s] * h)
+                dt_s[s, q] = math.sin(sin_freq[b, q] * tab_c[s] * h)
         for q in range(nk):
-            dh_c[q], dh_s[q] = math.cos(0.5 * sin_freq[b, q] * h), math.sin(0.5 * sin_freq[b, q] * h)
             df_c[q], df_s[q] = math.cos(sin_freq[b, q] * h), math.sin(sin_freq[b, q] * h)
         decay = np.empty(nj)
         cur = np.ones(nj)
@@ -116,7 +124,8 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
             env_ratio[b, j] = 0.0
         y = np.empty(5)
         y[0], y[1], y[2], y[3], y[4] = x0[b, 0], x0[b, 1], x0[b, 2], 0.0, 0.0
-        kk = np.empty((4, 5))
+        kk = np.empty((ns, 5))
+        z = np.empty(5)
         fuzzy_on = False
         rad = switch_radius[b]
         sup_d = 0.0
@@ -193,25 +202,26 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
                 isave += 1
             if n == nsteps or code != COMPLETED:
                 break
-            # one RK4 step from t_n to t_n + h; stage 0 reuses (u0, d0)
-            for s in range(4):
+            # one Runge-Kutta step from t_n to t_n + h; stage 0 reuses (u0, d0)
+            for s in range(ns):
                 if s == 0:
                     x1s, x2s, x3s = y[0], y[1], y[2]
                     ss, cc = s2, c2
                     u, d, yss = u0, d0, ys
                 else:
-                    fac = 1.0 if s == 3 else 0.5
-                    x1s = y[0] + fac * h * kk[s - 1, 0]
-                    x2s = y[1] + fac * h * kk[s - 1, 1]
-                    x3s = y[2] + fac * h * kk[s - 1, 2]
+                    x1s, x2s, x3s = y[0], y[1], y[2]
+                    for j in range(s):
+                        w = h * tab_a[s, j]
+                        if w != 0.0:
+                            x1s += w * kk[j, 0]
+                            x2s += w * kk[j, 1]
+                            x3s += w * kk[j, 2]
                     ss, cc = _sincos_shift(s2, c2, x2s - y[1])
                     if abs(cc) < cos_min or cc * c2 <= 0.0:  # near or across cos x2 = 0
                         code = PITCH_SINGULAR
                         break
-                    if s == 3:
-                        yss, ycs = ys * rf_c + yc * rf_s, yc * rf_c - ys * rf_s
-                    else:
-                        yss, ycs = ys * rh_c + yc * rh_s, yc * rh_c - ys * rh_s
+                    yss = ys * st_c[s] + yc * st_s[s]
+                    ycs = yc * st_c[s] - ys * st_s[s]
                     u, _, _, _ = _control(x1s, x3s, ss, cc, yss, ycs, c, ia, ib, ck, g1, g2,
                                           g3, freq, fuzzy_on, grid_e, grid_de, table)
                     if not math.isfinite(u):
@@ -222,10 +232,7 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
                         break
                     d = d_pc
                     for q in range(nk):
-                        if s == 3:
-                            d += sin_amp[b, q] * (sk[q] * df_c[q] + cs[q] * df_s[q])
-                        else:
-                            d += sin_amp[b, q] * (sk[q] * dh_c[q] + cs[q] * dh_s[q])
+                        d += sin_amp[b, q] * (sk[q] * dt_c[s, q] + cs[q] * dt_s[s, q])
                     sup_d = max(sup_d, abs(d))
                 es1 = x1s - yss
                 kk[s, 0] = -c * ss
@@ -237,19 +244,21 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
                 break
             finite = True
             for i in range(5):
-                z = y[i] + h / 6.0 * (kk[0, i] + 2.0 * kk[1, i] + 2.0 * kk[2, i] + kk[3, i])
-                if not math.isfinite(z):
+                acc = 0.0
+                for s in range(ns):
+                    acc += tab_b[s] * kk[s, i]
+                z[i] = y[i] + h * acc
+                if not math.isfinite(z[i]):
                     finite = False
-                kk[0, i] = z
             if not finite:
                 code = NONFINITE
                 break
-            _, cn = _sincos_shift(s2, c2, kk[0, 1] - y[1])
+            _, cn = _sincos_shift(s2, c2, z[1] - y[1])
             if abs(cn) < cos_min or cn * c2 <= 0.0:  # the step ends near or across cos x2 = 0
                 code = PITCH_SINGULAR
                 break
             for i in range(5):
-                y[i] = kk[0, i]
+                y[i] = z[i]
             n += 1
         reason[b] = code
         t_exit[b] = t

@@ -152,7 +152,7 @@ def depth_limits(params: Params, sigma: float, t_final: float = 30.0, span: floa
 def accuracy(b: S.Batch, count: int = 50, t_final: float = 20.0) -> tuple[float, int]:
     """Richardson estimate of max ||e_bar error|| of RK4 at b.dt on [0, t_final] over the
     `count` starts of b with the largest ||e_bar(0)|| (the most violent transients) that
-    stay in the domain in both runs: 16/15 max |e_bar(dt) - e_bar(dt/2)|. t_final = 20 s
+    stay in the domain in both runs: 2^p/(2^p - 1) max |e_bar(dt) - e_bar(dt/2)|. t_final = 20 s
     covers the transient (slowest closed-loop mode ~1/s); afterwards errors only shrink.
 
     Runs that leave the domain are left out: near |cos x2| = 0 the loop's rates grow
@@ -165,4 +165,5 @@ def accuracy(b: S.Batch, count: int = 50, t_final: float = 20.0) -> tuple[float,
                              envelopes=none))
     keep = np.nonzero(coarse.completed & fine.completed)[0][:count]
     diff = np.abs(coarse.ebar()[keep] - fine.ebar()[keep])
-    return float(16 / 15 * diff.max()) if len(keep) else 0.0, int(len(keep))
+    gain = 2.0 ** S.ORDERS[b.method] / (2.0 ** S.ORDERS[b.method] - 1)  # Richardson, order p
+    return float(gain * diff.max()) if len(keep) else 0.0, int(len(keep))

@@ -5,8 +5,10 @@ API (stable; other modules build on it)
 - `batch(params, x0=..., sigma=..., gains=..., disturbance=..., ...) -> Batch`
   broadcasts per-trajectory inputs (initial states x disturbances x parameter
   sets) into one frozen `Batch` of plain arrays, so a sweep over sigma is one batch.
-- `simulate(batch) -> Trajectories`: classical fixed-step RK4 (order 4), in a
-  numba kernel (`analysis/_sim_kernel.py`, parallel over trajectories, cached).
+- `simulate(batch) -> Trajectories`: fixed-step explicit Runge-Kutta, classical RK4
+  (order 4, the default) or DOP853's 8th-order weights (`method="dop853"`, for long
+  smooth runs at large steps), in a numba kernel (`analysis/_sim_kernel.py`, parallel
+  over trajectories, cached). Monitors are updated at every step end.
 - `Trajectories`: times, states, control u (= the stern-plane command delta_q,
   rad), disturbance theta, the tracking errors e (9) and e_bar (11), V of (37)
   and dV/dt for any P, the integrals of (49), running monitors, and an `exit`
@@ -46,9 +48,25 @@ REASONS = ("completed", "pitch_singular", "control_bound", "nonfinite")
 MONITORS = ("sup_theta", "max_abs_e1", "tail_max_abs_e1", "tail_max_ebar", "max_abs_u",
             "max_abs_x2", "switch_time")
 
-# RK4 step: 0.01 s keeps max |x1 - x1_DOP853| below 1e-7 on the paper's scenario
+# RK4 step: 0.01 s keeps max |x1 - x1_DOP853| below 1e-6 on the paper's scenario
 # (tests/unit/test_simulation.py); the closed-loop poles are |eig(A_pvc)|/sigma ~ 12 1/s.
 DEFAULT_DT = 0.01
+
+
+def _dop853():
+    from scipy.integrate._ivp import dop853_coefficients as d
+    n = d.N_STAGES
+    return np.ascontiguousarray(d.A[:n, :n]), np.ascontiguousarray(d.B), np.ascontiguousarray(d.C[:n])
+
+
+# explicit Runge-Kutta tableaus (A, b, c) and their orders. "dop853" is the 8th-order
+# solution of Dormand-Prince 8(5,3) used at a fixed step (no error control).
+METHODS = {
+    "rk4": (np.array([[0, 0, 0, 0], [0.5, 0, 0, 0], [0, 0.5, 0, 0], [0, 0, 1.0, 0]]),
+            np.array([1, 2, 2, 1]) / 6.0, np.array([0, 0.5, 0.5, 1.0])),
+    "dop853": _dop853(),
+}
+ORDERS = {"rk4": 4, "dop853": 8}
 
 
 @dataclass(frozen=True)
@@ -101,8 +119,11 @@ class Batch:
     envelopes: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, 4)))
     lookup: LookupTable = _NO_TABLE
     switch_radius: np.ndarray | None = None
+    method: str = "rk4"
 
     def __post_init__(self):
+        if self.method not in METHODS:
+            raise ParameterError(f"method must be one of {sorted(METHODS)}, got {self.method!r}")
         b = np.shape(self.x0)[0] if np.ndim(self.x0) == 2 else -1
         for name, shape in (("x0", (b, 3)), ("model", (b, 4)), ("ctrl", (b, 4)), ("ref", (b, 2))):
             value = getattr(self, name)
@@ -153,7 +174,7 @@ class Batch:
 
 def batch(params: Params, *, x0=None, sigma=None, gains=None, disturbance=None,
           t_final=None, dt=DEFAULT_DT, save_every=1, t_tail=0.0, envelopes=None,
-          lookup=None, switch_radius=None) -> Batch:
+          lookup=None, switch_radius=None, method="rk4") -> Batch:
     """A batch from the parameters, broadcasting per-trajectory overrides.
 
     x0 : (B, 3) or (3,), default params.simulation.initial_state
@@ -181,7 +202,8 @@ def batch(params: Params, *, x0=None, sigma=None, gains=None, disturbance=None,
     return Batch(x0=x0, model=model, ctrl=ctrl, ref=ref, disturbance=dist,
                  t_final=float(p.simulation.t_final if t_final is None else t_final), dt=dt,
                  save_every=save_every, cos_min=p.simulation.cos_min, u_max=p.simulation.u_max,
-                 t_tail=t_tail, envelopes=env, lookup=lookup or _NO_TABLE, switch_radius=radius)
+                 t_tail=t_tail, envelopes=env, lookup=lookup or _NO_TABLE, switch_radius=radius,
+                 method=method)
 
 
 @dataclass(frozen=True)
@@ -280,7 +302,7 @@ class Trajectories:
 
 
 def simulate(b: Batch) -> Trajectories:
-    """Integrate every trajectory of `b` (RK4, step b.dt); see the module docstring."""
+    """Integrate every trajectory of `b` (b.method, step b.dt); see the module docstring."""
     n, nsave = b.size, b.nsteps // b.save_every + 1
     d = b.disturbance
     env = np.ascontiguousarray(b.envelopes if b.envelopes.size else np.zeros((n, 0, 4)))
@@ -295,7 +317,7 @@ def simulate(b: Batch) -> Trajectories:
                 c(d.sin_amp, float), c(d.sin_freq, float), c(d.sin_phase, float),
                 c(d.pc_values, float), c(d.pc_width, float), c(lk.grid_e, float),
                 c(lk.grid_de, float), c(lk.values, float), c(radius, float), env,
-                float(b.dt), b.nsteps, b.save_every, float(b.t_tail), float(b.cos_min),
+                *(c(a, float) for a in METHODS[b.method]), float(b.dt), b.nsteps, b.save_every, float(b.t_tail), float(b.cos_min),
                 float(b.u_max), xs, us, ds, integ, reason, t_exit, x_exit, n_valid, mon, ratio)
     times = np.arange(nsave) * (b.dt * b.save_every)
     valid = np.arange(nsave)[None, :] < n_valid[:, None]

@@ -46,17 +46,31 @@ def test_depth_agrees_with_dop853_to_1e_6(name):
     assert np.abs(S.simulate(b).x[0, :, 0] - S.reference_solution(b, 0)[:, 0]).max() <= 1e-6
 
 
-def test_error_shrinks_at_order_four():
-    # t = 10 s, steps 0.04 .. 0.01: in the asymptotic range (|lambda| dt <= 0.5); the
-    # regression slope of log error on log dt must be RK4's 4 within 0.3 (pre-asymptotic terms)
-    steps = [0.04, 0.02, 0.01]
+ORDER_CASES = [  # (method, steps, allowed deviation of the fitted order)
+    # RK4 over 0.04 .. 0.01 s is asymptotic (|lambda| dt <= 0.5): within 0.3 of 4;
+    # DOP853's weights over 0.1 .. 0.025 s: errors fall to ~1e-12, near the reference's
+    # own accuracy, and the first step is pre-asymptotic: within 1 of 8
+    ("rk4", [0.04, 0.02, 0.01], 0.3),
+    ("dop853", [0.1, 0.05, 0.025], 1.0),
+]
+
+
+@pytest.mark.parametrize("method,steps,slack", ORDER_CASES, ids=[c[0] for c in ORDER_CASES])
+def test_error_shrinks_at_the_theoretical_order(method, steps, slack):
     errors = []
     for dt in steps:
-        b = S.batch(P, t_final=10.0, dt=dt, save_every=int(round(0.04 / dt)))
+        b = S.batch(P, t_final=10.0, dt=dt, save_every=int(round(0.1 / dt)), method=method)
         ref = S.reference_solution(b, 0, rtol=1e-13, atol=1e-13)
         errors.append(np.abs(S.simulate(b).x[0] - ref).max())
     slope = np.polyfit(np.log(steps), np.log(errors), 1)[0]
-    assert abs(slope - 4.0) <= 0.3
+    assert abs(slope - S.ORDERS[method]) <= slack
+
+
+def test_dop853_weights_agree_with_solve_ivp():
+    b = S.batch(P, t_final=T_SHORT, dt=0.05, save_every=2, method="dop853")
+    tr = S.simulate(b)
+    ref = dataclasses.replace(tr, x=S.reference_solution(b, 0)[None])
+    assert np.abs(tr.ebar() - ref.ebar()).max() <= C.STATE_TOL
 
 
 EXITS = [  # (id, x0, u_max, expected reason, exits at t = 0)
@@ -179,6 +193,7 @@ BAD_BATCHES = [  # (id, change to the default batch's fields)
     ("envelope-shape", dict(envelopes=np.zeros((1, 1, 3)))),
     ("disturbance-size", dict(disturbance=D.of_params(P, 2))),
     ("zero-input-gain", dict(model=np.array([[1.54, 3.495, 3.495, 0.0]]))),
+    ("unknown-method", dict(method="euler")),
 ]
 
 
