@@ -151,40 +151,52 @@ def pitch(ctx):
         figures=("sim_roa",))
 
 
+def judge_attenuation(sw: dict) -> dict:
+    """Facts of the sigma sweep: with delta maximising N2, do the measured tail error and
+    the bound's disturbance term both fall as sigma falls, with the measurement within
+    the bound and every run in the domain? ("ok"); and how the fixed-delta bound moves."""
+    sig, rule = np.array(sw["sigma"]), np.array(sw["delta_rule"])
+    meas, bound = np.array(sw["measured_tail_e1"]), np.array(sw["bound_disturbance_term"])
+    best, fixed = rule == "maximise_N2", rule != "maximise_N2"
+    order = np.argsort(-sig[best])
+    m_best, b_best = meas[best][order], bound[best][order]
+    facts = {"measured_falls": bool(np.all(np.diff(m_best) < 0) and np.all(m_best > 0)),
+             "bound_falls": bool(np.all(np.diff(b_best) < 0)),
+             "within_bound": bool(np.all(meas <= bound)),
+             "all_completed": bool(np.all(sw["completed"])),
+             "fixed_delta_N2_max": float(np.array(sw["N2"])[fixed].max()),
+             "fixed_delta_bound_range": [float(bound[fixed].min()), float(bound[fixed].max())]}
+    facts["ok"] = all(facts[k] for k in ("measured_falls", "bound_falls", "within_bound",
+                                         "all_completed"))
+    facts["slope"] = (float(np.polyfit(np.log(sig[best]), np.log(m_best), 1)[0])
+                      if facts["measured_falls"] else None)
+    return facts
+
+
 @claim(id="sim-attenuation-N2", equations=["22a", "47"],
        statement="The influence of disturbances on the tracking error can be arbitrarily attenuated "
                  "by adjusting N2.",
        printed="arbitrarily attenuated by adjusting N2")
-def attenuation(ctx):
-    sw = sweep(ctx)
-    sig = np.array(sw["sigma"])
-    rule = np.array(sw["delta_rule"])
-    meas = np.array(sw["measured_tail_e1"])
-    bound = np.array(sw["bound_disturbance_term"])
-    done = np.array(sw["completed"])
-    fixed = rule == str(2.0)
-    best = rule == "maximise_N2"
-    order = np.argsort(-sig[best])
-    m_best, b_best = meas[best][order], bound[best][order]
-    measured_falls = bool(np.all(np.diff(m_best) < 0))
-    bound_falls = bool(np.all(np.diff(b_best) < 0))
-    slope = float(np.polyfit(np.log(sig[best]), np.log(m_best), 1)[0])
-    within = bool(np.all(meas <= bound))
-    n2_fixed = np.array(sw["N2"])[fixed]
-    ok = measured_falls and bound_falls and within and bool(done.all())
+def attenuation(ctx, sw=None):
+    sw = sweep(ctx) if sw is None else sw
+    f = judge_attenuation(sw)
+    lo, hi = f["fixed_delta_bound_range"]
     return Verdict(
-        Status.CONDITIONAL if ok else Status.REFUTED,
-        recomputed={k: v for k, v in sw.items()},
+        Status.CONDITIONAL if f["ok"] else Status.REFUTED,
+        recomputed={**{k: v for k, v in sw.items()}, "facts": f},
         finding=(f"as sigma falls {SWEEP_SIGMAS[0]} -> {SWEEP_SIGMAS[-1]} the measured worst tail |e1| "
-                 f"falls as sigma^{slope:.2f} and the bound's disturbance term falls with N2 when delta "
-                 f"maximises N2; with delta fixed at 2, N2 <= {n2_fixed.max():.3g} and the bound does not "
-                 f"shrink; the price: the largest trackable initial depth error falls "
-                 f"{sw['depth_limit_m'][0]:.3g} -> {sw['depth_limit_m'][-1]:.3g} m") if ok else
-                (f"attenuation not seen: measured falls {measured_falls}, bound falls {bound_falls}, "
-                 f"measured within bound {within}, all completed {bool(done.all())}"),
+                 f"falls as sigma^{f['slope']:.2f} and the bound's disturbance term falls with N2 when "
+                 f"delta maximises N2; with delta fixed at 2, N2 <= {f['fixed_delta_N2_max']:.3g} and "
+                 f"the bound's term stays in [{lo:.3g}, {hi:.3g}] m; the price: the largest trackable "
+                 f"initial depth error falls {sw['depth_limit_m'][0]:.3g} -> "
+                 f"{sw['depth_limit_m'][-1]:.3g} m") if f["ok"] else
+                (f"attenuation not seen: measured falls {f['measured_falls']}, bound falls "
+                 f"{f['bound_falls']}, measured within bound {f['within_bound']}, all completed "
+                 f"{f['all_completed']}"),
         evidence={"condition": "N2 raised by lowering sigma with delta re-chosen (maximise_N2), "
                                "initial state inside the (shrinking) region of attraction",
-                  "measured": "max |e1| over t in [50, 100] s, paper's d_q, x0 on the reference (e_bar(0) = 0)",
+                  "measured": "max |e1| over t in [50, 100] s, paper's d_q, x0 on the reference "
+                              "(e_bar(0) = 0)",
                   "rerun": "reproduce claim sim-attenuation-N2"},
         figures=("sim_attenuation",))
 

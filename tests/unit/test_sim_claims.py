@@ -1,0 +1,95 @@
+"""The dynamic claims' verdict logic changes when fed wrong printed values or wrong
+parameters (each check can fail). Small batches stand in for the Monte Carlo."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from analysis import sim_checks as C
+from analysis import sim_scenarios as SC
+from analysis import simulation as S
+from analysis.params import paper
+from claims import Context, Status
+from claims._sim_common import PRINTED_N2, sweep
+from claims.eq62_lyapunov import P_PRINTED, _matrix
+from claims.sim_bounds import REL_TOL_41, judge
+from claims.sim_global import attenuation, judge_attenuation
+
+P = paper()
+B = 16
+X0 = SC.initial_states(np.random.default_rng(3), B, SC.NEAR_BOX, P)
+
+
+def _summary(printed_n2=PRINTED_N2, suite_n2=None, printed_p=P_PRINTED):
+    sigma = np.full(B, P.controller.sigma)
+    rd = (C.constants(P, sigma, P.disturbance.bound, N2=suite_n2, label="suite"),
+          C.constants(P, sigma, P.disturbance.bound, P=None if printed_p is None else _matrix(printed_p),
+                      N2=printed_n2, label="printed"))
+    b = S.batch(P, x0=X0, t_final=20.0, dt=0.005, save_every=20)
+    return SC.run_and_summarise(b, rd)
+
+
+@pytest.fixture(scope="module")
+def paper_summary():
+    return _summary()
+
+
+JUDGED_47 = [  # (id, summary arguments, expected status)
+    ("as-printed", {}, Status.HOLDS),
+    ("printed-N2-1e4", {"printed_n2": 1e4}, Status.CORRECTED),
+    ("suite-N2-1e4", {"printed_n2": 1e4, "suite_n2": 1e4}, Status.REFUTED),
+]
+
+
+@pytest.mark.parametrize("kwargs,expected", [c[1:] for c in JUDGED_47], ids=[c[0] for c in JUDGED_47])
+def test_47_verdict_follows_the_constants(kwargs, expected):
+    s = _summary(**kwargs)
+    assert judge(s, s.ratio_47, 1.0, "ratio", "sim-47-pointwise")[0] is expected
+
+
+def test_41_holds_when_the_printed_P_is_replaced_by_the_exact_one():
+    s = _summary(printed_p=None)
+    rel = s.excess_41 / s.scale_41
+    assert judge(s, rel, REL_TOL_41, "excess", "sim-41-derivative")[0] is Status.HOLDS
+
+
+def test_41_is_corrected_with_the_printed_P(paper_summary):
+    s = paper_summary
+    rel = s.excess_41 / s.scale_41
+    assert judge(s, rel, REL_TOL_41, "excess", "sim-41-derivative")[0] is Status.CORRECTED
+
+
+def test_an_inaccurate_integrator_makes_the_verdict_inconclusive(paper_summary):
+    s = paper_summary
+    assert judge(s, s.ratio_47, 1.0, "ratio", "x", accurate=False)[0] is Status.INCONCLUSIVE
+
+
+@pytest.mark.parametrize("alpha,violated", [(0.0, False), (500.0, True)], ids=["printed-0", "wrong-500"])
+def test_55_fails_for_a_rate_the_loop_does_not_reach(alpha, violated):
+    # starts outside B_r that stay in the domain (found by the Monte Carlo); they enter B_r
+    # within 0.05 s, so only a rate far beyond the loop's (alpha = 500) is contradicted
+    x0 = np.array([[0.2222, 1.1821, -12.2442], [0.2951, 1.0243, -12.8351]])
+    b = S.batch(P, x0=x0, t_final=10.0, dt=0.001, save_every=10)
+    k = C.constants(P, b.sigma, P.disturbance.bound)
+    assert (C.ratio_55(S.simulate(b), k, alpha=alpha).max() > 1.0) == violated
+
+
+@pytest.fixture(scope="module")
+def sweep_data():
+    return sweep(Context(P))
+
+
+def test_attenuation_is_conditional_on_the_sweep(sweep_data):
+    assert attenuation(Context(P), sw=sweep_data).status is Status.CONDITIONAL
+
+
+def test_attenuation_is_refuted_when_the_measured_error_grows(sweep_data):
+    wrong = {**sweep_data, "measured_tail_e1": sweep_data["measured_tail_e1"][::-1]}
+    assert not judge_attenuation(wrong)["ok"]
+
+
+@pytest.mark.parametrize("sigma", [0.05, 0.2])
+def test_depth_limits_move_with_sigma(sigma):
+    # the global claim's counterexample is computed, not typed in: it moves with sigma
+    base = SC.depth_limits(P, P.controller.sigma, points=100)
+    assert SC.depth_limits(P, sigma, points=100)[1] != base[1]
