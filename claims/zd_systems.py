@@ -271,45 +271,59 @@ def trajectories_verdict(spec, pre=None, n_runs: int = 3, t_final: float = 10.0)
                   "reference": "y_t = 0 (regulation reading)"})
 
 
-def _register(name: str, expect_m22: str | None, expect_tracking: str | None):
+TABLE = [  # (id suffix, equations, verdict function, statement)
+    ("normal-form", ["3", "5", "6", "7", "8", "34b"], normal_form_verdict,
+     "The normal form (5)-(8) exists with L_g eta = 0 and (34b) holds."),
+    ("v0-23abc", ["23a", "23b", "23c"], v0_verdict,
+     "There is V0 with m1||eta||^2 <= V0 <= m2||eta||^2, grad V0' q22(eta,0) <= -m3||eta||^2, "
+     "||grad V0|| <= m4||eta||."),
+    ("lk-17", ["17"], lk_verdict,
+     "Assumption 1: ||q22(eta, e_bar) - q22(eta, 0)|| <= L_k ||e_bar||."),
+    ("n2", ["22a", "22b", "22c", "23d", "23e"], n2_verdict,
+     "N2 = min{m11, m22} > 0 for suitable delta, mu; r = sqrt(N1/N2); rate alpha*/2."),
+    ("41-m22", ["41", "22c"], m22_verdict,
+     "(41) V' <= -m11||e_bar||^2 - m22||eta||^2 + ||theta||^2/2 with m22 as printed in (22c)."),
+    ("23b-tracking", ["23b", "17", "34a"], tracking_verdict,
+     "(23b) holds for q22(eta, 0) when the reference is the paper's y_t = sin 0.1t."),
+    ("47-49", ["47", "49"], trajectories_verdict,
+     "The bounds (47) and (49) hold along closed-loop trajectories."),
+]
+
+
+def _analysed_or_none(spec):
+    try:
+        return analysed(spec)
+    except (DomainError, ZeroDynamicsError):
+        return None  # each verdict function reports the reason
+
+
+def _verdict(fn, spec, pre, reference):
+    if fn is tracking_verdict:
+        return fn(spec, pre, reference.amplitude, reference.frequency)
+    return fn(spec, pre)
+
+
+def system_verdicts(spec, reference):
+    """Every zero-dynamics check on a user's system file: [(suffix, equations, statement, Verdict)]."""
+    pre = _analysed_or_none(spec)
+    return [(suffix, eqs, statement, _verdict(fn, spec, pre, reference))
+            for suffix, eqs, fn, statement in TABLE]
+
+
+def _register(name: str, expect: dict[str, str]):
     def spec_fn(ctx):
         return ctx.memo(f"zd.spec.{name}", lambda: shipped_system(name))
 
     def pre_fn(ctx):
-        return ctx.memo(f"zd.analysed.{name}", lambda: analysed(spec_fn(ctx)))
-    table = [
-        ("normal-form", ["3", "5", "6", "7", "8", "34b"], normal_form_verdict, None,
-         "The normal form (5)-(8) exists with L_g eta = 0 and (34b) holds."),
-        ("v0-23abc", ["23a", "23b", "23c"], v0_verdict, None,
-         "There is V0 with m1||eta||^2 <= V0 <= m2||eta||^2, grad V0' q22(eta,0) <= -m3||eta||^2, "
-         "||grad V0|| <= m4||eta||."),
-        ("lk-17", ["17"], lk_verdict, None,
-         "Assumption 1: ||q22(eta, e_bar) - q22(eta, 0)|| <= L_k ||e_bar||."),
-        ("n2", ["22a", "22b", "22c", "23d", "23e"], n2_verdict, None,
-         "N2 = min{m11, m22} > 0 for suitable delta, mu; r = sqrt(N1/N2); rate alpha*/2."),
-        ("41-m22", ["41", "22c"], m22_verdict, expect_m22,
-         "(41) V' <= -m11||e_bar||^2 - m22||eta||^2 + ||theta||^2/2 with m22 as printed in (22c)."),
-        ("23b-tracking", ["23b", "17", "34a"], tracking_verdict, expect_tracking,
-         "(23b) holds for q22(eta, 0) when the reference is the paper's y_t = sin 0.1t."),
-        ("47-49", ["47", "49"], trajectories_verdict, None,
-         "The bounds (47) and (49) hold along closed-loop trajectories."),
-    ]
-    for suffix, eqs, fn, expect, statement in table:
+        return ctx.memo(f"zd.analysed.{name}", lambda: _analysed_or_none(spec_fn(ctx)))
+    for suffix, eqs, fn, statement in TABLE:
         def check(ctx, fn=fn):
-            spec = spec_fn(ctx)
-            try:
-                pre = pre_fn(ctx)
-            except (DomainError, ZeroDynamicsError):
-                pre = None  # the verdict function reports the reason
-            if fn is tracking_verdict:
-                ref = ctx.params.reference
-                return fn(spec, pre, ref.amplitude, ref.frequency)
-            return fn(spec, pre)
+            return _verdict(fn, spec_fn(ctx), pre_fn(ctx), ctx.params.reference)
         check.__module__ = __name__
         claim(id=f"zd-{name}-{suffix}", equations=eqs, statement=f"[{name}] {statement}",
               printed=None if suffix != "41-m22" else "(22c): mu m3 - (mu L_k m4)^2 - (mu L_k m4 ||Phi_eta||)^2",
-              expect=expect)(check)
+              expect=expect.get(suffix))(check)
 
 
-_register("textbook", "corrected", "refuted")
-_register("heave_pitch", None, None)
+_register("textbook", {"41-m22": "corrected", "23b-tracking": "refuted"})
+_register("heave_pitch", {})

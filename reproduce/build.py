@@ -85,6 +85,18 @@ def update_readme(records, readme: Path = README) -> bool:
     return True
 
 
+def system_report(system_path: str, params_path: str | None) -> str:
+    """The zero-dynamics checks of a user's system file, one block per check."""
+    from analysis.systems import load as load_system
+    from claims.zd_systems import system_verdicts
+    spec = load_system(system_path)
+    lines = [f"system: {spec.name}"]
+    for suffix, eqs, statement, verdict in system_verdicts(spec, load(params_path).reference):
+        lines += [f"{suffix} ({', '.join(eqs)}): {verdict.status.value}", f"  {statement}",
+                  f"  {verdict.finding}"]
+    return "\n".join(lines)
+
+
 def one_claim(claim_id: str, params_path: str | None):
     params = load(params_path)
     return run(get(claim_id), Context(params))

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from analysis.params import ParameterError
+from analysis.systems import SystemFileError
 from reproduce.paths import DEFAULT_OUT
 
 
@@ -20,6 +21,9 @@ def _parser() -> argparse.ArgumentParser:
     one = sub.add_parser("claim", help="run one claim and print its evidence")
     one.add_argument("id")
     one.add_argument("--params", metavar="FILE")
+    system = sub.add_parser("system", help="check Theorem 4's zero-dynamics hypotheses on your system file")
+    system.add_argument("file", help="TOML system file (layout: analysis/systems.py, examples: analysis/systems/)")
+    system.add_argument("--params", metavar="FILE", help="for the reference of the tracking check")
     sub.add_parser("list", help="list the claims")
     return parser
 
@@ -46,11 +50,14 @@ def main(argv: list[str] | None = None) -> int:
             print(record.finding)
             print(json.dumps({"printed": record.printed, "recomputed": record.recomputed,
                               "evidence": record.evidence}, indent=2))
+        elif args.command == "system":
+            from reproduce.build import system_report
+            print(system_report(args.file, args.params))
         else:
             from claims import all_claims
             for c in all_claims():
                 print(f"{c.id:28s} {', '.join(c.equations)}")
-    except ParameterError as exc:
+    except (ParameterError, SystemFileError) as exc:
         print(f"reproduce: error: {exc}", file=sys.stderr)
         return 2
     except KeyError as exc:

@@ -66,3 +66,18 @@ def test_claims_json_has_the_documented_shape():
 
 def test_equation_numbers_are_printed_without_parentheses():
     assert all("(" not in e for c in all_claims() for e in c.equations)
+
+
+def test_bad_system_file_one_line_exit_2(tmp_path, capsys):
+    bad = tmp_path / "sys.toml"
+    bad.write_text("[system]\nname = 'x'\n")
+    code = main(["system", str(bad)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert (code, len(err), "system.states" in err[0]) == (2, 1, True)
+
+
+def test_system_command_checks_a_shipped_file(capsys):
+    from importlib import resources as res
+    path = res.files("analysis").joinpath("systems/textbook.toml")
+    main(["system", str(path)])
+    assert "v0-23abc (23a, 23b, 23c): holds" in capsys.readouterr().out
