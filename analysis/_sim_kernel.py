@@ -77,7 +77,7 @@ def _control(x1, x3, s2, c2, ys, yc, c, ia, ib, ck, g1, g2, g3, freq, fuzzy_on, 
 
 @njit(cache=True, parallel=True, fastmath=FAST)
 def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_width,
-              grid_e, grid_de, table, switch_radius, env, tab_a, tab_b, tab_c, h, nsteps,
+              grid_e, grid_de, table, switch_radius, env, tab_a, tab_b, tab_c, t0, h, nsteps,
               save_every, t_tail, cos_min, u_max, xs, us, ds, integ, reason, t_exit, x_exit,
               n_valid, mon, env_ratio):
     """Integrate every trajectory of the batch; outputs are written in place.
@@ -87,7 +87,8 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
     ref (B,2) = (amplitude, frequency); sin_* (B,K); pc_val (B,M); pc_width (B,);
     grid_e (Ne,), grid_de (Nd,), table (Ne,Nd); switch_radius (B,) (< 0: never);
     env (B,J,4) = (a, b, c, f) of |e1(t)| <= a exp(-b t) + c sup_{s<=t} |theta(s)| + f;
-    tab_a (S,S), tab_b (S,), tab_c (S,): an explicit Runge-Kutta tableau (c_0 = 0).
+    tab_a (S,S), tab_b (S,), tab_c (S,): an explicit Runge-Kutta tableau (c_0 = 0);
+    t0: the start time (monitors, integrals and envelopes count from t0).
     Outputs: xs (B,S,3), us (B,S), ds (B,S), integ (B,2), reason (B,), t_exit (B,),
     x_exit (B,3), n_valid (B,), mon (B,N_MON), env_ratio (B,J).
 
@@ -140,7 +141,7 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
         isave = 0
         n = 0
         while True:
-            t = n * h
+            t = t0 + n * h
             # time functions and pitch trigonometry at t_n: exact every RESYNC steps,
             # otherwise rotated from t_{n-1} (rounding drift < RESYNC * 1e-16)
             if n % RESYNC == 0:

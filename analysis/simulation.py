@@ -101,6 +101,8 @@ class Batch:
     ctrl : (B, 4) (n1, n2, n3, sigma) of (14) and (11)
     ref : (B, 2) amplitude and frequency of y_t = A sin(w t)
     disturbance : Disturbances of size B
+    t_final : the run's length; it covers [t0, t0 + t_final] (t0 = 0 unless restarted,
+        e.g. a step schedule: the monitors, integrals and envelopes then count from t0)
     envelopes : (B, J, 4) rows (a, b, c, f) of bounds |e1(t)| <= a e^{-bt} + c S(t) + f,
         S(t) = sup_{s<=t} |theta(s)| over the evaluated stages; the ratio |e1| / bound
         is maximised at every step (`Trajectories.envelope_ratio`)
@@ -120,6 +122,7 @@ class Batch:
     lookup: LookupTable = _NO_TABLE
     switch_radius: np.ndarray | None = None
     method: str = "rk4"
+    t0: float = 0.0
 
     def __post_init__(self):
         if self.method not in METHODS:
@@ -317,9 +320,9 @@ def simulate(b: Batch) -> Trajectories:
                 c(d.sin_amp, float), c(d.sin_freq, float), c(d.sin_phase, float),
                 c(d.pc_values, float), c(d.pc_width, float), c(lk.grid_e, float),
                 c(lk.grid_de, float), c(lk.values, float), c(radius, float), env,
-                *(c(a, float) for a in METHODS[b.method]), float(b.dt), b.nsteps, b.save_every, float(b.t_tail), float(b.cos_min),
+                *(c(a, float) for a in METHODS[b.method]), float(b.t0), float(b.dt), b.nsteps, b.save_every, float(b.t_tail), float(b.cos_min),
                 float(b.u_max), xs, us, ds, integ, reason, t_exit, x_exit, n_valid, mon, ratio)
-    times = np.arange(nsave) * (b.dt * b.save_every)
+    times = b.t0 + np.arange(nsave) * (b.dt * b.save_every)
     valid = np.arange(nsave)[None, :] < n_valid[:, None]
     return Trajectories(b, times, xs, us, ds, valid, reason, t_exit, x_exit, integ, mon, ratio)
 
@@ -352,8 +355,8 @@ def closed_loop_rhs(b: Batch, i: int):
 
 def reference_solution(b: Batch, i: int, *, rtol=1e-12, atol=1e-12):
     """Trajectory i by solve_ivp (DOP853) at the batch's sample times; x shape (S, 3)."""
-    times = np.arange(b.nsteps // b.save_every + 1) * (b.dt * b.save_every)
-    sol = solve_ivp(closed_loop_rhs(b, i), (0.0, b.t_final), b.x0[i], method="DOP853",
+    times = b.t0 + np.arange(b.nsteps // b.save_every + 1) * (b.dt * b.save_every)
+    sol = solve_ivp(closed_loop_rhs(b, i), (b.t0, b.t0 + b.t_final), b.x0[i], method="DOP853",
                     t_eval=times, rtol=rtol, atol=atol)
     if not sol.success:
         raise RuntimeError(f"solve_ivp failed on trajectory {i}: {sol.message}")

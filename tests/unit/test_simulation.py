@@ -136,6 +136,16 @@ def test_dVdt_integrates_to_the_change_of_V():
     assert np.abs(integral - (v[0, m][1:] - v[0, m][0])).max() <= quad
 
 
+def test_restart_at_t0_continues_the_run():
+    # [0, 10] then a restart from its end state at t0 = 10 equals one run over [0, 20]; only
+    # the exact re-evaluation of the rotated trigonometry (every RESYNC steps) differs: rounding
+    whole = S.simulate(S.batch(P, t_final=20.0, save_every=100))
+    first = S.simulate(S.batch(P, t_final=10.0, save_every=100))
+    second = S.simulate(dataclasses.replace(
+        S.batch(P, x0=first.x[0, -1], t_final=10.0, save_every=100), t0=10.0))
+    assert np.abs(second.x[0] - whole.x[0, 10:]).max() <= 1e-12
+
+
 def test_saved_theta_is_the_disturbance():
     rng = np.random.default_rng(0)
     d = D.random_mix(rng, 8, 0.5, T_SHORT, S.DEFAULT_DT)
