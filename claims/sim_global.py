@@ -229,3 +229,43 @@ def actuator(ctx):
                   "u_units": "u of (61c) is the stern-plane command delta_q in rad; shown in degrees",
                   "rerun": "reproduce claim finding-actuator-limit"},
         figures=("sim_fig5_panels",))
+
+
+@claim(id="sim-fig5-tracking", equations=["61", "64a"],
+       statement="Figure 5: under u the depth x1 tracks y_t = sin 0.1t with d_q = 0.5 sin t.",
+       printed={"figure": 5, "y_t": "sin 0.1t", "d_q": "0.5 sin t", "initial_state": None})
+def fig5_tracking(ctx):
+    from claims._sim_common import FIG5_DEPTHS, fig5_family
+    tr, rd = fig5(ctx)
+    fam = fig5_family(ctx)
+    late = tr.times >= 0.5 * tr.batch.t_final
+    tail = float(np.abs(tr.errors()[0, late, 0]).max()) if tr.completed[0] else None
+    suite = rd[0]
+    sdl = suite.sigma * suite.delta * suite.lam_min
+    ultimate = float((np.sqrt(suite.omega2 / (2 * suite.N2 * sdl)) * ctx.params.disturbance.bound)[0])
+    fam_late = fam.times >= 0.5 * fam.batch.t_final
+    family = {f"{d:g}": ({"tail_max_abs_e1": float(np.abs(fam.errors()[i, fam_late, 0]).max())}
+                         if fam.completed[i] else {"exit": fam.exit(i).reason,
+                                                   "t_exit": fam.exit(i).time})
+              for i, d in enumerate(FIG5_DEPTHS)}
+    ok = tail is not None and tail <= ultimate
+    x0 = [float(v) for v in tr.batch.x0[0]]
+    tails = [v["tail_max_abs_e1"] for v in family.values() if "tail_max_abs_e1" in v]
+    spread = max(tails) / min(tails) - 1 if tails and min(tails) > 0 else 0.0
+    exits = [d for d, v in family.items() if "exit" in v]
+    return Verdict(
+        Status.HOLDS if ok else Status.REFUTED,
+        recomputed={"x0": x0, "tail_max_abs_e1_m": tail, "ultimate_bound_47_m": ultimate,
+                    "dependence_on_initial_depth_error": family},
+        finding=(f"from x0 = {tuple(x0)} the error settles to {tail:.2g} m (t >= 50 s), inside (47)'s "
+                 f"ultimate bound {ultimate:.2g} m; level starts e1(0) in {{{', '.join(family)}}} m: "
+                 f"tails within {spread:.1%} of each other where the run stays in the domain, "
+                 f"domain exits from {exits or 'none'}") if ok else
+                f"the Figure 5 run does not track: {tr.exit(0)}",
+        evidence={"initial_state_choice": "the paper gives none; params.simulation.initial_state "
+                                          "= (0.1 m, 0, 0): a small level depth offset, inside the "
+                                          "region of attraction, that shows the transient; "
+                                          "overridable with --params",
+                  "tolerance": "tail compared with the disturbance term of (47) (suite constants)",
+                  "rerun": "reproduce claim sim-fig5-tracking"},
+        figures=("sim_fig5_tracking", "sim_fig5_panels"))
