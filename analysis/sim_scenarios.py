@@ -145,7 +145,7 @@ def depth_limits(params: Params, sigma: float, t_final: float = 30.0, span: floa
                 break
             k = bad[0]
             lo, hi = grid[max(k - 1, 0)], grid[k]
-        out.append(sign * lo)
+        out.append(float(sign * lo))
     return out[0], out[1]
 
 

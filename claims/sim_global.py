@@ -105,9 +105,11 @@ def global_solvable(ctx):
     ex = _counterexample(ctx, hi + step)
     reasons = {S.REASONS[i]: int((s.reason == i).sum()) for i in range(len(S.REASONS))}
     refuted = ex.reason != "completed" or not s.completed.all()
+    linear = _linear_threshold(ctx)
     return Verdict(
         Status.REFUTED if refuted else Status.HOLDS,
-        recomputed={"depth_error_limits_m": [lo, hi], "outcomes": reasons},
+        recomputed={"depth_error_limits_m": [lo, hi], "outcomes": reasons,
+                    "linear_theta0_threshold_m": linear},
         finding=(f"from a level start the loop tracks only for initial depth errors in "
                  f"[{lo:.3g}, {hi:.3g}] m (sigma = {ctx.params.controller.sigma}); x0 = "
                  f"({hi + step:.5g}, 0, 0) reaches {ex.reason} at t = {ex.time:.3g} s; "
@@ -122,8 +124,22 @@ def global_solvable(ctx):
                                    "each way, refined once inside the first failing bracket; 30 s",
                   "hypothesis": "tests/property/test_sim_global.py shrinks to the same boundary; "
                                 "kept counterexamples in tests/fixtures/sim_global_counterexamples.json",
-                  "domain_exit_rule": "stop when |cos x2| < cos_min or cos x2 changes sign in a step"},
+                  "domain_exit_rule": "stop when |cos x2| < cos_min or cos x2 changes sign in a step",
+                  "cross_check": "the upper limit agrees with the threshold of the exact linear "
+                                 "closed loop (34b) with theta = 0 (analysis.linear_response, claim "
+                                 "no-small-pitch), found independently of this integrator"},
         figures=("sim_roa",))
+
+
+def _linear_threshold(ctx):
+    """The depth threshold of the linear closed loop (34b), theta = 0 (claim no-small-pitch)."""
+    from analysis.linear_response import depth_threshold
+    from analysis.lyapunov import companion
+    p = ctx.params
+    a = np.array(companion(list(p.controller.gains)).evalf(), dtype=float)
+    value = depth_threshold(a, p.controller.sigma, p.reference.amplitude, p.reference.frequency,
+                            abs(p.model.depth_coef))
+    return None if value is None else float(value)
 
 
 @claim(id="sim-pitch-unrestricted", equations=["61", "64b"],
