@@ -82,7 +82,9 @@ def pointwise_47(ctx):
                                           "established against DOP853)",
                              "sampling": "every RK4 step, sup |theta| over the evaluated stages",
                              "monte_carlo": {"size": MC_SIZE, "seed": MC_SEED, "parts": MC_PARTS},
-                             "rerun": "reproduce claim sim-47-pointwise"},
+                             "rerun": "reproduce claim sim-47-pointwise",
+                             "hypothesis": "tests/property/test_sim_bounds.py (batches of mixed "
+                                           "disturbance shapes, sigma, declared bounds)"},
                    figures=("sim_fig5_tracking",))
 
 
@@ -100,7 +102,8 @@ def integral_49(ctx):
                                           f"(sqrt(lhs) + sqrt(t) {STATE_TOL})^2 - lhs",
                              "horizon": "[0, t_exit] (t_exit = 100 s for completed trajectories)",
                              "monte_carlo": {"size": MC_SIZE, "seed": MC_SEED, "parts": MC_PARTS},
-                             "rerun": "reproduce claim sim-49-integral"})
+                             "rerun": "reproduce claim sim-49-integral",
+                             "hypothesis": "tests/property/test_sim_bounds.py"})
 
 
 @claim(id="sim-41-derivative", equations=["41", "38", "37"],

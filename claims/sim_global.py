@@ -91,6 +91,7 @@ def rate_55(ctx):
                                      "divides N1 by omega2 ||y||^2 where V <= omega2 ||y||^2 "
                                      "needs omega1, so its direction is unsupported",
                   "checked_while": "||e_bar|| > r, from t = 0 to the first entry into B_r",
+                  "hypothesis": "tests/property/test_sim_global.py::test_55_holds_while_outside_B_r",
                   "tolerance": f"bound + {STATE_TOL}", "integrator_accuracy": mc.accuracy,
                   "rerun": "reproduce claim sim-55-rate"})
 
@@ -163,6 +164,8 @@ def pitch(ctx):
                  f"{crossed} of {len(s.reason)} Monte-Carlo runs stop there"),
         evidence={"condition": "|x2(t)| < pi/2 for all t (u_d = -23.889 cos x2 of (64b) vanishes at "
                                "+-pi/2)", "map": "sim_roa figure (depth error x pitch)",
+                  "hypothesis": "tests/property/test_sim_global.py::"
+                                "test_level_depth_starts_at_any_pitch_inside_the_domain_are_tracked",
                   "rerun": "reproduce claim sim-pitch-unrestricted"},
         figures=("sim_roa",))
 
@@ -213,6 +216,8 @@ def attenuation(ctx, sw=None):
                                "initial state inside the (shrinking) region of attraction",
                   "measured": "max |e1| over t in [50, 100] s, paper's d_q, x0 on the reference "
                               "(e_bar(0) = 0)",
+                  "hypothesis": "tests/property/test_sim_global.py::"
+                                "test_smaller_sigma_attenuates_the_disturbance (random sigma pairs)",
                   "rerun": "reproduce claim sim-attenuation-N2"},
         figures=("sim_attenuation",))
 

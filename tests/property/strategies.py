@@ -83,6 +83,14 @@ def sim_examples(draw, size=BATCH):
     return sigma, bound, draw(states(size, near_box(sigma))), draw(disturbance_batch(size, bound))
 
 
+# starts outside B_r that can stay in the domain: a depth offset with a pitch and a pitch
+# rate that cancel its demand (the family the Monte Carlo's wide box finds), for (55)
+outside_ball_states = st.tuples(st.floats(0.15, 0.3), st.floats(0.6, 1.2), st.floats(-14.0, -7.0))
+# level-depth starts at any pitch inside the domain (degrees), for "no pitch restriction"
+pitches_deg = st.floats(-85.0, 85.0, allow_nan=False)
+sigma_pairs = st.tuples(st.floats(0.03, 0.2), st.floats(0.03, 0.2)).filter(
+    lambda p: abs(p[0] - p[1]) >= 0.01)
+
 # level starts x0 = (e1, 0, 0) with any depth error up to 2 m: Theorem 4 claims all are
 # tracked. Drawn in whole millimetres so hypothesis shrinks toward the smallest failing |e1|.
 level_depths = st.integers(-2000, 2000).map(lambda mm: mm / 1000.0)

@@ -10,14 +10,18 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
-from hypothesis import example, given
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 
 from analysis import sim_scenarios as SC
 from analysis import simulation as S
 from analysis.params import paper
-from tests.property.strategies import level_depths
+from analysis import sim_checks as C
+from claims._sim_common import on_reference
+from tests.property.strategies import (level_depths, outside_ball_states, pitches_deg,
+                                       sigma_pairs)
 
 P = paper()
 FIXTURE = json.loads((Path(__file__).parents[1] / "fixtures" / "sim_global_counterexamples.json")
@@ -50,3 +54,33 @@ LIMITS = SC.depth_limits(P, P.controller.sigma, t_final=T_FINAL, points=100)
 @given(st.floats(0.0, 0.95, allow_nan=False), st.sampled_from([0, 1]))
 def test_starts_inside_the_depth_limits_are_tracked(fraction, side):
     assert _tracked(fraction * LIMITS[side])
+
+
+@given(st.lists(outside_ball_states, min_size=4, max_size=8))
+def test_55_holds_while_outside_B_r(rows):
+    # dt = 0.001: the wide-box step of the Monte Carlo (its Richardson estimate < 1e-6)
+    b = S.batch(P, x0=np.array(rows), t_final=10.0, dt=0.001, save_every=10)
+    k = C.constants(P, b.sigma, P.disturbance.bound)
+    tr = S.simulate(b)
+    use = tr.completed & (np.linalg.norm(C.initial_ebar(b), axis=1) > k.r)
+    assume(use.any())
+    assert C.ratio_55(tr, k)[use].max() <= 1.0
+
+
+@given(pitches_deg)
+def test_level_depth_starts_at_any_pitch_inside_the_domain_are_tracked(pitch):
+    b = S.batch(P, x0=[0.0, float(np.radians(pitch)), 0.0], t_final=T_FINAL,
+                dt=0.005, save_every=int(T_FINAL / 0.005))
+    assert S.simulate(b).completed[0]
+
+
+@given(sigma_pairs)
+def test_smaller_sigma_attenuates_the_disturbance(pair):
+    # from the reference (e_bar(0) = 0), d_q = 0.5 sin t; dt scaled with sigma (poles ~ 1/sigma)
+    tails = []
+    for sigma in pair:
+        dt = 0.0025 if sigma < 0.05 else 0.005
+        b = S.batch(P, x0=on_reference(P), sigma=sigma, t_final=40.0, dt=dt,
+                    save_every=int(40.0 / dt), t_tail=20.0)
+        tails.append(S.simulate(b).monitor("tail_max_abs_e1")[0])
+    assert (tails[0] < tails[1]) == (pair[0] < pair[1])
