@@ -15,7 +15,8 @@ API (stable; other modules build on it)
   outcome per trajectory (reason, time, state). Samples after an exit hold the
   last accepted state and are masked by `valid`: no NaN or inf is ever returned.
 - `reference_solution(batch, i)`: one trajectory by scipy's solve_ivp (DOP853)
-  on the same right-hand side written in numpy, for accuracy checks.
+  on the same right-hand side written as scalar Python (`closed_loop_rhs`), for
+  accuracy checks and the benchmark's baseline.
 
 The composite controller (56) (for the fuzzy worker): option A was chosen. The
 kernel adds u_table(e1, de1) to (21), where u_table is bilinear interpolation on a
@@ -67,6 +68,9 @@ METHODS = {
     "dop853": _dop853(),
 }
 ORDERS = {"rk4": 4, "dop853": 8}
+for _tableau in METHODS.values():
+    for _a in _tableau:
+        _a.setflags(write=False)
 
 
 @dataclass(frozen=True)

@@ -110,7 +110,14 @@ def global_solvable(ctx):
     return Verdict(
         Status.REFUTED if refuted else Status.HOLDS,
         recomputed={"depth_error_limits_m": [lo, hi], "outcomes": reasons,
-                    "linear_theta0_threshold_m": linear},
+                    "linear_theta0_threshold_m": linear,
+                    "region_of_attraction_tracked_fraction": {
+                        f"sigma={sig:g}": float(ok.mean()) for sig, (ok, _) in roa(ctx).items()},
+                    "region_of_attraction_grid": {"depth_error_m": [float(ROA_DEPTHS[0]),
+                                                                    float(ROA_DEPTHS[-1])],
+                                                  "pitch_deg": [float(np.degrees(ROA_PITCHES[0])),
+                                                                float(np.degrees(ROA_PITCHES[-1]))],
+                                                  "shape": [len(ROA_DEPTHS), len(ROA_PITCHES)]}},
         finding=(f"from a level start the loop tracks only for initial depth errors in "
                  f"[{lo:.3g}, {hi:.3g}] m (sigma = {ctx.params.controller.sigma}); x0 = "
                  f"({hi + step:.5g}, 0, 0) reaches {ex.reason} at t = {ex.time:.3g} s; "
