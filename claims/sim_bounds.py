@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from analysis.sim_checks import STATE_TOL
+from analysis.simulation import REASONS
 from analysis.sim_scenarios import MC_PARTS, MC_SAVE_DT, MC_SEED, Summary
 from claims import Status, Verdict, claim
 from claims._sim_common import MC_SIZE, PRINTED_N2, montecarlo, rest_start, worst
@@ -31,7 +32,7 @@ def _minimal(ctx, values_of) -> dict:
 
 def _case(s: Summary, j: int, k: int) -> dict:
     return {"trajectory": k, "x0": [float(v) for v in s.x0[k]],
-            "exit": int(s.reason[k]), "t_exit": float(s.t_exit[k]),
+            "exit": REASONS[int(s.reason[k])], "t_exit": float(s.t_exit[k]),
             "rerun": f"reproduce claim ID (Monte-Carlo seed {MC_SEED}, trajectory {k})"}
 
 
