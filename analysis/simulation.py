@@ -324,7 +324,8 @@ def simulate(b: Batch) -> Trajectories:
                 c(d.sin_amp, float), c(d.sin_freq, float), c(d.sin_phase, float),
                 c(d.pc_values, float), c(d.pc_width, float), c(lk.grid_e, float),
                 c(lk.grid_de, float), c(lk.values, float), c(radius, float), env,
-                *(c(a, float) for a in METHODS[b.method]), float(b.t0), float(b.dt), b.nsteps, b.save_every, float(b.t_tail), float(b.cos_min),
+                *(c(a, float) for a in METHODS[b.method]), float(b.t0), float(b.dt), b.nsteps,
+                b.save_every, float(b.t_tail), float(b.cos_min),
                 float(b.u_max), xs, us, ds, integ, reason, t_exit, x_exit, n_valid, mon, ratio)
     times = b.t0 + np.arange(nsave) * (b.dt * b.save_every)
     valid = np.arange(nsave)[None, :] < n_valid[:, None]

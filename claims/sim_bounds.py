@@ -78,7 +78,8 @@ def pointwise_47(ctx):
     status, finding, per = judge(s, s.ratio_47, 1.0, "|e1| / bound", "sim-47-pointwise", mc.accurate)
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
-                   evidence={"per_reading": per, "integrator_accuracy": mc.accuracy, "tightness": "worst observed / bound, per reading",
+                   evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
+                             "tightness": "worst observed / bound, per reading",
                              "tolerance": f"bound + {STATE_TOL} (integrator accuracy of e1, "
                                           "established against DOP853)",
                              "sampling": "every RK4 step, sup |theta| over the evaluated stages",
@@ -98,7 +99,8 @@ def integral_49(ctx):
     status, finding, per = judge(s, s.ratio_49, 1.0, "int e1^2 / bound", "sim-49-integral", mc.accurate)
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
-                   evidence={"per_reading": per, "integrator_accuracy": mc.accuracy, "tightness": "worst observed / bound, per reading",
+                   evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
+                             "tightness": "worst observed / bound, per reading",
                              "tolerance": "integrals carried as RK4 states; slack "
                                           f"(sqrt(lhs) + sqrt(t) {STATE_TOL})^2 - lhs",
                              "horizon": "[0, t_exit] (t_exit = 100 s for completed trajectories)",
