@@ -297,3 +297,36 @@ def fig5_tracking(ctx):
                   "tolerance": "tail compared with the disturbance term of (47) (suite constants)",
                   "rerun": "reproduce claim sim-fig5-tracking"},
         figures=("sim_fig5_tracking", "sim_fig5_panels"))
+
+
+@claim(id="finding-tightness", equations=["41", "46", "47", "49", "51", "55"],
+       statement="Not a claim of the paper: how tight each bound is along the Monte-Carlo "
+                 "trajectories (worst observed value / bound, suite's constants).",
+       printed={"claim_of_paper": False})
+def tightness(ctx):
+    mc = montecarlo(ctx)
+    s = mc.summary
+    done = s.completed
+    outside = (s.ebar0 > s.radius[:, 0]) & done
+    ratios = {"(47) |e1| / bound": worst(s.ratio_47[:, 0], done)[0],
+              "(49) int e1^2 / bound": worst(s.ratio_49[:, 0], done)[0],
+              "(46) V / bound (= 1 at t = 0)": worst(s.ratio_46[:, 0], done)[0],
+              "(55) ||e_bar|| / bound outside B_r": worst(s.ratio_55[:, 0], outside)[0],
+              "(51) tail ||e_bar|| / r": worst(s.tail_ebar / s.radius[:, 0], done)[0]}
+    tr, rd = fig5(ctx)
+    k = rd[0]
+    sdl = k.sigma * k.delta * k.lam_min
+    term = float((np.sqrt(k.omega2 / (2 * k.N2 * sdl)) * ctx.params.disturbance.bound)[0])
+    late = tr.times >= 0.5 * tr.batch.t_final
+    tail = float(np.abs(tr.errors()[0, late, 0]).max())
+    valid = all(v <= 1.0 for v in ratios.values())
+    return Verdict(
+        Status.HOLDS if valid else Status.REFUTED,
+        recomputed={**ratios, "fig5_tail_abs_e1_m": tail, "fig5_disturbance_term_47_m": term},
+        finding=("; ".join(f"{name} {v:.2g}" for name, v in ratios.items())
+                 + f"; on Fig. 5 the disturbance term of (47) is {term:.2g} m against a measured "
+                   f"tail |e1| of {tail:.2g} m ({term / tail:.0f}x)"),
+        evidence={"not_a_claim_of_the_paper": True,
+                  "note": "(46)'s ratio is 1 at t = 0 by construction (V(0) on both sides)",
+                  "monte_carlo_completed": int(done.sum()),
+                  "rerun": "reproduce claim finding-tightness"})
