@@ -127,10 +127,12 @@ def sweep(ctx):
 
 
 def roa(ctx):
-    """{sigma: (ok, t_exit)} on ROA_DEPTHS x ROA_PITCHES (x3 = 0), over 30 s."""
+    """{sigma: (ok, t_exit)} on ROA_DEPTHS x ROA_PITCHES (x3 = 0), over 30 s, for ROA_SIGMAS
+    and the parameters' own sigma."""
     def compute():
+        sigmas = sorted(set(ROA_SIGMAS) | {ctx.params.controller.sigma}, reverse=True)
         return {s: SC.roa_map(ctx.params, s, ROA_DEPTHS, ROA_PITCHES)
-                for s in progress(ROA_SIGMAS, "region of attraction")}
+                for s in progress(sigmas, "region of attraction")}
     return ctx.memo("sim.roa", compute)
 
 

@@ -156,8 +156,7 @@ def _linear_threshold(ctx):
 def pitch(ctx):
     s = montecarlo(ctx).summary
     maps = roa(ctx)
-    ok, _ = maps[ctx.params.controller.sigma] if ctx.params.controller.sigma in maps else \
-        next(iter(maps.values()))
+    ok, _ = maps[ctx.params.controller.sigma]
     zero = int(np.argmin(np.abs(ROA_DEPTHS)))
     level_ok = ok[zero]
     max_pitch_deg = float(np.degrees(np.abs(ROA_PITCHES[level_ok])).max()) if level_ok.any() else 0.0
