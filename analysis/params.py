@@ -63,6 +63,18 @@ def _delta(key: str, value: Any) -> float | str:
     return _positive(key, value)
 
 
+def _count(key: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise ParameterError(f"{key} must be a whole number >= 1, got {value!r}")
+    return value
+
+
+def _seed(key: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ParameterError(f"{key} must be a whole number >= 0, got {value!r}")
+    return value
+
+
 def _sign(key: str, value: Any) -> int:
     if isinstance(value, bool) or value not in (1, -1):
         raise ParameterError(f"{key} must be 1 or -1, got {value!r}")
@@ -142,6 +154,9 @@ class Simulation:
     initial_state: tuple[float, ...]
     cos_min: float
     u_max: float
+    mc_size: int
+    mc_seed: int
+    actuator_limit_deg: float
 
 
 @dataclass(frozen=True)
@@ -165,7 +180,8 @@ _SCHEMA: dict[str, tuple[type, dict[str, Any]]] = {
     "proof": (Proof, dict(delta=_delta, mu=_positive)),
     "domain": (Domain, dict(pitch_max=_pitch)),
     "simulation": (Simulation, dict(t_final=_positive, initial_state=_vector(3),
-                                    cos_min=_positive, u_max=_positive)),
+                                    cos_min=_positive, u_max=_positive,
+                                    mc_size=_count, mc_seed=_seed, actuator_limit_deg=_positive)),
     "fuzzy": (Fuzzy, dict(e_range=_positive, edot_range=_positive, u_range=_positive, sign=_sign)),
 }
 

@@ -18,14 +18,12 @@ from claims.eq62_lyapunov import P_PRINTED, _matrix
 from reproduce._progress import progress
 
 PRINTED_N2 = 1.75            # "m11 = 1.75, ..., N2 = 1.75" after (63)
-MC_SIZE = 10_000             # Monte-Carlo trajectories (issue: at least 10^4)
 SWEEP_SIGMAS = (0.2, 0.1, 0.05, 0.025)
 SWEEP_DELTAS = (2.0, "maximise_N2")
 FIG5_DEPTHS = (0.0, 0.05, 0.1, 0.2, 0.25)   # initial depth errors shown beside Fig. 5 [m]
 ROA_SIGMAS = (0.2, 0.1, 0.05)
 ROA_DEPTHS = np.linspace(-0.6, 0.6, 49)
 ROA_PITCHES = np.radians(np.linspace(-85.0, 85.0, 35))
-ACTUATOR_LIMIT_DEG = 20.0    # typical stern-plane limit for vehicles of this class (not the paper's)
 
 
 def readings(ctx, sigma, bound=None):
@@ -67,12 +65,13 @@ class MonteCarlo:
 
 
 def montecarlo(ctx) -> MonteCarlo:
-    """MC_SIZE trajectories (seed SC.MC_SEED, parts SC.MC_PARTS), both readings."""
+    """params.simulation.mc_size trajectories (seed mc_seed, parts SC.MC_PARTS), both readings."""
     def compute():
         chunk = 1_000
         rd, parts, names, acc = None, [], [], {}
-        batches = SC.montecarlo_batches(ctx.params, MC_SIZE, chunk)
-        for name, b in progress(batches, "monte carlo", total=-(-MC_SIZE // chunk)):
+        sim = ctx.params.simulation
+        batches = SC.montecarlo_batches(ctx.params, sim.mc_size, chunk, seed=sim.mc_seed)
+        for name, b in progress(batches, "monte carlo", total=-(-sim.mc_size // chunk)):
             if rd is None or len(rd[0].sigma) != b.size:
                 rd = readings(ctx, b.sigma)
             parts.append(SC.run_and_summarise(b, rd))

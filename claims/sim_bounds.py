@@ -3,7 +3,7 @@
 
 Each is checked on the Monte-Carlo batch (claims._sim_common.montecarlo: 10^4
 trajectories of 100 s, initial states in two boxes, four disturbance shapes with
-sup |theta| <= 0.5, seed analysis.sim_scenarios.MC_SEED), up to each trajectory's
+sup |theta| <= 0.5, seed params.simulation.mc_seed), up to each trajectory's
 exit time, against two readings of the constants ("printed", "suite").
 """
 from __future__ import annotations
@@ -12,9 +12,9 @@ import numpy as np
 
 from analysis.sim_checks import STATE_TOL
 from analysis.simulation import REASONS
-from analysis.sim_scenarios import MC_PARTS, MC_SAVE_DT, MC_SEED, Summary
+from analysis.sim_scenarios import MC_PARTS, MC_SAVE_DT, Summary
 from claims import Status, Verdict, claim
-from claims._sim_common import MC_SIZE, PRINTED_N2, montecarlo, rest_start, worst
+from claims._sim_common import PRINTED_N2, montecarlo, rest_start, worst
 
 # (41) is algebraic in (e_bar, x2, theta): its two sides are sums of O(10) float terms,
 # so a relative excess below 1e-9 is rounding; any real violation seen is O(1e-2) or more.
@@ -33,7 +33,12 @@ def _minimal(ctx, values_of) -> dict:
 def _case(s: Summary, j: int, k: int) -> dict:
     return {"trajectory": k, "x0": [float(v) for v in s.x0[k]],
             "exit": REASONS[int(s.reason[k])], "t_exit": float(s.t_exit[k]),
-            "rerun": f"reproduce claim ID (Monte-Carlo seed {MC_SEED}, trajectory {k})"}
+            "rerun": f"reproduce claim ID (Monte-Carlo trajectory {k} of simulation.mc_seed)"}
+
+
+def _mc(ctx) -> dict:
+    sim = ctx.params.simulation
+    return {"size": sim.mc_size, "seed": sim.mc_seed, "parts": MC_PARTS}
 
 
 def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
@@ -83,7 +88,7 @@ def pointwise_47(ctx):
                              "tolerance": f"bound + {STATE_TOL} (integrator accuracy of e1, "
                                           "established against DOP853)",
                              "sampling": "every RK4 step, sup |theta| over the evaluated stages",
-                             "monte_carlo": {"size": MC_SIZE, "seed": MC_SEED, "parts": MC_PARTS},
+                             "monte_carlo": _mc(ctx),
                              "rerun": "reproduce claim sim-47-pointwise",
                              "hypothesis": "tests/property/test_sim_bounds.py (batches of mixed "
                                            "disturbance shapes, sigma, declared bounds)"},
@@ -104,7 +109,7 @@ def integral_49(ctx):
                              "tolerance": "integrals carried as RK4 states; slack "
                                           f"(sqrt(lhs) + sqrt(t) {STATE_TOL})^2 - lhs",
                              "horizon": "[0, t_exit] (t_exit = 100 s for completed trajectories)",
-                             "monte_carlo": {"size": MC_SIZE, "seed": MC_SEED, "parts": MC_PARTS},
+                             "monte_carlo": _mc(ctx),
                              "rerun": "reproduce claim sim-49-integral",
                              "hypothesis": "tests/property/test_sim_bounds.py"})
 

@@ -7,9 +7,9 @@ from __future__ import annotations
 import numpy as np
 
 from analysis import simulation as S
-from analysis.sim_scenarios import MC_PARTS, MC_SEED
+from analysis.sim_scenarios import MC_PARTS
 from claims import Status, Verdict, claim
-from claims._sim_common import (ACTUATOR_LIMIT_DEG, MC_SIZE, ROA_DEPTHS, ROA_PITCHES,
+from claims._sim_common import (ROA_DEPTHS, ROA_PITCHES,
                                 SWEEP_SIGMAS, depth_limits, fig5, montecarlo, readings, roa,
                                 sweep, worst)
 
@@ -57,7 +57,7 @@ def attractor(ctx):
                                      "ebar0_norm": ebar0, "starts_inside_B_r": inside,
                                      "rerun": "reproduce claim sim-attractor-50-51"},
                   "tail": "max ||e_bar|| over the second half of each run's horizon",
-                  "monte_carlo": {"size": MC_SIZE, "seed": MC_SEED, "parts": MC_PARTS,
+                  "monte_carlo": {"size": ctx.params.simulation.mc_size, "seed": ctx.params.simulation.mc_seed, "parts": MC_PARTS,
                                   "integrator_accuracy": mc.accuracy},
                   "worst_tail_trajectory": k},
         figures=("sim_roa",))
@@ -230,18 +230,19 @@ def attenuation(ctx, sw=None):
 
 @claim(id="finding-actuator-limit", equations=["61c", "64a"],
        statement="Not a claim of the paper: the commanded stern-plane angle u = delta_q stays within "
-                 f"+-{ACTUATOR_LIMIT_DEG:.0f} deg, a typical limit for vehicles of this class.",
-       printed={"claim_of_paper": False, "limit_deg": ACTUATOR_LIMIT_DEG})
+                 "+-simulation.actuator_limit_deg (default 20 deg), a typical limit for vehicles of this class.",
+       printed={"claim_of_paper": False})
 def actuator(ctx):
+    limit = ctx.params.simulation.actuator_limit_deg
     tr, _ = fig5(ctx)
     s = montecarlo(ctx).summary
     peak = float(np.degrees(tr.monitor("max_abs_u")[0]))
     done = s.completed
     deg = np.degrees(s.max_u)
-    within = int((deg[done] <= ACTUATOR_LIMIT_DEG).sum())
+    within = int((deg[done] <= limit).sum())
     late = np.degrees(np.abs(tr.u[0][tr.times >= 10.0])).max()
     gain = ctx.params.controller.gains[0] / ctx.params.controller.sigma**3
-    e_lim = float(np.radians(ACTUATOR_LIMIT_DEG) * abs(ctx.params.model.depth_coef
+    e_lim = float(np.radians(limit) * abs(ctx.params.model.depth_coef
                                                         * ctx.params.model.input_gain) / gain)
     return Verdict(
         Status.CONDITIONAL,
@@ -250,9 +251,10 @@ def actuator(ctx):
                     "mc_median_peak_deg": float(np.median(deg[done]))},
         finding=(f"the Fig. 5 run commands {peak:.0f} deg at t = 0 ({late:.2g} deg after 10 s); only "
                  f"{within} of {int(done.sum())} completed Monte-Carlo runs stay within "
-                 f"+-{ACTUATOR_LIMIT_DEG:.0f} deg: the limit holds only for depth errors below about "
+                 f"+-{limit:g} deg: the limit holds only for depth errors below about "
                  f"{e_lim:.2g} m (n1/sigma^3 e1 alone saturates it)"),
         evidence={"condition": f"|e1(0)| <~ {e_lim:.2g} m, level start", "not_a_claim_of_the_paper": True,
+                  "limit_deg": limit,
                   "u_units": "u of (61c) is the stern-plane command delta_q in rad; shown in degrees",
                   "rerun": "reproduce claim finding-actuator-limit"},
         figures=("sim_fig5_panels",))

@@ -37,8 +37,12 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
-def _seeds(records) -> dict:
-    return {r.id: r.evidence["seed"] for r in records if "seed" in r.evidence}
+def _seeds(records, params) -> dict:
+    """Every seed a verdict depends on: the Monte Carlo's, and any a claim states."""
+    seeds = {"simulation.mc_seed": params.simulation.mc_seed,
+             "hypothesis": "tests only; profile 'ci' is derandomized"}
+    seeds.update({r.id: r.evidence["seed"] for r in records if "seed" in r.evidence})
+    return seeds
 
 
 def build_all(params_path: str | None, out: Path, ctx: Context | None = None) -> Build:
@@ -52,7 +56,7 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None) ->
     records = tuple(run(c, ctx) for c in progress(all_claims(), "claims "))
     figures = tuple(all_figures())
     images = {f.name: _png(f.draw(ctx)) for f in progress(figures, "figures")}
-    prov = provenance(params, _seeds(records))
+    prov = provenance(params, _seeds(records, params))
     out = Path(out).resolve()
     out.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{out.name}-", dir=out.parent))

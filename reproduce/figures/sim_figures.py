@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from claims._sim_common import (ACTUATOR_LIMIT_DEG, FIG5_DEPTHS, ROA_DEPTHS, ROA_PITCHES,
+from claims._sim_common import (FIG5_DEPTHS, ROA_DEPTHS, ROA_PITCHES,
                                 fig5, fig5_family, roa, sweep)
 from reproduce.figures import figure
 
@@ -46,7 +46,7 @@ def tracking(ctx) -> Figure:
 
 
 @figure("sim_fig5_panels", caption="Beside Figure 5: pitch angle, commanded stern-plane angle "
-        f"(degrees; dashed: a typical +-{ACTUATOR_LIMIT_DEG:.0f} deg limit, not from the paper), and V(t) "
+        "(degrees; dashed: the actuator limit simulation.actuator_limit_deg, not from the paper), and V(t) "
         "of (37) against the bound (46), for the exact P of (16) and the printed P of (63).")
 def panels(ctx) -> Figure:
     tr, rd = fig5(ctx)
@@ -58,7 +58,7 @@ def panels(ctx) -> Figure:
     ax = fig.add_subplot(1, 3, 2)
     ax.semilogx(tr.times[1:], np.degrees(tr.u[0, 1:]), lw=0.8)
     for sgn in (-1, 1):
-        ax.axhline(sgn * ACTUATOR_LIMIT_DEG, ls="--", color="k", lw=0.7)
+        ax.axhline(sgn * ctx.params.simulation.actuator_limit_deg, ls="--", color="k", lw=0.7)
     ax.set_title(f"u(0) = {np.degrees(tr.u[0, 0]):.0f} deg", fontsize=9)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("stern plane delta_q [deg]")
