@@ -12,8 +12,8 @@ FLOOR = 1e-16  # plotted floor for log axes (V reaches the integrator's noise fl
 
 
 @figure("sim_fig5_tracking", caption="Figure 5 rebuilt: tracking error x1 - sin 0.1t under (21) with "
-        "d_q = 0.5 sin t, sigma = 0.1, from x0 = params.simulation.initial_state (0.1 m depth offset, "
-        "level, chosen: the paper gives none). Right: the same for level starts with other initial "
+        "the parameters' disturbance and sigma (paper: d_q = 0.5 sin t, sigma = 0.1), from x0 = "
+        "simulation.initial_state (default 0.1 m depth offset, level; chosen: the paper gives none). Right: the same for level starts with other initial "
         "depth errors; a cross marks a run stopped where |cos x2| -> 0.")
 def tracking(ctx) -> Figure:
     tr, _ = fig5(ctx)
