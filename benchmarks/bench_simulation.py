@@ -5,10 +5,11 @@ d_q = 0.5 sin t, sigma = 0.1). Each method gets the cheapest setting whose max
 |x1 - x1_ref| (1-s samples) on a check sample, the CHECK most violent starts plus CHECK
 others, is <= 1e-6 (x1_ref: DOP853 at rtol = atol = 1e-12):
 - kernel, RK4 and DOP853's 8th-order weights at a fixed step from STEPS;
-- kernel, DOP853 weights with a two-step schedule: the fixed step on [0, T1], then a
-  restart (Batch.t0) from the states at T1 with a larger step, the cheapest passing
-  (T1 in SWITCHES, step) -- the violent transient sets the small step, the forced
-  response after it does not need it;
+- kernel, DOP853 weights with a step schedule: the fixed step on [0, T1], then restarts
+  (Batch.t0) from the states at each switch time with a larger step, built greedily: at
+  each switch time in SWITCHES the largest step from STEPS that still passes the check -- the violent transient sets the small step, the forced
+  response after it does not need it (the fast closed-loop poles, |lambda| ~ 11/s at
+  sigma = 0.1, bound every explicit step near DOP853's stability limit);
 - solve_ivp (DOP853, adaptive), rtol from RTOLS, atol = rtol/100, scalar Python RHS
   (simulation.closed_loop_rhs), over the first LOOP trajectories of the same batch.
 Prints the time per trajectory of each and the ratios (target >= 1000 on 2 cores).
@@ -33,7 +34,7 @@ STEPS = {  # candidate fixed steps per method, largest first; 1/dt integer: samp
     "rk4": (0.02, 0.015625, 0.0125, 0.01, 0.008, 0.00625, 0.005, 0.004),
     "dop853": (0.5, 0.25, 0.2, 0.125, 0.1, 0.0625, 0.05, 0.04, 0.03125, 0.025, 0.02),
 }
-SWITCHES = (1.0, 2.0, 5.0)  # step schedule: restart times after which a larger step may do
+SWITCHES = (1.0, 2.0, 5.0, 10.0, 20.0)  # step schedule: restart times after which a larger step may do
 RTOLS = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7)
 TARGET = 1e-6   # matched accuracy: max |dx1| [m]
 REPEATS = 3     # timings: least of this many runs, for the kernel and the loop alike
@@ -60,10 +61,16 @@ def main(batch: int = 10_000, loop: int = 20) -> float:
                     t_final=t_final)
         return S.simulate(dataclasses.replace(b, t0=t0))
 
-    def scheduled(dt1, t1, dt2, x):
-        first = run("dop853", dt1, x, 0.0, t1)
-        second = run("dop853", dt2, first.x[:, -1], t1, 100.0 - t1)
-        return np.concatenate([first.x[:, :-1, 0], second.x[:, :, 0]], axis=1)
+    def scheduled(stages, x):
+        """stages: ((t_start, dt), ...) from t = 0; x1 at the 1-s samples over [0, 100]."""
+        ends = [t for t, _ in stages[1:]] + [100.0]
+        parts = []
+        for (start, dt), end in zip(stages, ends):
+            tr = run("dop853", dt, x, start, end - start)
+            x = tr.x[:, -1]
+            parts.append(tr.x[:, :, 0] if end == 100.0 else tr.x[:, :-1, 0])
+        return np.concatenate(parts, axis=1)
+
 
     chosen = {}
     for method, steps in STEPS.items():
@@ -72,17 +79,13 @@ def main(batch: int = 10_000, loop: int = 20) -> float:
             if err <= TARGET:
                 chosen[method] = (dt, err)
                 break
-    dt1 = chosen["dop853"][0]
-    schedule = (dt1, 100.0, dt1, chosen["dop853"][1])   # (dt1, t1, dt2, error): no switch
-    for t1 in SWITCHES:
-        for dt2 in STEPS["dop853"]:
-            if dt2 <= dt1:
-                break
-            err = np.abs(scheduled(dt1, t1, dt2, sample) - ref).max()
+    stages, schedule_err = ((0.0, chosen["dop853"][0]),), chosen["dop853"][1]
+    for t in SWITCHES:
+        for dt in [d for d in STEPS["dop853"] if d > stages[-1][1]]:  # largest first
+            trial = stages + ((t, dt),)
+            err = np.abs(scheduled(trial, sample) - ref).max()
             if err <= TARGET:
-                cost = t1 / dt1 + (100.0 - t1) / dt2
-                if cost < schedule[1] / schedule[0] + (100.0 - schedule[1]) / schedule[2]:
-                    schedule = (dt1, t1, dt2, err)
+                stages, schedule_err = trial, err
                 break
     for rtol in RTOLS:
         err = np.abs(np.array([_ivp(probe, i, rtol, rtol / 100, times) for i in range(len(sample))])
@@ -104,19 +107,18 @@ def main(batch: int = 10_000, loop: int = 20) -> float:
     run(next(iter(chosen)), 0.1, x0[:2], 0.0, 1.0)  # load the compiled kernel outside the timing
     kernel = {m: best_of(REPEATS, lambda m=m, dt=dt: run(m, dt, x0), batch)
               for m, (dt, _) in chosen.items()}
-    kernel["dop853 schedule"] = best_of(REPEATS, lambda: scheduled(*schedule[:3], x0), batch)
+    kernel["dop853 schedule"] = best_of(REPEATS, lambda: scheduled(stages, x0), batch)
     full = S.batch(p, x0=x0, save_every=100)
     ivp = best_of(REPEATS, lambda: [_ivp(full, i, ivp_rtol, ivp_rtol / 100, times)
                                     for i in range(loop)], loop)
 
     print(f"threads: {numba.get_num_threads()}; batch {batch} x 100 s; matched max |dx1| <= {TARGET}")
     rows = {**{m: (f"dt = {dt:g}", err) for m, (dt, err) in chosen.items()},
-            "dop853 schedule": (f"dt = {schedule[0]:g} to {schedule[1]:g} s, then {schedule[2]:g}",
-                                schedule[3])}
+            "dop853 schedule": (", ".join(f"{dt:g} from {t:g} s" for t, dt in stages), schedule_err)}
     for method, (steps, err) in rows.items():
-        print(f"kernel {method:16s} {steps:28s} check error {err:.2e}  "
+        print(f"kernel {method:16s} {steps:44s} check error {err:.2e}  "
               f"{kernel[method] * 1e6:9.1f} us/trajectory  ratio {ivp / kernel[method]:6.0f}x")
-    print(f"solve_ivp DOP853  rtol = {ivp_rtol:<22g} check error {ivp_err:.2e}  {ivp * 1e6:9.1f} "
+    print(f"solve_ivp DOP853  rtol = {ivp_rtol:<38g} check error {ivp_err:.2e}  {ivp * 1e6:9.1f} "
           f"us/trajectory (loop of {loop})")
     best = min(kernel.values())
     print(f"best ratio: {ivp / best:.0f}x (target 1000x)")
