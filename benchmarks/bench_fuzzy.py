@@ -7,31 +7,18 @@ Run: python benchmarks/bench_fuzzy.py [batch] [skfuzzy_evaluations]
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 import time
 import warnings
 
 import numpy as np
 
 from analysis import fuzzy as F
-from analysis import fuzzy_rules as R
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository root, for tests/
+from tests.skfuzzy_oracle import simulation as skfuzzy_simulation  # noqa: E402
 
 POINTS = 601  # scikit-fuzzy universe: spacing 1/300, the term peaks are samples
-
-
-def skfuzzy_simulation(points: int = POINTS):
-    import skfuzzy
-    from skfuzzy import control as ctrl
-    u = np.linspace(-1.0, 1.0, points)
-    e, d = ctrl.Antecedent(u, "e"), ctrl.Antecedent(u, "edot")
-    out = ctrl.Consequent(u, "u", defuzzify_method="centroid")
-    for var in (e, d, out):
-        for k, name in enumerate(R.TERMS):
-            c = F.PEAKS[k]
-            var[name] = skfuzzy.trimf(u, [c - F.WIDTH, c, c + F.WIDTH])
-    table = F.default_rules().table
-    rules = [ctrl.Rule(d[R.TERMS[i]] & e[R.TERMS[j]], out[R.term(table[i][j])])
-             for i in range(len(R.TERMS)) for j in range(len(R.TERMS))]
-    return ctrl.ControlSystemSimulation(ctrl.ControlSystem(rules))
 
 
 def main(batch: int = 100_000, evaluations: int = 100) -> float:
@@ -46,7 +33,7 @@ def main(batch: int = 100_000, evaluations: int = 100) -> float:
         times.append(time.perf_counter() - t0)
     ours = min(times) / batch
 
-    sim = skfuzzy_simulation()
+    sim = skfuzzy_simulation(POINTS)
     sampled = np.empty(evaluations)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)  # scikit-fuzzy's own np.maximum call

@@ -6,31 +6,16 @@ difference is the sampled output set, bounded by `sampled_centroid_bound(dx)`.
 import numpy as np
 import pytest
 
-skfuzzy = pytest.importorskip("skfuzzy")
-ctrl = pytest.importorskip("skfuzzy.control")
+pytest.importorskip("skfuzzy.control")
 
 from analysis import fuzzy as F  # noqa: E402
-from analysis import fuzzy_rules as R  # noqa: E402
+from tests.skfuzzy_oracle import simulation as _build  # noqa: E402
 
 # scikit-fuzzy 0.5 calls np.maximum with three positional arguments (its own deprecation)
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
 POINTS = 601  # spacing 1/300: every peak k/3 and half-grade point k/3 + 1/6 is a sample
 DX = 2.0 / (POINTS - 1)
-
-
-def _build(points):
-    u = np.linspace(-1.0, 1.0, points)
-    e, d = ctrl.Antecedent(u, "e"), ctrl.Antecedent(u, "edot")
-    out = ctrl.Consequent(u, "u", defuzzify_method="centroid")
-    for var in (e, d, out):
-        for k, name in enumerate(R.TERMS):
-            c = F.PEAKS[k]
-            var[name] = skfuzzy.trimf(u, [c - F.WIDTH, c, c + F.WIDTH])
-    table = F.default_rules().table
-    rules = [ctrl.Rule(d[R.TERMS[i]] & e[R.TERMS[j]], out[R.term(table[i][j])])
-             for i in range(len(R.TERMS)) for j in range(len(R.TERMS))]
-    return ctrl.ControlSystemSimulation(ctrl.ControlSystem(rules))
 
 
 @pytest.fixture(scope="module")
