@@ -79,19 +79,26 @@ class SweepResult:
                          for d, s in zip(self.disturbed, self.still)])
 
     def rate_ratio(self) -> np.ndarray:
-        """(C, B) composite decay rate / feedback-only decay rate (0 where not completed)."""
-        return np.array([np.where(s.completed, s.rate / self.baseline_still.rate, 0.0)
+        """(C, B) composite decay rate / feedback-only decay rate (0 where not comparable)."""
+        return np.array([_ratio(s.rate, self.baseline_still.rate, s.completed & self.baseline_still.completed)
                          for s in self.still])
 
     def ise_ratio(self) -> np.ndarray:
-        """(C, B) composite ISE after t1 / feedback-only ISE (inf-free: 0 where not completed)."""
-        return np.array([np.where(d.completed, d.ise / self.baseline.ise, 0.0)
+        """(C, B) composite ISE after t1 / feedback-only ISE (0 where not comparable)."""
+        return np.array([_ratio(d.ise, self.baseline.ise, d.completed & self.baseline.completed)
                          for d in self.disturbed])
 
     def settle_ratio(self) -> np.ndarray:
-        """(C, B) composite settling time / feedback-only settling time."""
-        return np.array([np.where(d.completed, d.settle / self.baseline.settle, 0.0)
+        """(C, B) composite settling time / feedback-only settling time (0 where not comparable)."""
+        return np.array([_ratio(d.settle, self.baseline.settle, d.completed & self.baseline.completed)
                          for d in self.disturbed])
+
+    def incomparable(self) -> int:
+        """Runs where (21) alone left the domain or its measure is 0: no ratio is defined there,
+        and the rate ratio 0 keeps such a configuration from counting as an improvement."""
+        base = self.baseline.completed & self.baseline_still.completed
+        return int((~base | (self.baseline_still.rate <= 0) | (self.baseline.ise <= 0)
+                    | (self.baseline.settle <= 0)).sum())
 
     def improves(self) -> np.ndarray:
         """(C,) the configuration improves convergence in the sense of SweepSpec."""
@@ -102,6 +109,11 @@ class SweepResult:
         """(C,) total number of exits from B_r after t1, over all runs."""
         return np.array([int(d.exits.sum() + s.exits.sum())
                          for d, s in zip(self.disturbed, self.still)])
+
+
+def _ratio(num: np.ndarray, den: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """num / den where ok and den > 0, else 0 (finite everywhere)."""
+    return np.divide(num, den, out=np.zeros(np.shape(num)), where=ok & (den > 0))
 
 
 def run_sweep(params: Params, radius: float, spec: SweepSpec | None = None,

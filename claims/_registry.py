@@ -130,12 +130,23 @@ def get(claim_id: str) -> Claim:
         raise KeyError(f"no claim {claim_id!r}; known: {', '.join(sorted(_CLAIMS))}") from None
 
 
-def run(c: Claim, ctx: Context) -> Record:
+def run(c: Claim, ctx: Context, *, contain: bool = False) -> Record:
     """Evaluate a claim (once per context) and validate its verdict into a Record.
 
-    No NaN or inf passes: the record must serialise as strict JSON.
+    No NaN or inf passes: the record must serialise as strict JSON. With contain=True
+    (audits of other parameters) a check that raises becomes an `inconclusive` record
+    naming the error, so one claim cannot stop a whole audit; pytest never contains.
     """
-    return ctx.memo(f"record:{c.id}", lambda: _evaluate(c, ctx))
+    try:
+        return ctx.memo(f"record:{c.id}", lambda: _evaluate(c, ctx))
+    except Exception as exc:
+        if not contain:
+            raise
+        return Record(id=c.id, equations=c.equations, statement=c.statement, printed=c.printed,
+                      recomputed=None, status=Status.INCONCLUSIVE,
+                      evidence={"finding": f"the check could not be evaluated for these parameters: "
+                                           f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}",
+                                "error": type(exc).__name__})
 
 
 _SHARED: dict[str | None, Context] = {}

@@ -140,6 +140,7 @@ def convergence(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = N
                               "with the paper's d_q; settling: time to stay within 5 % of r",
                   "baseline_rate_fitted": fitted, "baseline_rate_linear": res.baseline_linear,
                   "baseline_ise": res.baseline.ise.tolist(), "choices": CHOICES,
+                  "incomparable_runs": res.incomparable(),
                   "axis_linear_model": "decay rate of the loop with u_fuzzy replaced by its axis "
                                        "slopes at e = 0; a heuristic only: the Mamdani map is "
                                        "conewise linear there, not differentiable",

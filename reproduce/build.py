@@ -53,7 +53,8 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None) ->
     """
     ctx = ctx or Context(load(params_path))
     params = ctx.params
-    records = tuple(run(c, ctx) for c in progress(all_claims(), "claims "))
+    records = tuple(run(c, ctx, contain=not ctx.is_default)
+                    for c in progress(all_claims(), "claims "))
     figures = tuple(all_figures())
     images = {f.name: _png(f.draw(ctx)) for f in progress(figures, "figures")}
     prov = provenance(params, _seeds(records, params))

@@ -81,3 +81,14 @@ def test_system_command_checks_a_shipped_file(capsys):
     path = res.files("analysis").joinpath("systems/textbook.toml")
     main(["system", str(path)])
     assert "v0-23abc (23a, 23b, 23c): holds" in capsys.readouterr().out
+
+
+def test_a_failing_check_is_contained_in_an_audit_only():
+    from claims import Claim
+    from claims._registry import Status
+    boom = Claim(id="boom", equations=("0",), statement="s", printed=None,
+                 check=lambda ctx: 1 / 0)
+    audit = Context(paper().replace({"controller": {"sigma": 0.2}}))
+    with pytest.raises(ZeroDivisionError):
+        run(boom, Context(paper()))
+    assert run(boom, audit, contain=True).status is Status.INCONCLUSIVE
