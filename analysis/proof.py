@@ -216,7 +216,9 @@ def attractor_51(a: sp.Matrix, sigma_value, r2, w1, w2) -> dict:
     vals, vecs = np.linalg.eigh(sym)
     v = sp.Matrix([sp.nsimplify(round(float(x), 4)) for x in vecs[:, -1]])
     growth = sp.nsimplify((v.T * (a + a.T) * v)[0] / sigma_value)  # d||e||^2/dt at e = v, theta = 0
+    defined = r2 > 0 and w1 > 0 and w2 > 0  # else (50) gives no ball (N2 <= 0 or P indefinite)
+    radius = sp.sqrt(r2 * w2 / w1) if defined else None
     return {"direction": [str(x) for x in v], "d_norm2_dt_at_direction": str(growth),
             "leaves_B_r": bool(growth > 0), "top_eigenvalue_sym_A": float(vals[-1]),
-            "corrected_radius": float(sp.sqrt(r2 * w2 / w1)),
-            "corrected_radius_exact": str(sp.sqrt(r2 * w2 / w1))}
+            "corrected_radius": float(radius) if defined else None,
+            "corrected_radius_exact": str(radius) if defined else None}

@@ -28,6 +28,11 @@ class ClaimError(RuntimeError):
     """A claim's check returned something that cannot be a verdict."""
 
 
+class Inapplicable(Exception):
+    """Raised by a check whose claim is undefined for the parameters (e.g. N2 <= 0, so the
+    bounds of Theorem 4 do not exist); `run` records it as `inconclusive` with the reason."""
+
+
 @dataclass(frozen=True)
 class Verdict:
     """What a claim's check computed.
@@ -139,6 +144,10 @@ def run(c: Claim, ctx: Context, *, contain: bool = False) -> Record:
     """
     try:
         return ctx.memo(f"record:{c.id}", lambda: _evaluate(c, ctx))
+    except Inapplicable as exc:
+        return Record(id=c.id, equations=c.equations, statement=c.statement, printed=c.printed,
+                      recomputed=None, status=Status.INCONCLUSIVE,
+                      evidence={"finding": f"not applicable: {exc}"})
     except Exception as exc:
         if not contain:
             raise

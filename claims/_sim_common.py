@@ -14,6 +14,7 @@ import numpy as np
 from analysis import sim_checks as C
 from analysis import sim_scenarios as SC
 from analysis import simulation as S
+from claims import Inapplicable
 from claims.eq62_lyapunov import P_PRINTED, _matrix
 from reproduce._progress import progress
 
@@ -30,8 +31,14 @@ def readings(ctx, sigma, bound=None):
     """(suite, printed) BoundConstants for per-trajectory sigma, shape (B,)."""
     p = ctx.params
     bound = p.disturbance.bound if bound is None else bound
-    return (C.constants(p, sigma, bound, label="suite"),
-            C.constants(p, sigma, bound, P=_matrix(P_PRINTED), N2=PRINTED_N2, label="printed"))
+    suite = C.constants(p, sigma, bound, label="suite")
+    if suite.lam_min <= 0 or (suite.N2 <= 0).any():
+        raise Inapplicable(
+            f"Theorem 4 does not apply: {'P_pd is not positive definite (A_pvc not Hurwitz)' if suite.lam_min <= 0 else ''}"
+            f"{'; ' if suite.lam_min <= 0 and (suite.N2 <= 0).any() else ''}"
+            f"{f'N2 = {float(suite.N2.min()):.4g} <= 0 at the chosen delta' if (suite.N2 <= 0).any() else ''}"
+            "; the bounds (41)-(55) are undefined (see claims n2-22a, hurwitz-62)")
+    return (suite, C.constants(p, sigma, bound, P=_matrix(P_PRINTED), N2=PRINTED_N2, label="printed"))
 
 
 def fig5(ctx):
@@ -111,6 +118,9 @@ def sweep(ctx):
             for rule in SWEEP_DELTAS:
                 k = C.constants(p, b.sigma, p.disturbance.bound, delta=rule)
                 sdl = k.sigma * k.delta * k.lam_min
+                if k.lam_min <= 0 or k.N2[0] <= 0:
+                    raise Inapplicable(f"N2 = {float(k.N2[0]):.4g} at sigma = {s}, delta = {rule} "
+                                       f"(lambda_min = {k.lam_min:.4g}): (47) has no bound there")
                 term = np.sqrt(k.omega2 / (2 * k.N2 * sdl)) * p.disturbance.bound
                 out["sigma"].append(s)
                 out["delta_rule"].append(str(rule))

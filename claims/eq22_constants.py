@@ -153,7 +153,9 @@ def tau(ctx, printed=TAU_PRINTED):
     s, d = ctx.params.controller.sigma, k.delta
     candidates = {"2 sigma delta": 2 * s * d, "4 sigma": 4 * s, "r = sqrt(N1/N2)": k.r,
                   "omega1": k.omega1, "omega2": k.omega2, "sigma delta": s * d,
-                  "alpha*/2": k.alpha_star / 2, "sqrt(omega2/omega1) r": (k.omega2 / k.omega1) ** 0.5 * k.r}
+                  "alpha*/2": k.alpha_star / 2}
+    if k.omega1 > 0 and k.omega2 > 0:
+        candidates["sqrt(omega2/omega1) r"] = (k.omega2 / k.omega1) ** 0.5 * k.r
     matching = sorted(n for n, v in candidates.items() if agrees(printed, v))
     return Verdict(
         Status.INCONCLUSIVE, recomputed=candidates,

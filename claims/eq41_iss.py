@@ -44,8 +44,8 @@ def sigma(ctx, printed=SIGMA_PRINTED):
        printed="input-to-state stability")
 def iss(ctx):
     k = constants(ctx)
-    gain = (k.omega2 / (2 * k.N2 * k.omega1)) ** 0.5 if k.N2 > 0 else None
     ok = k.N2 > 0 and k.omega1 > 0
+    gain = (k.omega2 / (2 * k.N2 * k.omega1)) ** 0.5 if ok else None
     return Verdict(
         Status.CONDITIONAL if ok else Status.REFUTED, recomputed={"N2": k.N2, "ultimate_gain": gain},
         finding=(f"V is an ISS-Lyapunov function in (e_bar, eta): ||y_total|| <= beta + {gain:.4g} sup||theta||, "
@@ -66,6 +66,11 @@ def attenuation(ctx):
     n2_best = 1 / (16 * (c * s**3 * sp.Rational(k.p_norm)) ** 2) - sp.Rational(1, 4)
     limit = sp.limit(n2_best, s, 0, "+")
     fixed = vehicle_constants(ctx.params.replace({"proof": {"delta": "maximise_N2"}}))
+    if k.lam_min <= 0 or fixed.N2 <= 0:
+        return Verdict(Status.REFUTED, recomputed={"kappa_P": kappa, "N2_best_at_sigma": fixed.N2},
+                       finding=("P_pd is not positive definite (A_pvc not Hurwitz)" if k.lam_min <= 0 else
+                                f"N2 <= 0 for every delta at sigma = {ctx.params.controller.sigma}")
+                       + ": (47) gives no bound to attenuate", evidence={"exact": False})
     floor = (kappa / (2 * fixed.N2)) ** 0.5 * ctx.params.disturbance.bound
     ok = limit == sp.oo
     return Verdict(

@@ -84,7 +84,9 @@ def p50(ctx):
         finding=(f"B_r is not forward invariant: at e_bar = r*{found['direction']}/|.| (theta = 0) "
                  f"d||e_bar||^2/dt = {found['d_norm2_dt_at_direction']}*r^2/|.|^2 > 0, so V' < 0 outside B_r "
                  f"does not keep trajectories in B_r; (50) gives the invariant, attracting set "
-                 f"{{V <= omega2 r^2}}, inside the ball of radius r sqrt(omega2/omega1) = {found['corrected_radius']:.4g}"
+                 f"{{V <= omega2 r^2}}, inside the ball of radius r sqrt(omega2/omega1) = "
+                 + (f"{found['corrected_radius']:.4g}" if found["corrected_radius"] is not None
+                    else "(undefined: N2 <= 0 or P_pd indefinite)")
                  if found["leaves_B_r"] else "B_r is forward invariant for these gains"),
         evidence={"exact": True, "corrected": "every B_R, R > r, is reached in finite time "
                   "(at most V(t0)/(N2 R^2 - N1)); the global final attractor that (50) proves is "

@@ -37,6 +37,22 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
+def _draw(fig, ctx):
+    """The figure; in an audit of other parameters, a figure that cannot be drawn there is
+    replaced by a panel that says why (on the paper's defaults every figure must draw)."""
+    try:
+        return fig.draw(ctx)
+    except Exception as exc:
+        if ctx.is_default:
+            raise
+        from matplotlib.figure import Figure
+        out = Figure(figsize=(8, 2))
+        out.text(0.02, 0.5, f"{fig.name}: not drawn for these parameters\n"
+                            f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}",
+                 va="center", fontsize=9)
+        return out
+
+
 def _seeds(records, params) -> dict:
     """Every seed a verdict depends on: the Monte Carlo's, and any a claim states."""
     seeds = {"simulation.mc_seed": params.simulation.mc_seed,
@@ -56,7 +72,7 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None) ->
     records = tuple(run(c, ctx, contain=not ctx.is_default)
                     for c in progress(all_claims(), "claims "))
     figures = tuple(all_figures())
-    images = {f.name: _png(f.draw(ctx)) for f in progress(figures, "figures")}
+    images = {f.name: _png(_draw(f, ctx)) for f in progress(figures, "figures")}
     prov = provenance(params, _seeds(records, params))
     out = Path(out).resolve()
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -66,3 +66,9 @@ def test_inapplicable_theorem_is_a_verdict_not_an_error():
     ctx = _with({"controller": {"gains": [3.0, 1.0, 1.0]}})
     statuses = {c: run(get(c), ctx).status for c in ("hurwitz-62", "lambda-16", "n2-22a")}
     assert statuses["hurwitz-62"] is Status.REFUTED and statuses["lambda-16"] is Status.REFUTED
+
+
+@pytest.mark.parametrize("claim_id", ["sim-47-pointwise", "sim-fig5-tracking", "sim-attenuation-N2"])
+def test_bounds_of_an_inapplicable_theorem_are_not_applicable(claim_id):
+    record = run(get(claim_id), _with({"controller": {"gains": [3.0, 1.0, 1.0]}}))
+    assert (record.status, record.finding.startswith("not applicable")) == (Status.INCONCLUSIVE, True)
