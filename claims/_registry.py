@@ -122,9 +122,11 @@ def _import_all() -> None:
 
 
 def all_claims() -> list[Claim]:
-    """Every registered claim, ordered by module then definition."""
+    """Every registered claim, ordered by module name then definition (whatever order
+    the modules were first imported in, e.g. by tests)."""
     _import_all()
-    return list(_CLAIMS.values())
+    modules = sorted({c.module for c in _CLAIMS.values()})
+    return sorted(_CLAIMS.values(), key=lambda c: modules.index(c.module))
 
 
 def get(claim_id: str) -> Claim:

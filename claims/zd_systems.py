@@ -91,7 +91,7 @@ def v0_verdict(spec, pre=None) -> Verdict:
                        evidence={"counterexample": {"eta": "any small eta along the unstable eigenvector"},
                                  "method": "Lyapunov's indirect method"})
     cert = gc.certificate
-    base = {"solver": cert.solver, "solver_status": cert.status, "seconds": cert.seconds,
+    base = {"solver": cert.solver, "solver_status": cert.status,
             "n_monomials": cert.n_monomials}
     if not cert.verified:
         return Verdict(Status.INCONCLUSIVE, recomputed=base,

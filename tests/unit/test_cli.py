@@ -92,3 +92,8 @@ def test_a_failing_check_is_contained_in_an_audit_only():
     with pytest.raises(ZeroDivisionError):
         run(boom, Context(paper()))
     assert run(boom, audit, contain=True).status is Status.INCONCLUSIVE
+
+
+def test_claim_order_does_not_depend_on_import_order():
+    modules = [c.module for c in all_claims()]
+    assert modules == sorted(modules)
