@@ -114,3 +114,33 @@ fuzzy_choices = st.builds(FuzzyParams, e_range=st.sampled_from([0.125, 0.25, 0.5
                           edot_range=st.sampled_from([0.625, 2.5, 10.0]),
                           u_range=st.sampled_from([0.3, 1.0, 3.0]), sign=st.sampled_from([1, -1]))
 # ------------------------------------------------------------------------------------
+
+
+# --- zero dynamics (section owned by tests/property/test_zd_bounds.py) ---------------
+# States, disturbances and phases for the shipped systems with zero dynamics.
+from analysis.systems import shipped_system  # noqa: E402  (section-local import)
+
+# A box for the textbook system, whose certified constants hold on all of R^3.
+GLOBAL_BOX = 3.0
+
+
+def box_point(name):
+    spec = shipped_system(name)
+    box = spec.box
+    coords = [st.floats(float(box[s][0]), float(box[s][1])) if s in box
+              else st.floats(-GLOBAL_BOX, GLOBAL_BOX) for s in spec.system.states]
+    return st.tuples(*coords)
+
+
+def thetas(name):
+    p = shipped_system(name).system.q.shape[1]
+    return st.tuples(*[st.floats(-2.0, 2.0)] * p)
+
+
+def initial_states(name):
+    n = shipped_system(name).system.n
+    return st.tuples(*[st.floats(-0.01, 0.01)] * n)
+
+
+phases = st.floats(0.0, 2 * np.pi)
+# ------------------------------------------------------------------------------------

@@ -9,16 +9,14 @@ from functools import cache
 import numpy as np
 import sympy as sp
 from hypothesis import assume, given, settings
-from hypothesis import strategies as st
 
 from analysis.systems import shipped_system
 from analysis.zd_check import SLACK, bound_47, bound_49, closed_loop, gap_41, simulate
 from analysis.zd_constants import _r, general_constants
 from analysis.zero_dynamics import normal_form
+from tests.property.strategies import box_point, initial_states, phases, thetas
 
 NAMES = ("textbook", "heave_pitch")
-# A box for the textbook system, whose certified constants hold on all of R^3.
-GLOBAL_BOX = 3.0
 
 
 @cache
@@ -37,25 +35,6 @@ def gap_function(name):
             sp.lambdify([cl.nf.spec.system.states, cl.theta], scale, "numpy"))
 
 
-def box_point(name):
-    spec = shipped_system(name)
-    box = spec.box
-    coords = [st.floats(float(box[s][0]), float(box[s][1])) if s in box
-              else st.floats(-GLOBAL_BOX, GLOBAL_BOX) for s in spec.system.states]
-    return st.tuples(*coords)
-
-
-def thetas(name):
-    p = shipped_system(name).system.q.shape[1]
-    return st.tuples(*[st.floats(-2.0, 2.0)] * p)
-
-
-def initial_states(name):
-    n = shipped_system(name).system.n
-    return st.tuples(*[st.floats(-0.01, 0.01)] * n)
-
-
-phases = st.floats(0.0, 2 * np.pi)
 
 
 def _check_41(name, x, th):
