@@ -1,14 +1,14 @@
 """Theorem 4's conclusions on the shipped systems with zero dynamics, by hypothesis:
-(41) pointwise on the domain, and (47), (49) along DOP853 trajectories.
-
-The strategies are local: tests/property/strategies.py (the simulation worker's
-module) did not exist when these were written; they belong there once it does.
+(41) pointwise on the domain, and (47), (49) along DOP853 trajectories, for each
+shipped system (strategies: the zero-dynamics section of tests/property/strategies.py).
 """
 from functools import cache
 
 import numpy as np
+import pytest
 import sympy as sp
 from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from analysis.systems import shipped_system
 from analysis.zd_check import SLACK, bound_47, bound_49, closed_loop, gap_41, simulate
@@ -43,14 +43,10 @@ def _check_41(name, x, th):
     assert gap(np.array(x), np.array(th)) <= 1e-9 * (1 + scale(np.array(x), np.array(th)))
 
 
-@given(x=box_point("textbook"), th=thetas("textbook"))
-def test_41_holds_pointwise_textbook(x, th):
-    _check_41("textbook", x, th)
-
-
-@given(x=box_point("heave_pitch"), th=thetas("heave_pitch"))
-def test_41_holds_pointwise_heave_pitch(x, th):
-    _check_41("heave_pitch", x, th)
+@pytest.mark.parametrize("name", NAMES)
+@given(data=st.data())
+def test_41_holds_pointwise(name, data):
+    _check_41(name, data.draw(box_point(name)), data.draw(thetas(name)))
 
 
 def _trajectory(name, x0, phase):
@@ -61,29 +57,17 @@ def _trajectory(name, x0, phase):
     return cl, tr, float(np.sqrt(bound @ bound))
 
 
+@pytest.mark.parametrize("name", NAMES)
 @settings(max_examples=4)
-@given(x0=initial_states("textbook"), phase=phases)
-def test_47_pointwise_bound_textbook(x0, phase):
-    cl, tr, sup = _trajectory("textbook", x0, phase)
+@given(data=st.data())
+def test_47_pointwise_bound(name, data):
+    cl, tr, sup = _trajectory(name, data.draw(initial_states(name)), data.draw(phases))
     assert np.all(np.abs(tr.e1) <= bound_47(cl, tr, sup) * (1 + SLACK))
 
 
+@pytest.mark.parametrize("name", NAMES)
 @settings(max_examples=4)
-@given(x0=initial_states("textbook"), phase=phases)
-def test_49_integral_bound_textbook(x0, phase):
-    cl, tr, _ = _trajectory("textbook", x0, phase)
-    assert np.all(tr.int_e1sq <= bound_49(cl, tr) * (1 + SLACK))
-
-
-@settings(max_examples=3)
-@given(x0=initial_states("heave_pitch"), phase=phases)
-def test_47_pointwise_bound_heave_pitch(x0, phase):
-    cl, tr, sup = _trajectory("heave_pitch", x0, phase)
-    assert np.all(np.abs(tr.e1) <= bound_47(cl, tr, sup) * (1 + SLACK))
-
-
-@settings(max_examples=3)
-@given(x0=initial_states("heave_pitch"), phase=phases)
-def test_49_integral_bound_heave_pitch(x0, phase):
-    cl, tr, _ = _trajectory("heave_pitch", x0, phase)
+@given(data=st.data())
+def test_49_integral_bound(name, data):
+    cl, tr, _ = _trajectory(name, data.draw(initial_states(name)), data.draw(phases))
     assert np.all(tr.int_e1sq <= bound_49(cl, tr) * (1 + SLACK))
