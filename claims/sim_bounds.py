@@ -46,7 +46,9 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
     """Verdict parts from per-trajectory values (B, J) that must stay <= limit per reading,
     judged on the trajectories that stay in the domain.
 
-    holds: every reading within limit; corrected: the printed reading fails and the
+    holds: every reading within limit on every trajectory; conditional: the same, but
+    only on the trajectories that stay in the controller's domain, some having left it
+    (the bounds are claimed for all); corrected: the printed reading fails and the
     suite's holds; refuted: the suite's reading fails as well; inconclusive: the
     integrator's accuracy estimate exceeds the tolerance the bounds are granted.
     """
@@ -61,7 +63,8 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
         if value > limit:
             fails[label] = value
     suite_ok = "suite" not in fails
-    status = (Status.INCONCLUSIVE if not accurate else Status.HOLDS if not fails else
+    within = Status.HOLDS if every.all() else Status.CONDITIONAL
+    status = (Status.INCONCLUSIVE if not accurate else within if not fails else
               Status.CORRECTED if suite_ok else Status.REFUTED)
     parts = [f"{lab}: worst {what} {per[lab]['worst']:.3g}" for lab in s.labels]
     finding = (f"{'; '.join(parts)} over the {int(every.sum())} of {len(s.reason)} Monte-Carlo "

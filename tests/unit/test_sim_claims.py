@@ -93,3 +93,13 @@ def test_depth_limits_move_with_sigma(sigma):
     # the global claim's counterexample is computed, not typed in: it moves with sigma
     base = SC.depth_limits(P, P.controller.sigma, points=100)
     assert SC.depth_limits(P, sigma, points=100)[1] != base[1]
+
+
+def test_47_is_only_conditional_when_some_trajectory_leaves_the_domain():
+    sigma = np.full(2, P.controller.sigma)
+    rd = (C.constants(P, sigma, P.disturbance.bound, label="suite"),
+          C.constants(P, sigma, P.disturbance.bound, label="printed"))
+    x0 = np.array([[0.05, 0.0, 0.0], [1.0, 0.0, 0.0]])  # the second demands |z'| > u0
+    s = SC.run_and_summarise(S.batch(P, x0=x0, t_final=5.0, dt=0.005, save_every=20), rd)
+    assert (bool(s.completed.all()), judge(s, s.ratio_47, 1.0, "ratio", "sim-47-pointwise")[0]) == (
+        False, Status.CONDITIONAL)
