@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from analysis import bounds
-from analysis.lie import relative_degree, xi_map, lie
+from analysis.lie import phi_xi
 from analysis.lyapunov import companion, eigen_bounds, lyapunov_exact
 from analysis.model import System, exact, vehicle
 from analysis.params import Params
@@ -44,14 +44,6 @@ class VehicleConstants:
     omega1: float
     omega2: float
     alpha_star: float
-
-
-def phi_xi(system: System, sigma) -> sp.Matrix:
-    """Eq. (22d): row i is sigma^i * d(L_f^{i-1} h)/dX q*_j."""
-    r = relative_degree(system).r
-    xi = xi_map(system, r)
-    p = system.q.shape[1]
-    return sp.Matrix(r, p, lambda i, j: sigma ** (i + 1) * lie(xi[i], system.q[:, j], system.states))
 
 
 def sup_norm_on_domain(matrix: sp.Matrix, system: System, pitch_max) -> sp.Expr:

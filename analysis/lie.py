@@ -60,6 +60,14 @@ def controller(system: System, gains, sigma, y: tuple[sp.Symbol, ...]) -> sp.Exp
     return (-lf[r] + v) / rd.decoupling
 
 
+def phi_xi(system: System, sigma) -> sp.Matrix:
+    """Eq. (22d): row i is sigma^i * d(L_f^{i-1} h)/dX q*_j, shape (r, p)."""
+    r = relative_degree(system).r
+    xi = xi_map(system, r)
+    p = system.q.shape[1]
+    return sp.Matrix(r, p, lambda i, j: sigma ** (i + 1) * lie(xi[i], system.q[:, j], system.states))
+
+
 def error_dynamics_residual(system: System, gains, sigma) -> tuple[sp.Matrix, sp.Matrix]:
     """Residual of (34b): sigma * d(e_bar)/dt - A_pvc e_bar - Phi_xi theta.
 
@@ -80,7 +88,7 @@ def error_dynamics_residual(system: System, gains, sigma) -> tuple[sp.Matrix, sp
     ydot = {y[k]: y[k + 1] for k in range(r)}
     dedt = sp.Matrix([lie(ebar[i], xdot, system.states)
                       + sum(sp.diff(ebar[i], yk) * ydot[yk] for yk in y[:r]) for i in range(r)])
-    phi_xi = sp.Matrix(r, p, lambda i, j: sigma ** (i + 1) * lie(xi[i], system.q[:, j], system.states))
+    phi = phi_xi(system, sigma)
     a = companion([sp.sympify(n) for n in gains])
-    residual = (sigma * dedt - a * ebar - phi_xi * theta).applyfunc(sp.simplify)
-    return residual, phi_xi
+    residual = (sigma * dedt - a * ebar - phi * theta).applyfunc(sp.simplify)
+    return residual, phi

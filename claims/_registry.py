@@ -147,17 +147,18 @@ def run(c: Claim, ctx: Context, *, contain: bool = False) -> Record:
     try:
         return ctx.memo(f"record:{c.id}", lambda: _evaluate(c, ctx))
     except Inapplicable as exc:
-        return Record(id=c.id, equations=c.equations, statement=c.statement, printed=c.printed,
-                      recomputed=None, status=Status.INCONCLUSIVE,
-                      evidence={"finding": f"not applicable: {exc}"})
+        return _inconclusive(c, f"not applicable: {exc}")
     except Exception as exc:
         if not contain:
             raise
-        return Record(id=c.id, equations=c.equations, statement=c.statement, printed=c.printed,
-                      recomputed=None, status=Status.INCONCLUSIVE,
-                      evidence={"finding": f"the check could not be evaluated for these parameters: "
-                                           f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}",
-                                "error": type(exc).__name__})
+        first = str(exc).splitlines()[0] if str(exc) else ""
+        return _inconclusive(c, "the check could not be evaluated for these parameters: "
+                                f"{type(exc).__name__}: {first}", error=type(exc).__name__)
+
+
+def _inconclusive(c: Claim, finding: str, **evidence) -> Record:
+    return Record(id=c.id, equations=c.equations, statement=c.statement, printed=c.printed,
+                  recomputed=None, status=Status.INCONCLUSIVE, evidence={"finding": finding, **evidence})
 
 
 _SHARED: dict[str | None, Context] = {}

@@ -4,10 +4,10 @@ import sympy as sp
 
 from analysis import bounds
 from analysis.constants import vehicle_constants
-from analysis.lie import error_dynamics_residual, relative_degree
 from analysis.model import exact, vehicle
 from analysis.printed import agrees, half_unit
 from claims import Status, Verdict, claim
+from claims.eq3_normal_form import _rd, closed_loop
 from claims.eq62_lyapunov import P_PRINTED, _matrix
 
 M11_PRINTED = 1.75
@@ -30,17 +30,15 @@ def _delta_note(k):
        printed=None)
 def phi_xi(ctx):
     k = constants(ctx)
-    c = ctx.params.controller
-    _, via_closed_loop = ctx.memo("errdyn", lambda: error_dynamics_residual(
-        vehicle(ctx.params), [exact(n) for n in c.gains], exact(c.sigma)))
-    same = (via_closed_loop - k.phi_xi).applyfunc(sp.simplify) == sp.zeros(*k.phi_xi.shape)
+    residual, _ = closed_loop(ctx)  # (34b) with this Phi_xi plugged in
+    same = residual == sp.zeros(*residual.shape)
     return Verdict(
         Status.HOLDS if same else Status.REFUTED,
         recomputed={"Phi_xi": [str(v) for v in k.phi_xi], "sup": str(k.phi_xi_sup),
                     "sup_float": float(k.phi_xi_sup)},
         finding=(f"Phi_xi = {list(k.phi_xi)}, sup ||Phi_xi|| = {k.phi_xi_sup} = {float(k.phi_xi_sup):.4g} "
-                 f"on |x2| <= {ctx.params.domain.pitch_max:.4g}; (22d) agrees with the closed-loop derivation"
-                 if same else "(22d) differs from the Phi_xi the closed loop produces"),
+                 f"on |x2| <= {ctx.params.domain.pitch_max:.4g}; with it the closed-loop residual of (34b) vanishes"
+                 if same else "with (22d) the closed-loop residual of (34b) does not vanish"),
         evidence={"exact": True, "domain": f"|x2| <= {ctx.params.domain.pitch_max}",
                   "note": "the p = 1 disturbance enters only the x3 equation, so only row r is nonzero"})
 
@@ -49,7 +47,7 @@ def phi_xi(ctx):
        statement="Phi_eta(sigma) of (22e) for the vehicle.", printed=None)
 def phi_eta(ctx):
     system = vehicle(ctx.params)
-    r = ctx.memo("relative_degree", lambda: relative_degree(system)).r
+    r = _rd(ctx).r
     empty = system.n - r == 0
     return Verdict(
         Status.HOLDS if empty else Status.INCONCLUSIVE,

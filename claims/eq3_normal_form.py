@@ -12,6 +12,13 @@ def _rd(ctx):
     return ctx.memo("relative_degree", lambda: relative_degree(vehicle(ctx.params)))
 
 
+def closed_loop(ctx):
+    """(residual of (34b), Phi_xi of (22d)) for the vehicle under (21), once per run."""
+    c = ctx.params.controller
+    return ctx.memo("errdyn", lambda: error_dynamics_residual(
+        vehicle(ctx.params), [exact(n) for n in c.gains], exact(c.sigma)))
+
+
 @claim(id="reldeg-3", equations=["3"],
        statement="The vehicle (61) has relative degree r = 3 for all X in R^3.",
        printed={"r": 3, "domain": "all X"}, expect="refuted")
@@ -71,9 +78,7 @@ def diffeo(ctx):
                  "with Phi_xi as in (22d).",
        printed="sigma*ebar' = A_pvc*ebar + Phi_xi*(theta_d + theta_u)")
 def errdyn(ctx):
-    c = ctx.params.controller
-    residual, phi = ctx.memo("errdyn", lambda: error_dynamics_residual(
-        vehicle(ctx.params), [exact(n) for n in c.gains], exact(c.sigma)))
+    residual, phi = closed_loop(ctx)
     ok = residual == sp.zeros(*residual.shape)
     return Verdict(
         Status.HOLDS if ok else Status.REFUTED,

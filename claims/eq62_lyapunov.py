@@ -10,7 +10,7 @@ P_PRINTED = [[3.5, 2.5, 0.25], [2.5, 4.75, 1.5], [0.25, 1.5, 1.0]]
 A_PRINTED = [[0, 1, 0], [0, 0, 1], [-1.5, -1.5, -1.5]]
 
 
-def _a(ctx):
+def a_pvc(ctx):
     return companion([exact(n) for n in ctx.params.controller.gains])
 
 
@@ -23,7 +23,7 @@ def _matrix(rows):
        statement="A_pvc with n1 = n2 = n3 = 1.5 is as printed in (62) and is Hurwitz.",
        printed=A_PRINTED)
 def hurwitz(ctx, printed=A_PRINTED):
-    a = _a(ctx)
+    a = a_pvc(ctx)
     minors = hurwitz_minors([exact(n) for n in ctx.params.controller.gains])
     stable = all(m > 0 for m in minors)
     matches = a == _matrix(printed)
@@ -44,7 +44,7 @@ def hurwitz(ctx, printed=A_PRINTED):
        statement="The printed P_pd solves A_pvc^T P + P A_pvc = -I for the A_pvc of (62).",
        printed=P_PRINTED, expect="corrected")
 def lyapunov(ctx, printed=P_PRINTED):
-    a = _a(ctx)
+    a = a_pvc(ctx)
     printed = _matrix(printed)
     residual = a.T * printed + printed * a + sp.eye(3)
     ok = residual == sp.zeros(3, 3)
@@ -72,7 +72,7 @@ def lyapunov(ctx, printed=P_PRINTED):
        statement="P_pd is positive definite, with eigenvalues lambda_min, lambda_max used in (44), (47).",
        printed=None)
 def eigenvalues(ctx):
-    solved = lyapunov_exact(_a(ctx))
+    solved = lyapunov_exact(a_pvc(ctx))
     eig = eigen_bounds(solved)
     printed = eigen_bounds(_matrix(P_PRINTED))
     pd = is_positive_definite(solved)

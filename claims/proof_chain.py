@@ -2,11 +2,11 @@
 import sympy as sp
 
 from analysis import proof
-from analysis.lyapunov import companion, lyapunov_exact
+from analysis.lyapunov import lyapunov_exact
 from analysis.model import exact
 from claims import Status, Verdict, claim
 from claims.eq22_constants import constants
-from claims.eq62_lyapunov import P_PRINTED, _matrix
+from claims.eq62_lyapunov import P_PRINTED, _matrix, a_pvc
 
 
 def _verdict(steps, finding_ok, corrected=None):
@@ -25,7 +25,7 @@ def _verdict(steps, finding_ok, corrected=None):
        statement="V1 = sigma delta e'Pe satisfies V1' <= -(delta - (2 delta ||Phi_xi|| ||P||)^2)||e||^2 + ||theta||^2/4.",
        printed="(38)")
 def p38(ctx):
-    a = companion([exact(n) for n in ctx.params.controller.gains])
+    a = a_pvc(ctx)
     sigma = exact(ctx.params.controller.sigma)
     with_solution = proof.v1_identity(a, lyapunov_exact(a), sigma)
     with_printed = proof.v1_identity(a, _matrix(P_PRINTED), sigma)
@@ -75,7 +75,7 @@ def p49(ctx):
        printed="(50)-(51)", expect="corrected")
 def p50(ctx):
     k = constants(ctx)
-    a = companion([exact(n) for n in ctx.params.controller.gains])
+    a = a_pvc(ctx)
     found = proof.attractor_51(a, exact(ctx.params.controller.sigma), sp.Rational(k.r) ** 2,
                                sp.Rational(k.omega1), sp.Rational(k.omega2))
     status = Status.CORRECTED if found["leaves_B_r"] else Status.HOLDS

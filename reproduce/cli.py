@@ -37,9 +37,8 @@ def main(argv: list[str] | None = None) -> int:
             result = build_all(args.params, out)
             if args.params is None and args.out is None:
                 update_readme(result.records)
-            counts = {}
-            for r in result.records:
-                counts[r.status.value] = counts.get(r.status.value, 0) + 1
+            from reproduce.writers import summary
+            counts = {k: v for k, v in summary(result.records).items() if v}
             print(f"wrote {result.layout.out}: {len(result.records)} claims "
                   f"({', '.join(f'{k} {v}' for k, v in sorted(counts.items()))}), "
                   f"{len(result.figures)} figures")
