@@ -13,7 +13,7 @@ import warnings
 
 import numpy as np
 
-from analysis import fuzzy as F
+from analysis.fuzzy import inference as F
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository root, for tests/
 from tests.skfuzzy_oracle import simulation as skfuzzy_simulation  # noqa: E402

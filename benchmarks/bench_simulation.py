@@ -25,9 +25,9 @@ import numba
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from analysis import sim_scenarios as SC
-from analysis import simulation as S
-from analysis.sim_checks import initial_ebar
+from analysis.simulation import scenarios as SC
+from analysis.simulation import core as S
+from analysis.simulation.measures import initial_ebar
 from analysis.params import paper
 
 STEPS = {  # candidate fixed steps per method, largest first; 1/dt integer: samples each second

@@ -15,7 +15,7 @@ import time
 
 import sympy as sp
 
-from analysis.zd_constants import v0_program
+from analysis.systems.constants import v0_program
 from reproduce._progress import progress
 
 SIZES = [(1, 1), (2, 1), (3, 1), (4, 1), (5, 1), (6, 1), (2, 2), (3, 2), (4, 2)]

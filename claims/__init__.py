@@ -5,7 +5,7 @@ them. pytest collects every claim as an item (see `claims/conftest.py`), and the
 report writers in `reproduce/` read the same registry.
 """
 from claims._registry import (Claim, ClaimError, Context, Inapplicable, Record, Status, Verdict,
-                              all_claims, claim, get, run, shared_context)
+                              all_claims, by_equation, claim, get, run, shared_context)
 
 __all__ = ["Claim", "ClaimError", "Context", "Inapplicable", "Record", "Status", "Verdict",
-           "all_claims", "claim", "get", "run", "shared_context"]
+           "all_claims", "by_equation", "claim", "get", "run", "shared_context"]

@@ -81,12 +81,22 @@ class Record:
                 "status": self.status.value, "evidence": self.evidence}
 
 
-class Context:
-    """Parameters plus a memo of derived objects shared by the claims of one run."""
+def silent(items, label: str, total: int | None = None):
+    """The default progress reporter: yields the items, reports nothing."""
+    return items
 
-    def __init__(self, params: Params, *, is_default: bool | None = None):
+
+class Context:
+    """Parameters plus a memo of derived objects shared by the claims of one run.
+
+    progress : callable(items, label, total=None) -> iterable, wrapped around each long
+        loop of a claim (the CLI passes a terminal bar; pytest and library use are silent).
+    """
+
+    def __init__(self, params: Params, *, is_default: bool | None = None, progress=silent):
         from analysis.params import paper
         self.params = params
+        self.progress = progress
         self.is_default = (params == paper()) if is_default is None else is_default
         self._memo: dict[str, Any] = {}
 
@@ -115,18 +125,29 @@ def claim(*, id: str, equations: tuple[str, ...] | list[str], statement: str, pr
 
 
 def _import_all() -> None:
+    """Import every claim module below claims/ (subpackages included; private `_` modules
+    and conftest are helpers, not claims)."""
     import claims
-    for info in sorted(pkgutil.iter_modules(claims.__path__), key=lambda i: i.name):
-        if not info.name.startswith("_") and info.name != "conftest":
-            importlib.import_module(f"claims.{info.name}")
+    for info in pkgutil.walk_packages(claims.__path__, prefix="claims."):
+        leaf = info.name.rsplit(".", 1)[-1]
+        if not info.ispkg and not leaf.startswith("_") and leaf != "conftest":
+            importlib.import_module(info.name)
 
 
 def all_claims() -> list[Claim]:
-    """Every registered claim, ordered by module name then definition (whatever order
-    the modules were first imported in, e.g. by tests)."""
+    """Every registered claim, ordered by module file name (leaf names are unique across
+    the subpackages) then definition, whatever order the modules were first imported in."""
     _import_all()
-    modules = sorted({c.module for c in _CLAIMS.values()})
+    modules = sorted({c.module for c in _CLAIMS.values()}, key=lambda m: m.rsplit(".", 1)[-1])
     return sorted(_CLAIMS.values(), key=lambda c: modules.index(c.module))
+
+
+def by_equation(equation: str) -> list[Claim]:
+    """The claims that check `equation` ("47" matches 47 and its parts 47a, 47b; "(47)" too)."""
+    eq = equation.strip().strip("()").lower()
+    return [c for c in all_claims()
+            if any(e.lower() == eq or (e.lower().startswith(eq) and e[len(eq):].isalpha())
+                   for e in c.equations)]
 
 
 def get(claim_id: str) -> Claim:

@@ -27,7 +27,7 @@ def _context(config) -> Context:
 class ClaimFile(pytest.File):
     def collect(self):
         for c in all_claims():
-            if c.module == f"claims.{self.path.stem}":
+            if c.module == _module_name(self.path):
                 yield ClaimItem.from_parent(self, name=c.id, claim=c)
 
 
@@ -66,11 +66,17 @@ class ClaimItem(pytest.Item):
         return self.path, line, f"claim {self.claim.id} ({', '.join(self.claim.equations)})"
 
 
+def _module_name(path) -> str:
+    """claims/proof/eq41_iss.py -> claims.proof.eq41_iss."""
+    parts = path.with_suffix("").parts
+    return ".".join(parts[len(parts) - 1 - parts[::-1].index("claims"):])
+
+
 def _dump(record) -> str:
     return json.dumps(record.to_json(), indent=2, sort_keys=True)
 
 
 def pytest_collect_file(parent, file_path):
-    if (file_path.suffix == ".py" and file_path.parent.name == "claims"
+    if (file_path.suffix == ".py" and "claims" in file_path.parent.parts
             and not file_path.name.startswith(("_", "conftest"))):
         return ClaimFile.from_parent(parent, path=file_path)

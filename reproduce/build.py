@@ -67,7 +67,7 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None) ->
 
     `ctx` lets a caller reuse claim results already computed for the same parameters.
     """
-    ctx = ctx or Context(load(params_path))
+    ctx = ctx or Context(load(params_path), progress=progress)
     params = ctx.params
     records = tuple(run(c, ctx, contain=not ctx.is_default)
                     for c in progress(all_claims(), "claims "))
@@ -108,8 +108,8 @@ def update_readme(records, readme: Path = README) -> bool:
 
 def system_report(system_path: str, params_path: str | None) -> str:
     """The zero-dynamics checks of a user's system file, one block per check."""
-    from analysis.systems import load as load_system
-    from claims.zd_systems import system_verdicts
+    from analysis.systems.files import load as load_system
+    from claims.systems.zd_systems import system_verdicts
     spec = load_system(system_path)
     lines = [f"system: {spec.name}"]
     for suffix, eqs, statement, verdict in system_verdicts(spec, load(params_path).reference):
@@ -120,4 +120,4 @@ def system_report(system_path: str, params_path: str | None) -> str:
 
 def one_claim(claim_id: str, params_path: str | None):
     params = load(params_path)
-    return run(get(claim_id), Context(params))
+    return run(get(claim_id), Context(params, progress=progress))

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from analysis.params import ParameterError
-from analysis.systems import SystemFileError
+from analysis.systems.files import SystemFileError
 from reproduce.paths import DEFAULT_OUT
 
 
@@ -22,9 +22,12 @@ def _parser() -> argparse.ArgumentParser:
     one.add_argument("id")
     one.add_argument("--params", metavar="FILE")
     system = sub.add_parser("system", help="check Theorem 4's zero-dynamics hypotheses on your system file")
-    system.add_argument("file", help="TOML system file (layout: analysis/systems.py, examples: analysis/systems/)")
+    system.add_argument("file", help="TOML system file (layout: analysis/systems/files.py, examples: analysis/systems/*.toml)")
     system.add_argument("--params", metavar="FILE", help="for the reference of the tracking check")
-    sub.add_parser("list", help="list the claims")
+    listing = sub.add_parser("list", help="list the claims (id, equations, module)")
+    listing.add_argument("--equation", metavar="EQ",
+                         help="only the claims that check this equation, e.g. 47 or 64b "
+                              "(47 also matches 47a)")
     return parser
 
 
@@ -53,9 +56,13 @@ def main(argv: list[str] | None = None) -> int:
             from reproduce.build import system_report
             print(system_report(args.file, args.params))
         else:
-            from claims import all_claims
-            for c in all_claims():
-                print(f"{c.id:28s} {', '.join(c.equations)}")
+            from claims import all_claims, by_equation
+            claims = all_claims() if args.equation is None else by_equation(args.equation)
+            if not claims:
+                print(f"reproduce: error: no claim checks equation {args.equation!r}", file=sys.stderr)
+                return 2
+            for c in claims:
+                print(f"{c.id:28s} {', '.join(c.equations):24s} {c.module}")
     except (ParameterError, SystemFileError) as exc:
         print(f"reproduce: error: {exc}", file=sys.stderr)
         return 2

@@ -1,14 +1,14 @@
 """scikit-fuzzy as an independent oracle for the Mamdani inference (tests and benchmarks only).
 
 The same seven triangular terms and Table 1 (with its lost cell repaired) as
-analysis.fuzzy, on a sampled universe of `points` values in [-1, 1].
+analysis.fuzzy.inference, on a sampled universe of `points` values in [-1, 1].
 """
 import numpy as np
 import skfuzzy
 from skfuzzy import control as ctrl
 
-from analysis import fuzzy as F
-from analysis import fuzzy_rules as R
+from analysis.fuzzy import inference as F
+from analysis.fuzzy import rules as R
 
 
 def simulation(points: int):

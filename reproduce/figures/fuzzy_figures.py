@@ -10,10 +10,10 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 
-from analysis import composite as C
-from analysis.fuzzy import PEAKS, fuzzy_params, memberships
-from analysis.fuzzy_rules import TERMS
-from claims.fuzzy_composite import radius, sweep, table
+from analysis.fuzzy import composite as C
+from analysis.fuzzy.inference import PEAKS, fuzzy_params, memberships
+from analysis.fuzzy.rules import TERMS
+from claims.fuzzy.fuzzy_composite import radius, sweep, table
 from reproduce.figures import figure
 
 

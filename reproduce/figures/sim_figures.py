@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from claims._sim_common import (FIG5_DEPTHS, ROA_DEPTHS, ROA_PITCHES,
+from claims.dynamic._sim_common import (FIG5_DEPTHS, ROA_DEPTHS, ROA_PITCHES,
                                 fig5, fig5_family, roa, sweep)
 from reproduce.figures import figure
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from claims.zd_systems import analysed
-from analysis.systems import shipped_system
-from analysis.zd_check import bound_47, closed_loop, simulate
+from claims.systems.zd_systems import analysed
+from analysis.systems.files import shipped_system
+from analysis.systems.check import bound_47, closed_loop, simulate
 from reproduce.figures import figure
 
 SYSTEMS = ("textbook", "heave_pitch")

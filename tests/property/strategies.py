@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import strategies as st
 
-from analysis import disturbances as D
+from analysis.simulation import disturbances as D
 
 # --- simulation ---------------------------------------------------------------------
 SIM_DT = 0.01          # the simulation module's default step
@@ -98,7 +98,7 @@ level_depths = st.integers(-2000, 2000).map(lambda mm: mm / 1000.0)
 
 
 # --- fuzzy (section owned by tests/property/test_fuzzy_props.py) --------------------
-from analysis.fuzzy import N_TERMS, FuzzyParams  # noqa: E402  (section-local import)
+from analysis.fuzzy.inference import N_TERMS, FuzzyParams  # noqa: E402  (section-local import)
 
 fuzzy_inputs = st.floats(-1.5, 1.5, allow_nan=False)     # normalised inputs, past both edges
 fuzzy_levels = st.lists(st.floats(0.0, 1.0, allow_nan=False), min_size=N_TERMS,
@@ -118,7 +118,7 @@ fuzzy_choices = st.builds(FuzzyParams, e_range=st.sampled_from([0.125, 0.25, 0.5
 
 # --- zero dynamics (section owned by tests/property/test_zd_bounds.py) ---------------
 # States, disturbances and phases for the shipped systems with zero dynamics.
-from analysis.systems import shipped_system  # noqa: E402  (section-local import)
+from analysis.systems.files import shipped_system  # noqa: E402  (section-local import)
 
 # A box for the textbook system, whose certified constants hold on all of R^3.
 GLOBAL_BOX = 3.0

@@ -6,10 +6,10 @@ section's bounded disturbances (the same generator as the simulation issue's tes
 import numpy as np
 from hypothesis import given
 
-from analysis import composite as C
-from analysis import fuzzy as F
-from analysis.constants import vehicle_constants
-from analysis.fuzzy import FuzzyParams
+from analysis.fuzzy import composite as C
+from analysis.fuzzy import inference as F
+from analysis.symbolic.constants import vehicle_constants
+from analysis.fuzzy.inference import FuzzyParams
 from analysis.params import paper
 from tests.property.strategies import (disturbance_batch, fuzzy_choices, fuzzy_inputs,
                                        fuzzy_levels, fuzzy_near_states, fuzzy_outside_states)

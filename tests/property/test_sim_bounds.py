@@ -15,14 +15,14 @@ import numpy as np
 import pytest
 from hypothesis import assume, given
 
-from analysis import disturbances as D
-from analysis import sim_checks as C
-from analysis import sim_scenarios as SC
-from analysis import simulation as S
+from analysis.simulation import disturbances as D
+from analysis.simulation import measures as C
+from analysis.simulation import scenarios as SC
+from analysis.simulation import core as S
 from analysis.params import paper
-from claims._sim_common import PRINTED_N2
-from claims.eq62_lyapunov import P_PRINTED, _matrix
-from claims.sim_bounds import REL_TOL_41
+from claims.dynamic._sim_common import PRINTED_N2
+from claims.model.eq62_lyapunov import P_PRINTED, _matrix
+from claims.dynamic.sim_bounds import REL_TOL_41
 from tests.property.strategies import SIM_DT, SIM_T_FINAL, sim_examples
 
 P = paper()
@@ -35,7 +35,7 @@ def _readings(sigma: float, bound: float):
             C.constants(P, [sigma], bound, P=_matrix(P_PRINTED), N2=PRINTED_N2, label="printed"))
 
 
-def _summary(example, save_every=10) -> SC.Summary:
+def _summary(example, save_every=10) -> C.Summary:
     sigma, bound, x0, dist = example
     rd = tuple(k.repeat(len(x0)) for k in _readings(sigma, bound))
     b = S.batch(P, x0=x0, sigma=sigma, disturbance=dist, t_final=SIM_T_FINAL, dt=SIM_DT,

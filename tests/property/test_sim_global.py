@@ -3,7 +3,7 @@
 The paper's claim is refuted: hypothesis, drawing e1 in whole millimetres, shrinks a
 failure to the smallest failing |e1|, kept in tests/fixtures/sim_global_counterexamples.json
 (rerun with `reproduce claim sim-global-solvable`). What holds is tracking inside the
-depth limits that analysis.sim_scenarios.depth_limits finds.
+depth limits that analysis.simulation.scenarios.depth_limits finds.
 """
 from __future__ import annotations
 
@@ -15,11 +15,11 @@ import pytest
 from hypothesis import assume, example, given
 from hypothesis import strategies as st
 
-from analysis import sim_scenarios as SC
-from analysis import simulation as S
+from analysis.simulation import scenarios as SC
+from analysis.simulation import core as S
 from analysis.params import paper
-from analysis import sim_checks as C
-from claims._sim_common import on_reference
+from analysis.simulation import measures as C
+from claims.dynamic._sim_common import on_reference
 from tests.property.strategies import (level_depths, outside_ball_states, pitches_deg,
                                        sigma_pairs)
 

@@ -10,10 +10,10 @@ import sympy as sp
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from analysis.systems import shipped_system
-from analysis.zd_check import SLACK, bound_47, bound_49, closed_loop, gap_41, simulate
-from analysis.zd_constants import _r, general_constants
-from analysis.zero_dynamics import normal_form
+from analysis.systems.files import shipped_system
+from analysis.systems.check import SLACK, bound_47, bound_49, closed_loop, gap_41, simulate
+from analysis.systems.constants import _r, general_constants
+from analysis.systems.zero_dynamics import normal_form
 from tests.property.strategies import box_point, initial_states, phases, thetas
 
 NAMES = ("textbook", "heave_pitch")

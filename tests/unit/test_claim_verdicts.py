@@ -7,9 +7,9 @@ import pytest
 
 from analysis.params import paper
 from claims import Context, Status, get, run
-from claims import eq22_constants as k
-from claims import eq62_lyapunov as lyap
-from claims import eq64_lie_derivatives as lie
+from claims.proof import eq22_constants as k
+from claims.model import eq62_lyapunov as lyap
+from claims.model import eq64_lie_derivatives as lie
 
 CTX = Context(paper())
 

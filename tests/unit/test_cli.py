@@ -44,7 +44,7 @@ def test_claim_prints_its_evidence(capsys):
     assert capsys.readouterr().out.startswith("n1-23e (23e): holds")
 
 
-SPINE = [c for c in all_claims() if c.module.startswith("claims.eq")]
+SPINE = [c for c in all_claims() if c.module.rsplit(".", 1)[-1].startswith("eq")]
 
 
 def _json(ctx):
@@ -78,7 +78,7 @@ def test_bad_system_file_one_line_exit_2(tmp_path, capsys):
 
 def test_system_command_checks_a_shipped_file(capsys):
     from importlib import resources as res
-    path = res.files("analysis").joinpath("systems/textbook.toml")
+    path = res.files("analysis.systems").joinpath("textbook.toml")
     main(["system", str(path)])
     assert "v0-23abc (23a, 23b, 23c): holds" in capsys.readouterr().out
 
@@ -95,5 +95,24 @@ def test_a_failing_check_is_contained_in_an_audit_only():
 
 
 def test_claim_order_does_not_depend_on_import_order():
-    modules = [c.module for c in all_claims()]
-    assert modules == sorted(modules)
+    leaves = [c.module.rsplit(".", 1)[-1] for c in all_claims()]
+    assert leaves == sorted(leaves)
+
+
+@pytest.mark.parametrize("equation, expected", [("47", "sim-47-pointwise"), ("(64b)", "lie-64b"),
+                                                ("64", "lie-64f"), ("22c", "proof-41")])
+def test_list_by_equation_finds_the_check(capsys, equation, expected):
+    assert main(["list", "--equation", equation]) == 0
+    ids = [line.split()[0] for line in capsys.readouterr().out.splitlines()]
+    assert expected in ids
+
+
+def test_list_by_equation_excludes_other_equations(capsys):
+    main(["list", "--equation", "4"])
+    ids = [line.split()[0] for line in capsys.readouterr().out.splitlines()]
+    assert "sim-47-pointwise" not in ids and "hurwitz-62" not in ids
+
+
+def test_list_by_unknown_equation_is_an_error(capsys):
+    assert main(["list", "--equation", "99"]) == 2
+    assert "99" in capsys.readouterr().err

@@ -1,12 +1,12 @@
-"""analysis.fuzzy: parameters, memberships, the exact centroid, the Mamdani map."""
+"""analysis.fuzzy.inference: parameters, memberships, the exact centroid, the Mamdani map."""
 import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from analysis import fuzzy as F
-from analysis import fuzzy_rules as R
+from analysis.fuzzy import inference as F
+from analysis.fuzzy import rules as R
 from analysis.params import ParameterError
 
 BAD_PARAMS = [  # (field, value, fragment of the message)

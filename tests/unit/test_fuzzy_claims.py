@@ -1,12 +1,12 @@
 """The fuzzy claims change verdict on a wrong printed table or other fuzzy choices."""
 import pytest
 
-from analysis.composite_sweep import SweepSpec
-from analysis.fuzzy import FuzzyParams
+from analysis.fuzzy.sweep import SweepSpec
+from analysis.fuzzy.inference import FuzzyParams
 from analysis.params import paper
 from claims import Context, Status
-from claims import fuzzy_composite as fc
-from claims import fuzzy_table1 as ft
+from claims.fuzzy import fuzzy_composite as fc
+from claims.fuzzy import fuzzy_table1 as ft
 
 CTX = Context(paper())
 

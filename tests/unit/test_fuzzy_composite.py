@@ -1,4 +1,4 @@
-"""analysis.composite: (56) through the batch kernel, its measures, and kept counterexamples."""
+"""analysis.fuzzy.composite: (56) through the batch kernel, its measures, and kept counterexamples."""
 import json
 from dataclasses import replace
 from pathlib import Path
@@ -6,10 +6,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis import composite as C
-from analysis import simulation as S
-from analysis.constants import vehicle_constants
-from analysis.fuzzy import FuzzyParams
+from analysis.fuzzy import composite as C
+from analysis.simulation import core as S
+from analysis.symbolic.constants import vehicle_constants
+from analysis.fuzzy.inference import FuzzyParams
 from analysis.params import paper
 
 P = paper()
@@ -122,7 +122,7 @@ def test_decay_rate_with_table_matches_exact_map_reference():
 def test_sweep_verdicts_do_not_depend_on_the_step():
     # the printed-sign scalings that improve sit closest to the 10 % margin; halving dt
     # (t1 then late by < 2.5 ms, RK4 error / 16) must not move any across it
-    from analysis.composite_sweep import SweepSpec, run_sweep
+    from analysis.fuzzy.sweep import SweepSpec, run_sweep
     spec = SweepSpec(signs=(1,), u_ranges=(1.0, 3.0), e_factors=(0.5, 1.0), edot_factors=(2.0, 4.0))
     coarse = run_sweep(P, R, spec, table=TABLE)
     fine = run_sweep(P, R, replace(spec, dt=0.0025), table=TABLE)

@@ -1,7 +1,7 @@
-"""analysis.fuzzy_rules: Table 1 as printed, its readings, the Macvicar-Whelan structure."""
+"""analysis.fuzzy.rules: Table 1 as printed, its readings, the Macvicar-Whelan structure."""
 import pytest
 
-from analysis import fuzzy_rules as R
+from analysis.fuzzy import rules as R
 
 N = len(R.TERMS)
 

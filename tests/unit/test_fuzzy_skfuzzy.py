@@ -8,7 +8,7 @@ import pytest
 
 pytest.importorskip("skfuzzy.control")
 
-from analysis import fuzzy as F  # noqa: E402
+from analysis.fuzzy import inference as F  # noqa: E402
 from tests.skfuzzy_oracle import simulation as _build  # noqa: E402
 
 # scikit-fuzzy 0.5 calls np.maximum with three positional arguments (its own deprecation)

@@ -2,9 +2,9 @@
 import numpy as np
 import sympy as sp
 
-from analysis import proof
-from analysis.linear_response import depth_threshold, first_exit
-from analysis.lyapunov import companion, lyapunov_exact
+from analysis.symbolic import proof
+from analysis.symbolic.linear_response import depth_threshold, first_exit
+from analysis.symbolic.lyapunov import companion, lyapunov_exact
 
 a_, b_ = sp.symbols("a b", nonnegative=True)
 A = np.array([[0, 1, 0], [0, 0, 1], [-1.5, -1.5, -1.5]])

@@ -5,15 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from analysis import sim_checks as C
-from analysis import sim_scenarios as SC
-from analysis import simulation as S
+from analysis.simulation import measures as C
+from analysis.simulation import scenarios as SC
+from analysis.simulation import core as S
 from analysis.params import paper
 from claims import Context, Status
-from claims._sim_common import PRINTED_N2, sweep
-from claims.eq62_lyapunov import P_PRINTED, _matrix
-from claims.sim_bounds import REL_TOL_41, judge
-from claims.sim_global import attenuation, judge_attenuation
+from claims.dynamic._sim_common import PRINTED_N2, sweep
+from claims.model.eq62_lyapunov import P_PRINTED, _matrix
+from claims.dynamic.sim_bounds import REL_TOL_41, judge
+from claims.dynamic.sim_global import attenuation, judge_attenuation
 
 P = paper()
 B = 16

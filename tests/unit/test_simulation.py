@@ -6,10 +6,10 @@ import dataclasses
 import numpy as np
 import pytest
 
-from analysis import disturbances as D
-from analysis import sim_checks as C
-from analysis import simulation as S
-from analysis.constants import vehicle_constants
+from analysis.simulation import disturbances as D
+from analysis.simulation import measures as C
+from analysis.simulation import core as S
+from analysis.symbolic.constants import vehicle_constants
 from analysis.params import ParameterError, paper
 
 P = paper()

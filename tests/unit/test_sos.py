@@ -1,4 +1,4 @@
-"""analysis.sos and analysis.zd_constants: Gram programs, exact re-verification, and the
+"""analysis.systems.sos and analysis.systems.constants: Gram programs, exact re-verification, and the
 certified constants of the textbook system against its closed form (TOML header):
 V0 = eta^2 (P0 <= 1), m1 = m2 = 1, m3 = 2a, m4 = 2, L_k = |k1|, ||Phi_eta|| = 1,
 ||Phi_xi|| = sigma^2."""
@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from analysis.sos import coefficients, gram_structure, ldl_psd, project_exact, recheck
-from analysis.systems import shipped_system
-from analysis.zd_constants import BACKOFFS, general_constants, v0_certificate
-from analysis.zero_dynamics import normal_form
+from analysis.systems.sos import coefficients, gram_structure, ldl_psd, project_exact, recheck
+from analysis.systems.files import shipped_system
+from analysis.systems.constants import BACKOFFS, general_constants, v0_certificate
+from analysis.systems.zero_dynamics import normal_form
 
 TEXTBOOK = shipped_system("textbook")
 NF = normal_form(TEXTBOOK)

@@ -1,10 +1,10 @@
 """The symbolic machinery on systems whose answers are known."""
 import sympy as sp
 
-from analysis.diffeo import analyse
-from analysis.lie import error_dynamics_residual, relative_degree, tower, xi_map
-from analysis.lyapunov import companion, eigen_bounds, hurwitz_minors, is_positive_definite, lyapunov_exact
-from analysis.model import System, exact
+from analysis.symbolic.diffeo import analyse
+from analysis.symbolic.lie import error_dynamics_residual, relative_degree, tower, xi_map
+from analysis.symbolic.lyapunov import companion, eigen_bounds, hurwitz_minors, is_positive_definite, lyapunov_exact
+from analysis.symbolic.model import System, exact
 
 x, y, z = sp.symbols("x y z", real=True)
 CHAIN = System("triple integrator", (x, y, z), sp.ImmutableMatrix([y, z, 0]),

@@ -1,10 +1,10 @@
-"""analysis.systems: reading system files safely, and the shipped systems."""
+"""analysis.systems.files: reading system files safely, and the shipped systems."""
 import pytest
 import sympy as sp
 
-from analysis.model import vehicle
+from analysis.symbolic.model import vehicle
 from analysis.params import paper
-from analysis.systems import SystemFileError, from_toml, parse, shipped, shipped_system
+from analysis.systems.files import SystemFileError, from_toml, parse, shipped, shipped_system
 
 TEXTBOOK = shipped_system("textbook")
 

@@ -5,14 +5,14 @@ from importlib import resources
 import pytest
 
 from analysis.params import paper
-from analysis.systems import from_toml
+from analysis.systems.files import from_toml
 from claims import Context, Status, get, run
-from claims.zd_systems import (analysed, lk_verdict, m22_verdict, n2_verdict, normal_form_verdict,
+from claims.systems.zd_systems import (analysed, lk_verdict, m22_verdict, n2_verdict, normal_form_verdict,
                                tracking_verdict,
                                trajectories_verdict, v0_verdict)
-from claims.zd_vehicle import vacuity_verdict
+from claims.systems.zd_vehicle import vacuity_verdict
 
-TEXT = resources.files("analysis").joinpath("systems", "textbook.toml").read_text()
+TEXT = resources.files("analysis.systems").joinpath("textbook.toml").read_text()
 F3 = '"-a*x3 - x3**3 + k1*x1"'
 
 

@@ -1,4 +1,4 @@
-"""analysis.zero_dynamics and analysis.interval on the shipped and on broken systems.
+"""analysis.systems.zero_dynamics and analysis.symbolic.interval on the shipped and on broken systems.
 
 Closed forms of the textbook system (its TOML header): eta = x3,
 q22(eta, 0) = -a eta - eta^3, d q22/d e_bar = (k1, 0), Phi_eta = 1, Phi_xi = (0, sigma^2).
@@ -11,15 +11,15 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from analysis.interval import DomainError, enclose, sup_abs
-from analysis.systems import shipped_system
-from analysis.zero_dynamics import ZeroDynamicsError, normal_form, rational_parts
+from analysis.symbolic.interval import DomainError, enclose, sup_abs
+from analysis.systems.files import shipped_system
+from analysis.systems.zero_dynamics import ZeroDynamicsError, normal_form, rational_parts
 
 TEXTBOOK = shipped_system("textbook")
 NF = normal_form(TEXTBOOK)
 A, K1, SIGMA = TEXTBOOK.constant("a"), TEXTBOOK.constant("k1"), TEXTBOOK.sigma
 ETA = NF.eta_symbols[0]
-TEXT = resources.files("analysis").joinpath("systems", "textbook.toml").read_text()
+TEXT = resources.files("analysis.systems").joinpath("textbook.toml").read_text()
 
 
 def test_textbook_relative_degree_is_two():
@@ -48,7 +48,7 @@ def test_heave_pitch_has_one_zero_dynamics_state_and_relative_degree_three():
 
 
 def _broken(old, new):
-    from analysis.systems import from_toml
+    from analysis.systems.files import from_toml
     assert old in TEXT
     return from_toml(TEXT.replace(old, new))
 

@@ -1,0 +1,21 @@
+"""Batch simulation of the closed loop (61) + (21) and the measures read off it.
+
+Data flows one way: `scenarios` builds a `Batch` (initial states x disturbances x
+parameter sets, `core.batch`; disturbances from `disturbances`), `core.simulate` runs
+it once in the compiled kernel (`_kernel`, fixed-step RK4 or DOP853 weights, domain
+exits as outcomes), and `measures` reads Theorem 4's dynamic bounds (41), (46), (47),
+(49), (55) off the trajectories (`Summary`). Claims turn summaries into verdicts.
+"""
+from analysis.simulation.core import (DEFAULT_DT, MONITORS, REASONS, Batch, Exit, LookupTable,
+                                      Trajectories, batch, closed_loop_rhs, reference_solution,
+                                      simulate)
+from analysis.simulation.disturbances import Disturbances, of_params, random_mix, sinusoids
+from analysis.simulation.measures import STATE_TOL, BoundConstants, Summary, summarise
+from analysis.simulation.scenarios import (MC_PARTS, accuracy, depth_limits, montecarlo_batches,
+                                           roa_map, run_and_summarise)
+
+__all__ = ["DEFAULT_DT", "MC_PARTS", "MONITORS", "REASONS", "STATE_TOL", "Batch", "BoundConstants",
+           "Disturbances", "Exit", "LookupTable", "Summary", "Trajectories", "accuracy", "batch",
+           "closed_loop_rhs", "depth_limits", "montecarlo_batches", "of_params", "random_mix",
+           "reference_solution", "roa_map", "run_and_summarise", "simulate", "sinusoids",
+           "summarise"]

@@ -1,0 +1,368 @@
+"""Batch simulation of the vehicle (61) under the tracking controller (21).
+
+API (stable; other modules build on it)
+---------------------------------------
+- `batch(params, x0=..., sigma=..., gains=..., disturbance=..., ...) -> Batch`
+  broadcasts per-trajectory inputs (initial states x disturbances x parameter
+  sets) into one frozen `Batch` of plain arrays, so a sweep over sigma is one batch.
+- `simulate(batch) -> Trajectories`: fixed-step explicit Runge-Kutta, classical RK4
+  (order 4, the default) or DOP853's 8th-order weights (`method="dop853"`, for long
+  smooth runs at large steps), in a numba kernel (`analysis/simulation/_kernel.py`, parallel
+  over trajectories, cached). Monitors are updated at every step end.
+- `Trajectories`: times, states, control u (= the stern-plane command delta_q,
+  rad), disturbance theta, the tracking errors e (9) and e_bar (11), V of (37)
+  and dV/dt for any P, the integrals of (49), running monitors, and an `exit`
+  outcome per trajectory (reason, time, state). Samples after an exit hold the
+  last accepted state and are masked by `valid`: no NaN or inf is ever returned.
+- `reference_solution(batch, i)`: one trajectory by scipy's solve_ivp (DOP853)
+  on the same right-hand side written as scalar Python (`closed_loop_rhs`), for
+  accuracy checks and the benchmark's baseline.
+
+The composite controller (56) (for the fuzzy worker): option A was chosen. The
+kernel adds u_table(e1, de1) to (21), where u_table is bilinear interpolation on a
+2-D grid (`LookupTable`, clamped at the grid's edges) and de1 = L_f h - y_t' is
+the exact derivative of e1 (the disturbance does not enter (61a)). The term is
+switched on from the first step end t1 with ||e_bar(t1)|| <= switch_radius
+(per trajectory; negative = never), and stays on; `monitor("switch_time")` is t1
+(-1 if never). Build the table from the Mamdani rule base (Table 1) outside.
+
+Domain exits are outcomes: a trajectory stops at the last accepted step t_n when,
+within the step to t_n + dt, |cos x2| < cos_min or cos x2 changes sign (the
+controller's singular set cos x2 = 0 of (64b)), |u| > u_max, or u or the state
+stops being finite (reasons in REASONS).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from analysis.simulation import _kernel as K
+from analysis.simulation.disturbances import Disturbances, of_params
+from analysis.params import ParameterError, Params
+
+REASONS = ("completed", "pitch_singular", "control_bound", "nonfinite")
+MONITORS = ("sup_theta", "max_abs_e1", "tail_max_abs_e1", "tail_max_ebar", "max_abs_u",
+            "max_abs_x2", "switch_time")
+
+# RK4 step: 0.01 s keeps max |x1 - x1_DOP853| below 1e-6 on the paper's scenario
+# (tests/unit/test_simulation.py); the closed-loop poles are |eig(A_pvc)|/sigma ~ 12 1/s.
+DEFAULT_DT = 0.01
+
+
+def _dop853():
+    from scipy.integrate._ivp import dop853_coefficients as d
+    n = d.N_STAGES
+    return np.ascontiguousarray(d.A[:n, :n]), np.ascontiguousarray(d.B), np.ascontiguousarray(d.C[:n])
+
+
+# explicit Runge-Kutta tableaus (A, b, c) and their orders. "dop853" is the 8th-order
+# solution of Dormand-Prince 8(5,3) used at a fixed step (no error control).
+METHODS = {
+    "rk4": (np.array([[0, 0, 0, 0], [0.5, 0, 0, 0], [0, 0.5, 0, 0], [0, 0, 1.0, 0]]),
+            np.array([1, 2, 2, 1]) / 6.0, np.array([0, 0.5, 0.5, 1.0])),
+    "dop853": _dop853(),
+}
+ORDERS = {"rk4": 4, "dop853": 8}
+for _tableau in METHODS.values():
+    for _a in _tableau:
+        _a.setflags(write=False)
+
+
+@dataclass(frozen=True)
+class LookupTable:
+    """u_table(e1, de1) of (56), bilinear on a grid; values shape (len(grid_e), len(grid_de))."""
+    grid_e: np.ndarray
+    grid_de: np.ndarray
+    values: np.ndarray
+
+    def __post_init__(self):
+        ge, gd, v = (np.asarray(a, dtype=float) for a in (self.grid_e, self.grid_de, self.values))
+        if ge.ndim != 1 or gd.ndim != 1 or len(ge) < 2 or len(gd) < 2:
+            raise ParameterError("grid_e and grid_de must be 1-D with >= 2 points")
+        if np.any(np.diff(ge) <= 0) or np.any(np.diff(gd) <= 0):
+            raise ParameterError("grid_e and grid_de must be strictly increasing")
+        if v.shape != (len(ge), len(gd)):
+            raise ParameterError(f"values must have shape {(len(ge), len(gd))}, got {v.shape}")
+        if not np.all(np.isfinite(v)):
+            raise ParameterError("lookup values must be finite")
+
+
+_NO_TABLE = LookupTable(np.array([-1.0, 1.0]), np.array([-1.0, 1.0]), np.zeros((2, 2)))
+
+
+@dataclass(frozen=True)
+class Batch:
+    """Inputs of one batch of B trajectories (plain arrays, validated).
+
+    x0 : (B, 3) initial states (x1 depth [m], x2 pitch [rad], x3 pitch rate [rad/s])
+    model : (B, 4) the coefficients (c, a, b, k) of (61): x1' = -c sin x2,
+        x3' = x3/a + sin(x2)/b + k u + theta
+    ctrl : (B, 4) (n1, n2, n3, sigma) of (14) and (11)
+    ref : (B, 2) amplitude and frequency of y_t = A sin(w t)
+    disturbance : Disturbances of size B
+    t_final : the run's length; it covers [t0, t0 + t_final] (t0 = 0 unless restarted,
+        e.g. a step schedule: the monitors, integrals and envelopes then count from t0)
+    envelopes : (B, J, 4) rows (a, b, c, f) of bounds |e1(t)| <= a e^{-bt} + c S(t) + f,
+        S(t) = sup_{s<=t} |theta(s)| over the evaluated stages; the ratio |e1| / bound
+        is maximised at every step (`Trajectories.envelope_ratio`)
+    """
+    x0: np.ndarray
+    model: np.ndarray
+    ctrl: np.ndarray
+    ref: np.ndarray
+    disturbance: Disturbances
+    t_final: float
+    dt: float = DEFAULT_DT
+    save_every: int = 1
+    cos_min: float = 1e-3
+    u_max: float = 1e6
+    t_tail: float = 0.0
+    envelopes: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, 4)))
+    lookup: LookupTable = _NO_TABLE
+    switch_radius: np.ndarray | None = None
+    method: str = "rk4"
+    t0: float = 0.0
+
+    def __post_init__(self):
+        if self.method not in METHODS:
+            raise ParameterError(f"method must be one of {sorted(METHODS)}, got {self.method!r}")
+        b = np.shape(self.x0)[0] if np.ndim(self.x0) == 2 else -1
+        for name, shape in (("x0", (b, 3)), ("model", (b, 4)), ("ctrl", (b, 4)), ("ref", (b, 2))):
+            value = getattr(self, name)
+            if np.shape(value) != shape or not np.all(np.isfinite(value)):
+                raise ParameterError(f"{name} must be finite with shape {shape}, got "
+                                     f"{np.shape(value)}")
+        if self.disturbance.size != b:
+            raise ParameterError(f"disturbance has {self.disturbance.size} rows, batch has {b}")
+        if np.any(self.ctrl[:, 3] <= 0):
+            raise ParameterError(f"sigma must be > 0, got {self.ctrl[:, 3].min()!r}")
+        if np.any(self.model[:, [0, 3]] == 0) or np.any(self.model[:, [1, 2]] == 0):
+            raise ParameterError("model coefficients c, a, b, k must be nonzero")
+        steps = self.t_final / self.dt
+        if not (self.dt > 0 and self.t_final > 0 and abs(steps - round(steps)) < 1e-9 * steps):
+            raise ParameterError(f"t_final / dt must be a positive integer, got "
+                                 f"{self.t_final!r} / {self.dt!r}")
+        if self.save_every < 1 or round(steps) % self.save_every:
+            raise ParameterError(f"save_every must divide the {round(steps)} steps, got "
+                                 f"{self.save_every!r}")
+        env = np.asarray(self.envelopes)
+        if env.size and (env.ndim != 3 or env.shape[0] != b or env.shape[2] != 4
+                         or not np.all(np.isfinite(env))):
+            raise ParameterError(f"envelopes must be finite with shape ({b}, J, 4), got {env.shape}")
+
+    @property
+    def size(self) -> int:
+        return self.x0.shape[0]
+
+    def take(self, index, **changes) -> "Batch":
+        """The sub-batch at `index` (ints), with scalar fields optionally changed."""
+        index = np.asarray(index, dtype=int)
+        rows = {f: getattr(self, f)[index] for f in ("x0", "model", "ctrl", "ref")}
+        if self.envelopes.size:
+            rows["envelopes"] = self.envelopes[index]
+        if self.switch_radius is not None:
+            rows["switch_radius"] = self.switch_radius[index]
+        return dataclasses.replace(self, disturbance=self.disturbance.take(index),
+                                   **{**rows, **changes})
+
+    @property
+    def sigma(self) -> np.ndarray:
+        return self.ctrl[:, 3]
+
+    @property
+    def nsteps(self) -> int:
+        return int(round(self.t_final / self.dt))
+
+
+def batch(params: Params, *, x0=None, sigma=None, gains=None, disturbance=None,
+          t_final=None, dt=DEFAULT_DT, save_every=1, t_tail=0.0, envelopes=None,
+          lookup=None, switch_radius=None, method="rk4") -> Batch:
+    """A batch from the parameters, broadcasting per-trajectory overrides.
+
+    x0 : (B, 3) or (3,), default params.simulation.initial_state
+    sigma : (B,) or scalar; gains : (B, 3) or (3,); disturbance : Disturbances of size
+    B or 1, default the paper's d_q (of_params). B is the broadcast size of all.
+    """
+    p = params
+    x0 = np.atleast_2d(np.asarray(p.simulation.initial_state if x0 is None else x0, float))
+    sigma = np.atleast_1d(np.asarray(p.controller.sigma if sigma is None else sigma, float))
+    gains = np.atleast_2d(np.asarray(p.controller.gains if gains is None else gains, float))
+    dist = of_params(p) if disturbance is None else disturbance
+    b = max(len(x0), len(sigma), len(gains), dist.size,
+            1 if envelopes is None else np.shape(envelopes)[0])
+    x0 = np.broadcast_to(x0, (b, 3)).copy()
+    ctrl = np.column_stack([np.broadcast_to(gains, (b, 3)), np.broadcast_to(sigma, (b,))])
+    m = p.model
+    model = np.tile([m.depth_coef, m.x3_divisor, m.sin_divisor, m.input_gain], (b, 1))
+    ref = np.tile([p.reference.amplitude, p.reference.frequency], (b, 1))
+    if dist.size == 1 and b > 1:
+        dist = dist.take(np.zeros(b, dtype=int))
+    env = np.zeros((b, 0, 4)) if envelopes is None else \
+        np.broadcast_to(np.asarray(envelopes, float), (b,) + np.shape(envelopes)[1:]).copy()
+    radius = None if switch_radius is None else \
+        np.broadcast_to(np.asarray(switch_radius, float), (b,)).copy()
+    return Batch(x0=x0, model=model, ctrl=ctrl, ref=ref, disturbance=dist,
+                 t_final=float(p.simulation.t_final if t_final is None else t_final), dt=dt,
+                 save_every=save_every, cos_min=p.simulation.cos_min, u_max=p.simulation.u_max,
+                 t_tail=t_tail, envelopes=env, lookup=lookup or _NO_TABLE, switch_radius=radius,
+                 method=method)
+
+
+@dataclass(frozen=True)
+class Exit:
+    """How one trajectory ended: reason in REASONS, at time t with (finite) state x."""
+    reason: str
+    time: float
+    state: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class Trajectories:
+    """Outputs of `simulate`; S = nsteps // save_every + 1 samples.
+
+    times : (S,); x : (B, S, 3); u : (B, S) control (rad; 0 at a sample where the state
+        is already outside the domain); theta : (B, S)
+    valid : (B, S) True up to the exit time; reason : (B,) index into REASONS
+    t_exit : (B,); x_exit : (B, 3); integrals : (B, 2) = (int e1^2, int theta^2) to t_exit
+    monitors : (B, len(MONITORS)) evaluated at every step; envelope_ratio : (B, J)
+    """
+    batch: Batch
+    times: np.ndarray
+    x: np.ndarray
+    u: np.ndarray
+    theta: np.ndarray
+    valid: np.ndarray
+    reason: np.ndarray
+    t_exit: np.ndarray
+    x_exit: np.ndarray
+    integrals: np.ndarray
+    monitors: np.ndarray
+    envelope_ratio: np.ndarray
+
+    @property
+    def completed(self) -> np.ndarray:
+        return self.reason == 0
+
+    def exit(self, i: int) -> Exit:
+        return Exit(REASONS[int(self.reason[i])], float(self.t_exit[i]),
+                    tuple(float(v) for v in self.x_exit[i]))
+
+    def monitor(self, name: str) -> np.ndarray:
+        """A running monitor by name (see MONITORS), shape (B,)."""
+        return self.monitors[:, MONITORS.index(name)]
+
+    def _reference(self):
+        amp, w = self.batch.ref[:, :1], self.batch.ref[:, 1:]
+        s, c = amp * np.sin(w * self.times), amp * np.cos(w * self.times)
+        return s, w * c, -w**2 * s, -w**3 * c
+
+    def errors(self) -> np.ndarray:
+        """e of (9)-(10): xi - (y_t, y_t', y_t''), shape (B, S, 3) (computed once)."""
+        return self._errors
+
+    @cached_property
+    def _errors(self) -> np.ndarray:
+        c = self.batch.model[:, :1]
+        x1, x2, x3 = np.moveaxis(self.x, -1, 0)
+        y0, y1, y2, _ = self._reference()
+        return np.stack([x1 - y0, -c * np.sin(x2) - y1, -c * x3 * np.cos(x2) - y2], axis=-1)
+
+    def ebar(self) -> np.ndarray:
+        """e_bar of (11): e_i sigma^(i-1), shape (B, S, 3) (computed once)."""
+        return self._ebar
+
+    @cached_property
+    def _ebar(self) -> np.ndarray:
+        s = self.batch.sigma[:, None, None]
+        return self.errors() * np.concatenate([np.ones_like(s), s, s**2], axis=-1)
+
+    def ebar_dot(self) -> np.ndarray:
+        """d e_bar / dt from the state derivative (61) with the saved u and theta, (B, S, 3)."""
+        return self._ebar_dot
+
+    @cached_property
+    def _ebar_dot(self) -> np.ndarray:
+        c, a, b, k = (self.batch.model[:, i:i + 1] for i in range(4))
+        x1, x2, x3 = np.moveaxis(self.x, -1, 0)
+        _, y1, y2, y3 = self._reference()
+        x3dot = x3 / a + np.sin(x2) / b + k * self.u + self.theta
+        e = np.stack([-c * np.sin(x2) - y1, -c * np.cos(x2) * x3 - y2,
+                      -c * np.cos(x2) * x3dot + c * x3**2 * np.sin(x2) - y3], axis=-1)
+        s = self.batch.sigma[:, None, None]
+        return e * np.concatenate([np.ones_like(s), s, s**2], axis=-1)
+
+    def lyapunov(self, P, delta) -> tuple[np.ndarray, np.ndarray]:
+        """V = sigma delta e_bar^T P e_bar (37) and dV/dt along the trajectory, each (B, S).
+
+        P : (3, 3) or (B, 3, 3); delta : scalar or (B,).
+        """
+        P = np.broadcast_to(np.asarray(P, float), (self.batch.size, 3, 3))
+        sd = (self.batch.sigma * np.broadcast_to(delta, (self.batch.size,)))[:, None]
+        eb = self.ebar()
+        pe = np.einsum("bij,bsj->bsi", P, eb)
+        return sd * np.sum(eb * pe, axis=-1), 2 * sd * np.sum(self.ebar_dot() * pe, axis=-1)
+
+
+def simulate(b: Batch) -> Trajectories:
+    """Integrate every trajectory of `b` (b.method, step b.dt); see the module docstring."""
+    n, nsave = b.size, b.nsteps // b.save_every + 1
+    d = b.disturbance
+    env = np.ascontiguousarray(b.envelopes if b.envelopes.size else np.zeros((n, 0, 4)))
+    radius = np.full(n, -1.0) if b.switch_radius is None else b.switch_radius
+    lk = b.lookup
+    xs, us, ds = np.empty((n, nsave, 3)), np.empty((n, nsave)), np.empty((n, nsave))
+    integ, reason = np.empty((n, 2)), np.empty(n, dtype=np.int64)
+    t_exit, x_exit, n_valid = np.empty(n), np.empty((n, 3)), np.empty(n, dtype=np.int64)
+    mon, ratio = np.empty((n, K.N_MON)), np.empty((n, env.shape[1]))
+    c = np.ascontiguousarray
+    K.integrate(c(b.x0, float), c(b.model, float), c(b.ctrl, float), c(b.ref, float),
+                c(d.sin_amp, float), c(d.sin_freq, float), c(d.sin_phase, float),
+                c(d.pc_values, float), c(d.pc_width, float), c(lk.grid_e, float),
+                c(lk.grid_de, float), c(lk.values, float), c(radius, float), env,
+                *(c(a, float) for a in METHODS[b.method]), float(b.t0), float(b.dt), b.nsteps,
+                b.save_every, float(b.t_tail), float(b.cos_min),
+                float(b.u_max), xs, us, ds, integ, reason, t_exit, x_exit, n_valid, mon, ratio)
+    times = b.t0 + np.arange(nsave) * (b.dt * b.save_every)
+    valid = np.arange(nsave)[None, :] < n_valid[:, None]
+    return Trajectories(b, times, xs, us, ds, valid, reason, t_exit, x_exit, integ, mon, ratio)
+
+
+def closed_loop_rhs(b: Batch, i: int):
+    """f(t, x) of (61) under (21) for trajectory i, scalar Python (no lookup term), for
+    solve_ivp: the reference of the accuracy tests and the benchmark's baseline."""
+    c, a, bb, k = (float(v) for v in b.model[i])
+    n1, n2, n3, sig = (float(v) for v in b.ctrl[i])
+    amp, w = (float(v) for v in b.ref[i])
+    d = b.disturbance
+    terms = [(float(A), float(f), float(p)) for A, f, p in
+             zip(d.sin_amp[i], d.sin_freq[i], d.sin_phase[i]) if A != 0.0]
+    width = float(d.pc_width[i])
+    values = [float(v) for v in d.pc_values[i]]
+    g1, g2, g3, w3 = n1 / sig**3, n2 / sig**2, n3 / sig, w**3
+
+    def rhs(t, x):
+        s2, c2 = math.sin(x[1]), math.cos(x[1])
+        ys, yc = amp * math.sin(w * t), amp * math.cos(w * t)
+        e1, e2, e3 = x[0] - ys, -c * s2 - w * yc, -c * x[2] * c2 + w * w * ys
+        lf3 = c * x[2] ** 2 * s2 - c * c2 * (x[2] / a + s2 / bb)
+        u = (-lf3 - w3 * yc - g1 * e1 - g2 * e2 - g3 * e3) / (-c * k * c2)
+        theta = sum(A * math.sin(f * t + p) for A, f, p in terms)
+        if width > 0:
+            theta += values[min(int(t / width), len(values) - 1)]
+        return [-c * s2, x[2], x[2] / a + s2 / bb + k * u + theta]
+    return rhs
+
+
+def reference_solution(b: Batch, i: int, *, rtol=1e-12, atol=1e-12):
+    """Trajectory i by solve_ivp (DOP853) at the batch's sample times; x shape (S, 3)."""
+    times = b.t0 + np.arange(b.nsteps // b.save_every + 1) * (b.dt * b.save_every)
+    sol = solve_ivp(closed_loop_rhs(b, i), (b.t0, b.t0 + b.t_final), b.x0[i], method="DOP853",
+                    t_eval=times, rtol=rtol, atol=atol)
+    if not sol.success:
+        raise RuntimeError(f"solve_ivp failed on trajectory {i}: {sol.message}")
+    return sol.y.T

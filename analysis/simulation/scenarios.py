@@ -1,0 +1,117 @@
+"""Scenarios for the dynamic claims: the Monte-Carlo batches, the region-of-attraction
+map, the depth limits and the integrator accuracy estimate. A scenario builds a batch,
+simulates it once (`analysis.simulation.core.simulate`) and reads it with
+`analysis.simulation.measures`; nothing here is read back by those modules.
+
+All random draws come from numpy Generators with explicit seeds.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from analysis.simulation import measures as C
+from analysis.simulation import core as S
+from analysis.simulation.disturbances import random_mix
+from analysis.params import Params
+
+# Monte-Carlo parts (chosen): starts near the reference (inside the depth region of
+# attraction found for sigma = 0.1) over the full horizon, and wide starts (exits, starts
+# outside B_r for (55)) over 30 s, by which the slowest closed-loop mode (~1/s) has decayed
+# to e^-30. RK4 steps: each part's accuracy estimate (`accuracy`, Richardson, most violent
+# completed starts) stays below sim_checks.STATE_TOL = 1e-6 at these steps: near 2.0e-7 at
+# 0.005 s (4.3e-6 at 0.01 s), wide ~4e-7 at 0.001 s (1.0e-6 at 0.00125 s, 1.6e-5 at 0.0025 s).
+NEAR_BOX = ((-0.15, 0.15), (-0.3, 0.3), (-0.5, 0.5))
+WIDE_BOX = ((-0.6, 0.6), (-1.5, 1.5), (-15.0, 15.0))
+MC_PARTS = (  # (name, box, share of the trajectories, dt [s], horizon [s] or None = params)
+    ("near", NEAR_BOX, 0.8, 0.005, None),
+    ("wide", WIDE_BOX, 0.2, 0.001, 30.0),
+)
+MC_SEED = 20261213
+MC_SAVE_DT = 0.1  # sample spacing for (41), (46), (55) on the Monte-Carlo runs [s]
+
+
+def initial_states(rng: np.random.Generator, size: int, box, params: Params) -> np.ndarray:
+    """Uniform in box = ((e1 lo, hi), (x2 lo, hi), (x3 lo, hi)), shape (size, 3).
+
+    x1(0) = e1(0) since y_t(0) = A sin 0 = 0."""
+    lo, hi = np.array(box).T
+    return rng.uniform(lo, hi, (size, 3))
+
+
+def with_envelopes(b: S.Batch, readings) -> S.Batch:
+    """The batch with the (47) envelopes of each reading attached (J = len(readings))."""
+    env = np.stack([C.envelope_47(b, k) for k in readings], axis=1)
+    return S.Batch(**{**{f: getattr(b, f) for f in b.__dataclass_fields__}, "envelopes": env})
+
+
+def montecarlo_batches(params: Params, size: int = 10_000, chunk: int = 1_000,
+                       seed: int = MC_SEED):
+    """`size` trajectories split over MC_PARTS, in batches of at most `chunk`; disturbances
+    `random_mix` with sup |theta| <= params.disturbance.bound. Yields (part name, Batch)."""
+    rng = np.random.default_rng(seed)
+    for name, box, share, dt, horizon in MC_PARTS:
+        t_final = params.simulation.t_final if horizon is None else horizon
+        total = int(round(share * size))
+        for start in range(0, total, chunk):
+            n = min(chunk, total - start)
+            x0 = initial_states(rng, n, box, params)
+            dist = random_mix(rng, n, params.disturbance.bound, t_final, dt)
+            yield name, S.batch(params, x0=x0, disturbance=dist, dt=dt, t_final=t_final,
+                                save_every=int(round(MC_SAVE_DT / dt)), t_tail=0.5 * t_final)
+
+
+def run_and_summarise(b: S.Batch, readings) -> C.Summary:
+    """Attach the (47) envelopes, simulate, summarise."""
+    return C.summarise(S.simulate(with_envelopes(b, readings)), readings)
+
+
+def roa_map(params: Params, sigma: float, depth_errors, pitches, t_final: float = 30.0):
+    """Whether the closed loop tracks from x0 = (y_t(0) + e1, x2, 0) without leaving the
+    domain over [0, t_final], on the grid depth_errors x pitches. Returns (ok, t_exit),
+    each shape (len(depth_errors), len(pitches))."""
+    e, th = np.meshgrid(np.asarray(depth_errors, float), np.asarray(pitches, float), indexing="ij")
+    x0 = np.column_stack([e.ravel(), th.ravel(), np.zeros(e.size)])
+    steps = int(round(t_final / S.DEFAULT_DT))
+    tr = S.simulate(S.batch(params, x0=x0, sigma=sigma, t_final=t_final, save_every=steps))
+    return tr.completed.reshape(e.shape), tr.t_exit.reshape(e.shape)
+
+
+def depth_limits(params: Params, sigma: float, t_final: float = 30.0, span: float = 2.0,
+                 points: int = 400) -> tuple[float, float]:
+    """(most negative, most positive) initial depth error e1(0) from a level start
+    (x2 = x3 = 0) for which the loop completes, to within 2 span / points^2 m:
+    a grid, then a second grid inside the bracket of the first failure."""
+    out = []
+    for sign in (-1.0, 1.0):
+        lo, hi = 0.0, span
+        for _ in range(2):
+            grid = np.linspace(lo, hi, points)
+            ok, _ = roa_map(params, sigma, sign * grid, [0.0], t_final)
+            bad = np.nonzero(~ok[:, 0])[0]
+            if not len(bad):
+                lo = hi
+                break
+            k = bad[0]
+            lo, hi = grid[max(k - 1, 0)], grid[k]
+        out.append(float(sign * lo))
+    return out[0], out[1]
+
+
+def accuracy(b: S.Batch, count: int = 50, t_final: float = 20.0) -> tuple[float, int]:
+    """Richardson estimate of max ||e_bar error|| of RK4 at b.dt on [0, t_final] over the
+    `count` starts of b with the largest ||e_bar(0)|| (the most violent transients) that
+    stay in the domain in both runs: 2^p/(2^p - 1) max |e_bar(dt) - e_bar(dt/2)|. t_final = 20 s
+    covers the transient (slowest closed-loop mode ~1/s); afterwards errors only shrink.
+
+    Runs that leave the domain are left out: near |cos x2| = 0 the loop's rates grow
+    without bound and no fixed step is accurate there. Returns (estimate, runs used)."""
+    idx = np.argsort(-np.linalg.norm(C.initial_ebar(b), axis=1))[:4 * count]
+    every = int(round(MC_SAVE_DT / b.dt))
+    none = np.zeros((len(idx), 0, 4))
+    coarse = S.simulate(b.take(idx, t_final=t_final, save_every=every, envelopes=none))
+    fine = S.simulate(b.take(idx, t_final=t_final, dt=b.dt / 2, save_every=2 * every,
+                             envelopes=none))
+    keep = np.nonzero(coarse.completed & fine.completed)[0][:count]
+    diff = np.abs(coarse.ebar()[keep] - fine.ebar()[keep])
+    gain = 2.0 ** S.ORDERS[b.method] / (2.0 ** S.ORDERS[b.method] - 1)  # Richardson, order p
+    return float(gain * diff.max()) if len(keep) else 0.0, int(len(keep))

@@ -1,0 +1,170 @@
+"""Simulation results shared by the dynamic claims and their figures (memoised per run).
+
+Readings of the constants of (41)-(55):
+- "printed": P_pd as printed in (63), N2 = m11 = 1.75 as printed after (63); the
+  omegas from that P with the paper's sigma and the suite's delta (the paper states none).
+- "suite": the exact P of (16) and the suite's N2 = m11(delta) (analysis.symbolic.constants).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from analysis.simulation import measures as C
+from analysis.simulation import scenarios as SC
+from analysis.simulation import core as S
+from claims import Inapplicable
+from claims.model.eq62_lyapunov import P_PRINTED, _matrix
+
+PRINTED_N2 = 1.75            # "m11 = 1.75, ..., N2 = 1.75" after (63)
+SWEEP_SIGMAS = (0.2, 0.1, 0.05, 0.025)
+SWEEP_DELTAS = (2.0, "maximise_N2")
+FIG5_DEPTHS = (0.0, 0.05, 0.1, 0.2, 0.25)   # initial depth errors shown beside Fig. 5 [m]
+ROA_SIGMAS = (0.2, 0.1, 0.05)
+ROA_DEPTHS = np.linspace(-0.6, 0.6, 49)
+ROA_PITCHES = np.radians(np.linspace(-85.0, 85.0, 35))
+
+
+def readings(ctx, sigma, bound=None):
+    """(suite, printed) BoundConstants for per-trajectory sigma, shape (B,)."""
+    p = ctx.params
+    bound = p.disturbance.bound if bound is None else bound
+    suite = C.constants(p, sigma, bound, label="suite")
+    if suite.lam_min <= 0 or (suite.N2 <= 0).any():
+        raise Inapplicable(
+            f"Theorem 4 does not apply: {'P_pd is not positive definite (A_pvc not Hurwitz)' if suite.lam_min <= 0 else ''}"
+            f"{'; ' if suite.lam_min <= 0 and (suite.N2 <= 0).any() else ''}"
+            f"{f'N2 = {float(suite.N2.min()):.4g} <= 0 at the chosen delta' if (suite.N2 <= 0).any() else ''}"
+            "; the bounds (41)-(55) are undefined (see claims n2-22a, hurwitz-62)")
+    return (suite, C.constants(p, sigma, bound, P=_matrix(P_PRINTED), N2=PRINTED_N2, label="printed"))
+
+
+def fig5(ctx):
+    """Fig. 5's run (params' initial state, d_q of the paper), dense samples, both readings."""
+    def compute():
+        b = S.batch(ctx.params)
+        rd = readings(ctx, b.sigma)
+        return S.simulate(SC.with_envelopes(b, rd)), rd
+    return ctx.memo("sim.fig5", compute)
+
+
+def fig5_family(ctx):
+    """Fig. 5's run from x0 = (e1, 0, 0) for each e1 in FIG5_DEPTHS (one batch)."""
+    def compute():
+        x0 = np.column_stack([FIG5_DEPTHS, np.zeros(len(FIG5_DEPTHS)), np.zeros(len(FIG5_DEPTHS))])
+        return S.simulate(S.batch(ctx.params, x0=x0, save_every=10))
+    return ctx.memo("sim.fig5_family", compute)
+
+
+@dataclass(frozen=True)
+class MonteCarlo:
+    """The Monte-Carlo summary, which part each trajectory came from, and each part's
+    integrator accuracy estimate (analysis.simulation.scenarios.accuracy)."""
+    summary: C.Summary
+    part: np.ndarray
+    accuracy: dict
+
+    @property
+    def accurate(self) -> bool:
+        return all(a["estimate"] <= C.STATE_TOL for a in self.accuracy.values())
+
+
+def montecarlo(ctx) -> MonteCarlo:
+    """params.simulation.mc_size trajectories (seed mc_seed, parts SC.MC_PARTS), both readings."""
+    def compute():
+        chunk = 1_000
+        rd, parts, names, acc = None, [], [], {}
+        sim = ctx.params.simulation
+        batches = SC.montecarlo_batches(ctx.params, sim.mc_size, chunk, seed=sim.mc_seed)
+        for name, b in ctx.progress(batches, "monte carlo", total=-(-sim.mc_size // chunk)):
+            if rd is None or len(rd[0].sigma) != b.size:
+                rd = readings(ctx, b.sigma)
+            parts.append(SC.run_and_summarise(b, rd))
+            names += [name] * b.size
+            if name not in acc:
+                est, used = SC.accuracy(b)
+                acc[name] = {"dt": b.dt, "t_final": b.t_final, "estimate": est,
+                             "runs_used": used, "tolerance": C.STATE_TOL}
+        return MonteCarlo(C.Summary.concatenate(parts), np.array(names), acc)
+    return ctx.memo("sim.montecarlo", compute)
+
+
+def on_reference(params) -> list[float]:
+    """The state with e_bar(0) = 0: x1 = y_t(0), -c sin x2 = y_t'(0), x3 = 0 (y_t''(0) = 0)."""
+    p = params
+    return [0.0, float(-np.arcsin(p.reference.amplitude * p.reference.frequency
+                                  / p.model.depth_coef)), 0.0]
+
+
+def sweep(ctx):
+    """Start on the reference (e_bar(0) = 0, inside every sigma's region of attraction),
+    d_q of the paper, over SWEEP_SIGMAS x SWEEP_DELTAS: dict of lists.
+
+    dt scales with sigma (the closed-loop poles scale as 1/sigma), so every run has
+    the accuracy of the default step at sigma = 0.1."""
+    def compute():
+        p = ctx.params
+        x0 = on_reference(p)
+        out = {"sigma": [], "delta_rule": [], "delta": [], "N2": [], "measured_tail_e1": [],
+               "bound_disturbance_term": [], "completed": [], "dt": [], "depth_limit_m": []}
+        for s in SWEEP_SIGMAS:
+            dt = S.DEFAULT_DT * min(1.0, s / 0.1)
+            b = S.batch(p, x0=x0, sigma=s, dt=dt, save_every=int(round(1.0 / dt)),
+                        t_tail=0.5 * p.simulation.t_final)
+            tr = S.simulate(b)
+            limit = SC.depth_limits(p, s, points=100)[1]
+            for rule in SWEEP_DELTAS:
+                k = C.constants(p, b.sigma, p.disturbance.bound, delta=rule)
+                sdl = k.sigma * k.delta * k.lam_min
+                if k.lam_min <= 0 or k.N2[0] <= 0:
+                    raise Inapplicable(f"N2 = {float(k.N2[0]):.4g} at sigma = {s}, delta = {rule} "
+                                       f"(lambda_min = {k.lam_min:.4g}): (47) has no bound there")
+                term = np.sqrt(k.omega2 / (2 * k.N2 * sdl)) * p.disturbance.bound
+                out["sigma"].append(s)
+                out["delta_rule"].append(str(rule))
+                out["delta"].append(float(k.delta[0]))
+                out["N2"].append(float(k.N2[0]))
+                out["measured_tail_e1"].append(float(tr.monitor("tail_max_abs_e1")[0]))
+                out["bound_disturbance_term"].append(float(term[0]))
+                out["completed"].append(bool(tr.completed[0]))
+                out["dt"].append(dt)
+                out["depth_limit_m"].append(limit)
+        return out
+    return ctx.memo("sim.sweep", compute)
+
+
+def roa(ctx):
+    """{sigma: (ok, t_exit)} on ROA_DEPTHS x ROA_PITCHES (x3 = 0), over 30 s, for ROA_SIGMAS
+    and the parameters' own sigma."""
+    def compute():
+        sigmas = sorted(set(ROA_SIGMAS) | {ctx.params.controller.sigma}, reverse=True)
+        return {s: SC.roa_map(ctx.params, s, ROA_DEPTHS, ROA_PITCHES)
+                for s in ctx.progress(sigmas, "region of attraction")}
+    return ctx.memo("sim.roa", compute)
+
+
+def depth_limits(ctx):
+    """Initial depth errors (level start) between which the loop completes, paper's sigma."""
+    return ctx.memo("sim.depth_limits",
+                    lambda: SC.depth_limits(ctx.params, ctx.params.controller.sigma))
+
+
+def rest_start(ctx) -> C.Summary:
+    """x0 = (0, 0, 0), theta = 0, 20 s, every step sampled: the minimal counterexample
+    hypothesis shrank (41) and (46) with the printed P to (tests/fixtures/sim_bound_counterexamples.json)."""
+    def compute():
+        from analysis.simulation.disturbances import sinusoids
+        b = S.batch(ctx.params, x0=[0.0, 0.0, 0.0], t_final=20.0,
+                    disturbance=sinusoids(np.zeros((1, 1)), np.ones((1, 1))))
+        return SC.run_and_summarise(b, readings(ctx, b.sigma, 0.0))
+    return ctx.memo("sim.rest_start", compute)
+
+
+def worst(summary_array, mask):
+    """(max, argmax) of summary_array over mask, as plain floats/ints (0, -1 if empty)."""
+    if not mask.any():
+        return 0.0, -1
+    idx = np.nonzero(mask)[0]
+    k = int(idx[np.argmax(summary_array[idx])])
+    return float(summary_array[k]), k

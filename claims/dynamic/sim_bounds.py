@@ -1,0 +1,163 @@
+"""The bounds of Theorem 4's proof checked on simulated trajectories of the vehicle:
+(41) pointwise, (46) and (47) over time, (49) in integral form.
+
+Each is checked on the Monte-Carlo batch (claims.dynamic._sim_common.montecarlo: 10^4
+trajectories of 100 s, initial states in two boxes, four disturbance shapes with
+sup |theta| <= 0.5, seed params.simulation.mc_seed), up to each trajectory's
+exit time, against two readings of the constants ("printed", "suite").
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from analysis.simulation.measures import STATE_TOL
+from analysis.simulation.core import REASONS
+from analysis.simulation.measures import Summary
+from analysis.simulation.scenarios import MC_PARTS, MC_SAVE_DT
+from claims import Status, Verdict, claim
+from claims.dynamic._sim_common import PRINTED_N2, montecarlo, rest_start, worst
+
+# (41) is algebraic in (e_bar, x2, theta): its two sides are sums of O(10) float terms,
+# so a relative excess below 1e-9 is rounding; any real violation seen is O(1e-2) or more.
+REL_TOL_41 = 1e-9
+
+
+def _minimal(ctx, values_of) -> dict:
+    """The shrunk counterexample (start at rest, no disturbance) rerun at ctx's parameters."""
+    m = rest_start(ctx)
+    return {"x0": [0.0, 0.0, 0.0], "theta": 0.0, "t_final": 20.0,
+            "value_per_reading": dict(zip(m.labels, (float(v) for v in values_of(m)[0]))),
+            "source": "hypothesis find + shrink, tests/fixtures/sim_bound_counterexamples.json",
+            "rerun": "pytest tests/property/test_sim_bounds.py -k kept"}
+
+
+def _case(s: Summary, j: int, k: int) -> dict:
+    return {"trajectory": k, "x0": [float(v) for v in s.x0[k]],
+            "exit": REASONS[int(s.reason[k])], "t_exit": float(s.t_exit[k]),
+            "rerun": f"reproduce claim ID (Monte-Carlo trajectory {k} of simulation.mc_seed)"}
+
+
+def _mc(ctx) -> dict:
+    sim = ctx.params.simulation
+    return {"size": sim.mc_size, "seed": sim.mc_seed, "parts": MC_PARTS}
+
+
+def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
+          accurate: bool = True):
+    """Verdict parts from per-trajectory values (B, J) that must stay <= limit per reading,
+    judged on the trajectories that stay in the domain.
+
+    holds: every reading within limit on every trajectory; conditional: the same, but
+    only on the trajectories that stay in the controller's domain, some having left it
+    (the bounds are claimed for all); corrected: the printed reading fails and the
+    suite's holds; refuted: the suite's reading fails as well; inconclusive: the
+    integrator's accuracy estimate exceeds the tolerance the bounds are granted.
+    """
+    every = s.completed
+    per = {}
+    fails = {}
+    for j, label in enumerate(s.labels):
+        value, k = worst(values[:, j], every)
+        case = _case(s, j, k)
+        case["rerun"] = case["rerun"].replace("ID", rerun)
+        per[label] = {"worst": value, **case, "violations": int((values[every, j] > limit).sum())}
+        if value > limit:
+            fails[label] = value
+    suite_ok = "suite" not in fails
+    within = Status.HOLDS if every.all() else Status.CONDITIONAL
+    status = (Status.INCONCLUSIVE if not accurate else within if not fails else
+              Status.CORRECTED if suite_ok else Status.REFUTED)
+    parts = [f"{lab}: worst {what} {per[lab]['worst']:.3g}" for lab in s.labels]
+    finding = (f"{'; '.join(parts)} over the {int(every.sum())} of {len(s.reason)} Monte-Carlo "
+               f"trajectories that stay in the domain")
+    if status is Status.INCONCLUSIVE:
+        finding = "integrator accuracy estimate above tolerance: " + finding
+    if status is Status.CORRECTED:
+        finding = "fails with the printed constants, holds with the exact P: " + finding
+    return status, finding, per
+
+
+@claim(id="sim-47-pointwise", equations=["47", "46", "44"],
+       statement="Along every trajectory |e1(t)| <= sqrt(V(t0)/(sigma delta lam_min)) "
+                 "exp(-(N2/2 omega2) t) + sqrt(omega2/(2 N2 sigma delta lam_min)) sup |theta|.",
+       printed={"N2": PRINTED_N2, "P_pd": "(63)"})
+def pointwise_47(ctx):
+    mc = montecarlo(ctx)
+    s = mc.summary
+    status, finding, per = judge(s, s.ratio_47, 1.0, "|e1| / bound", "sim-47-pointwise", mc.accurate)
+    return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
+                   finding=finding,
+                   evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
+                             "tightness": "worst observed / bound, per reading",
+                             "tolerance": f"bound + {STATE_TOL} (integrator accuracy of e1, "
+                                          "established against DOP853)",
+                             "sampling": "every RK4 step, sup |theta| over the evaluated stages",
+                             "monte_carlo": _mc(ctx),
+                             "rerun": "reproduce claim sim-47-pointwise",
+                             "hypothesis": "tests/property/test_sim_bounds.py (batches of mixed "
+                                           "disturbance shapes, sigma, declared bounds)"},
+                   figures=("sim_fig5_tracking",))
+
+
+@claim(id="sim-49-integral", equations=["49", "48"],
+       statement="Along every trajectory int_0^t e1^2 <= V(t0)/N2 + (1/(2 N2)) int_0^t theta^2.",
+       printed={"N2": PRINTED_N2, "P_pd": "(63)"})
+def integral_49(ctx):
+    mc = montecarlo(ctx)
+    s = mc.summary
+    status, finding, per = judge(s, s.ratio_49, 1.0, "int e1^2 / bound", "sim-49-integral", mc.accurate)
+    return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
+                   finding=finding,
+                   evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
+                             "tightness": "worst observed / bound, per reading",
+                             "tolerance": "integrals carried as RK4 states; slack "
+                                          f"(sqrt(lhs) + sqrt(t) {STATE_TOL})^2 - lhs",
+                             "horizon": "[0, t_exit] (t_exit = 100 s for completed trajectories)",
+                             "monte_carlo": _mc(ctx),
+                             "rerun": "reproduce claim sim-49-integral",
+                             "hypothesis": "tests/property/test_sim_bounds.py"})
+
+
+@claim(id="sim-41-derivative", equations=["41", "38", "37"],
+       statement="Along trajectories dV/dt <= -N2 ||e_bar||^2 + (1/2) ||theta||^2 with "
+                 "V = sigma delta e_bar^T P_pd e_bar.",
+       printed={"N2": PRINTED_N2, "P_pd": "(63)"}, expect="corrected")
+def derivative_41(ctx):
+    mc = montecarlo(ctx)
+    s = mc.summary
+    rel = s.excess_41 / np.maximum(s.scale_41, 1e-300)
+    status, finding, per = judge(s, rel, REL_TOL_41, "(dV/dt - rhs) / scale", "sim-41-derivative", mc.accurate)
+    return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
+                   finding=finding,
+                   evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
+                             "minimal_counterexample": _minimal(
+                                 ctx, lambda m: m.excess_41 / np.maximum(m.scale_41, 1e-300)),
+                             "measure": "max over samples of dV/dt - (-N2 ||e_bar||^2 + theta^2/2), "
+                                        "relative to max(|dV/dt| + |rhs|); > 0 is a violation",
+                             "dV_dt": "2 sigma delta e_bar^T P de_bar/dt with de_bar/dt from (61) at the "
+                                      "sampled state, control and disturbance (exact, not differenced)",
+                             "tolerance": f"relative excess <= {REL_TOL_41} (rounding)",
+                             "why_printed_fails": "P (63) does not solve (16): A^T P + P A + I != 0 "
+                                                  "(claim lyapunov-63), so dV/dt has an indefinite "
+                                                  "quadratic part",
+                             "sampling": f"every {MC_SAVE_DT} s",
+                             "rerun": "reproduce claim sim-41-derivative"})
+
+
+@claim(id="sim-46-lyapunov", equations=["46", "45"],
+       statement="Along trajectories V(t) <= V(t0) exp(-(N2/omega2) t) + omega2/(2 N2) sup |theta|^2.",
+       printed={"N2": PRINTED_N2, "P_pd": "(63)"}, expect="corrected")
+def lyapunov_46(ctx):
+    mc = montecarlo(ctx)
+    s = mc.summary
+    status, finding, per = judge(s, s.ratio_46, 1.0, "V / bound", "sim-46-lyapunov", mc.accurate)
+    return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
+                   finding=finding,
+                   evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
+                             "minimal_counterexample": _minimal(ctx, lambda m: m.ratio_46),
+                             "tightness": "worst observed / bound (1 at t = 0 "
+                                                              "by construction)",
+                             "tolerance": f"bound + 2 sqrt(omega2 V) {STATE_TOL} + omega2 {STATE_TOL}^2",
+                             "sampling": f"every {MC_SAVE_DT} s; sup |theta| over the samples",
+                             "rerun": "reproduce claim sim-46-lyapunov"},
+                   figures=("sim_fig5_panels",))

@@ -1,0 +1,1 @@
+"""Table 1 and the composite fuzzy controller (56)."""

@@ -1,0 +1,87 @@
+"""(62), (63), (16): A_pvc Hurwitz, P_pd solves the Lyapunov equation, its eigenvalues."""
+import sympy as sp
+
+from analysis.symbolic.lyapunov import companion, eigen_bounds, hurwitz_minors, is_positive_definite, lyapunov_exact
+from analysis.symbolic.model import exact
+from analysis.symbolic.printed import agrees
+from claims import Status, Verdict, claim
+
+P_PRINTED = [[3.5, 2.5, 0.25], [2.5, 4.75, 1.5], [0.25, 1.5, 1.0]]
+A_PRINTED = [[0, 1, 0], [0, 0, 1], [-1.5, -1.5, -1.5]]
+
+
+def a_pvc(ctx):
+    return companion([exact(n) for n in ctx.params.controller.gains])
+
+
+def _matrix(rows):
+    """Printed decimals as exact rationals; strings ('1/3') as written."""
+    return sp.Matrix([[sp.Rational(v) if isinstance(v, str) else exact(v) for v in row] for row in rows])
+
+
+@claim(id="hurwitz-62", equations=["62", "14"],
+       statement="A_pvc with n1 = n2 = n3 = 1.5 is as printed in (62) and is Hurwitz.",
+       printed=A_PRINTED)
+def hurwitz(ctx, printed=A_PRINTED):
+    a = a_pvc(ctx)
+    minors = hurwitz_minors([exact(n) for n in ctx.params.controller.gains])
+    stable = all(m > 0 for m in minors)
+    matches = a == _matrix(printed)
+    eig = [complex(v) for v in sp.Poly(a.charpoly().as_expr()).nroots(n=30)]
+    ok = stable and matches
+    return Verdict(
+        Status.HOLDS if ok else Status.REFUTED,
+        recomputed={"A_pvc": [[str(v) for v in a.row(i)] for i in range(a.rows)],
+                    "hurwitz_minors": [str(m) for m in minors]},
+        finding=(f"Hurwitz minors {[str(m) for m in minors]} are all > 0 (exact Routh-Hurwitz)"
+                 if stable else f"not Hurwitz: Hurwitz minors {[str(m) for m in minors]}")
+                + ("" if matches else "; A_pvc differs from the printed (62)"),
+        evidence={"exact": True, "eigenvalues_re_im": [[v.real, v.imag] for v in eig],
+                  "matches_printed_62": matches})
+
+
+@claim(id="lyapunov-63", equations=["63", "16"],
+       statement="The printed P_pd solves A_pvc^T P + P A_pvc = -I for the A_pvc of (62).",
+       printed=P_PRINTED, expect="corrected")
+def lyapunov(ctx, printed=P_PRINTED):
+    a = a_pvc(ctx)
+    printed = _matrix(printed)
+    residual = a.T * printed + printed * a + sp.eye(3)
+    ok = residual == sp.zeros(3, 3)
+    solved = lyapunov_exact(a)
+    check = a.T * solved + solved * a + sp.eye(3)
+    gains = sp.symbols("n1:4", real=True)
+    ag = companion(list(gains))
+    res_g = ag.T * printed + printed * ag + sp.eye(3)
+    any_gains = sp.solve([res_g[i, j] for i in range(3) for j in range(i, 3)], gains, dict=True)
+    return Verdict(
+        Status.HOLDS if ok else Status.CORRECTED,
+        recomputed=[[str(v) for v in solved.row(i)] for i in range(3)],
+        finding=("the printed P_pd solves (16) exactly" if ok else
+                 f"the printed P_pd leaves residual A^T P + P A + I = {residual.tolist()}; the solution is "
+                 f"P = {solved.tolist()} (residual exactly 0)"),
+        evidence={"exact": True, "printed_residual": [[str(v) for v in residual.row(i)] for i in range(3)],
+                  "corrected_P": [[str(v) for v in solved.row(i)] for i in range(3)],
+                  "corrected_residual": [[str(v) for v in check.row(i)] for i in range(3)],
+                  "corrected_positive_definite": is_positive_definite(solved),
+                  "printed_positive_definite": is_positive_definite(printed),
+                  "gains_for_which_printed_P_solves_16": [{str(k): str(v) for k, v in s.items()} for s in any_gains]})
+
+
+@claim(id="lambda-16", equations=["16"],
+       statement="P_pd is positive definite, with eigenvalues lambda_min, lambda_max used in (44), (47).",
+       printed=None)
+def eigenvalues(ctx):
+    solved = lyapunov_exact(a_pvc(ctx))
+    eig = eigen_bounds(solved)
+    printed = eigen_bounds(_matrix(P_PRINTED))
+    pd = is_positive_definite(solved)
+    return Verdict(
+        Status.HOLDS if pd else Status.REFUTED,
+        recomputed={"lambda_min": eig.mid(0), "lambda_max": eig.mid(-1)},
+        finding=(f"the solution of (16) is positive definite (Sylvester, exact): lambda_min = {eig.mid(0):.12g}, "
+                 f"lambda_max = {eig.mid(-1):.12g}; the paper prints neither"),
+        evidence={"exact": True, "enclosures": [[str(lo), str(hi)] for lo, hi in eig.intervals],
+                  "enclosure_width": "1e-15 (rational root isolation of the characteristic polynomial)",
+                  "printed_P_eigenvalues": [printed.mid(k) for k in range(3)],
+                  "condition_number": eig.mid(-1) / eig.mid(0)})
