@@ -4,8 +4,8 @@ Each module defines claims with the `@claim` decorator; `all_claims()` finds
 them. pytest collects every claim as an item (see `claims/conftest.py`), and the
 report writers in `reproduce/` read the same registry.
 """
-from claims._registry import (Claim, ClaimError, Context, Inapplicable, Record, Status, Verdict,
+from claims._registry import (Claim, ClaimError, Context, Inapplicable, Kind, Record, Status, Verdict,
                               all_claims, by_equation, claim, get, run, shared_context)
 
-__all__ = ["Claim", "ClaimError", "Context", "Inapplicable", "Record", "Status", "Verdict",
+__all__ = ["Claim", "ClaimError", "Context", "Inapplicable", "Kind", "Record", "Status", "Verdict",
            "all_claims", "by_equation", "claim", "get", "run", "shared_context"]

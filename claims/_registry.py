@@ -24,6 +24,15 @@ class Status(str, Enum):
         return self in (Status.HOLDS, Status.CONDITIONAL)
 
 
+class Kind(str, Enum):
+    """What a record speaks about: a claim of the paper (on the paper's vehicle), a
+    finding of the suite that the paper does not claim, or a claim of the paper checked
+    on a system the suite added (analysis/systems/*.toml)."""
+    PAPER = "paper"
+    FINDING = "finding"
+    SYSTEM = "system"
+
+
 class ClaimError(RuntimeError):
     """A claim's check returned something that cannot be a verdict."""
 
@@ -58,6 +67,7 @@ class Claim:
     check: Callable[["Context"], Verdict]
     expect: Status | None = None   # the suite's finding on the paper's defaults, if it fails there
     module: str = ""
+    kind: Kind = Kind.PAPER
 
 
 @dataclass(frozen=True)
@@ -70,13 +80,15 @@ class Record:
     recomputed: Any
     status: Status
     evidence: dict[str, Any]
+    kind: Kind = Kind.PAPER
 
     @property
     def finding(self) -> str:
         return self.evidence["finding"]
 
     def to_json(self) -> dict[str, Any]:
-        return {"id": self.id, "equations": list(self.equations), "statement": self.statement,
+        return {"id": self.id, "kind": self.kind.value, "equations": list(self.equations),
+                "statement": self.statement,
                 "printed": self.printed, "recomputed": self.recomputed,
                 "status": self.status.value, "evidence": self.evidence}
 
@@ -111,15 +123,15 @@ _CLAIMS: dict[str, Claim] = {}
 
 
 def claim(*, id: str, equations: tuple[str, ...] | list[str], statement: str, printed: Any,
-          expect: str | None = None):
-    """Register the decorated function `check(ctx) -> Verdict` as a claim."""
+          expect: str | None = None, kind: str = "paper"):
+    """Register the decorated function `check(ctx) -> Verdict` as a claim (kind: see Kind)."""
     def register(check: Callable[[Context], Verdict]) -> Callable[[Context], Verdict]:
         if id in _CLAIMS and _CLAIMS[id].module != check.__module__:
             raise ClaimError(f"claim id {id!r} defined twice")
         _CLAIMS[id] = Claim(id=id, equations=tuple(equations), statement=statement,
                             printed=printed, check=check,
                             expect=Status(expect) if expect else None,
-                            module=check.__module__)
+                            module=check.__module__, kind=Kind(kind))
         return check
     return register
 
@@ -179,7 +191,8 @@ def run(c: Claim, ctx: Context, *, contain: bool = False) -> Record:
 
 def _inconclusive(c: Claim, finding: str, **evidence) -> Record:
     return Record(id=c.id, equations=c.equations, statement=c.statement, printed=c.printed,
-                  recomputed=None, status=Status.INCONCLUSIVE, evidence={"finding": finding, **evidence})
+                  recomputed=None, status=Status.INCONCLUSIVE, evidence={"finding": finding, **evidence},
+                  kind=c.kind)
 
 
 _SHARED: dict[str | None, Context] = {}
@@ -204,7 +217,7 @@ def _evaluate(c: Claim, ctx: Context) -> Record:
     if verdict.figures:
         evidence["figures"] = list(verdict.figures)
     record = Record(id=c.id, equations=c.equations, statement=c.statement, printed=c.printed,
-                    recomputed=verdict.recomputed, status=status, evidence=evidence)
+                    recomputed=verdict.recomputed, status=status, evidence=evidence, kind=c.kind)
     try:
         json.dumps(record.to_json(), allow_nan=False)
     except (TypeError, ValueError) as exc:

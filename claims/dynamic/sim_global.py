@@ -228,7 +228,7 @@ def attenuation(ctx, sw=None):
         figures=("sim_attenuation",))
 
 
-@claim(id="finding-actuator-limit", equations=["61c", "64a"],
+@claim(id="finding-actuator-limit", equations=["61c", "64a"], kind="finding",
        statement="Not a claim of the paper: the commanded stern-plane angle u = delta_q stays within "
                  "+-simulation.actuator_limit_deg (default 20 deg), a typical limit for vehicles of this class.",
        printed={"claim_of_paper": False})
@@ -300,7 +300,7 @@ def fig5_tracking(ctx):
         figures=("sim_fig5_tracking", "sim_fig5_panels"))
 
 
-@claim(id="finding-tightness", equations=["41", "46", "47", "49", "51", "55"],
+@claim(id="finding-tightness", equations=["41", "46", "47", "49", "51", "55"], kind="finding",
        statement="Not a claim of the paper: how tight each bound is along the Monte-Carlo "
                  "trajectories (worst observed value / bound, suite's constants).",
        printed={"claim_of_paper": False})

@@ -320,7 +320,7 @@ def _register(name: str, expect: dict[str, str]):
         def check(ctx, fn=fn):
             return _verdict(fn, spec_fn(ctx), pre_fn(ctx), ctx.params.reference)
         check.__module__ = __name__
-        claim(id=f"zd-{name}-{suffix}", equations=eqs, statement=f"[{name}] {statement}",
+        claim(id=f"zd-{name}-{suffix}", kind="system", equations=eqs, statement=f"[{name}] {statement}",
               printed=None if suffix != "41-m22" else "(22c): mu m3 - (mu L_k m4)^2 - (mu L_k m4 ||Phi_eta||)^2",
               expect=expect.get(suffix))(check)
 

@@ -116,3 +116,9 @@ def test_list_by_equation_excludes_other_equations(capsys):
 def test_list_by_unknown_equation_is_an_error(capsys):
     assert main(["list", "--equation", "99"]) == 2
     assert "99" in capsys.readouterr().err
+
+
+def test_every_record_says_what_it_speaks_about():
+    kinds = {c.id: c.kind.value for c in all_claims()}
+    assert (kinds["hurwitz-62"], kinds["finding-tightness"], kinds["zd-textbook-n2"]) == \
+        ("paper", "finding", "system")
