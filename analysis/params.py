@@ -8,6 +8,8 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
+import stat
 import tomllib
 from dataclasses import dataclass, fields
 from importlib import resources
@@ -21,10 +23,18 @@ class ParameterError(ValueError):
     """A parameter file or value is malformed (names the key)."""
 
 
+# A parameter file is a few hundred bytes; 1 MiB refuses /dev/zero-like input early.
+MAX_FILE_BYTES = 1 << 20
+
+
 def _finite(key: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ParameterError(f"{key} must be a number, got {value!r}")
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:
+        raise ParameterError(f"{key} must be a number below 1e308 in size, got an integer "
+                             f"of {len(str(abs(value)))} digits") from None
     if not math.isfinite(value):
         raise ParameterError(f"{key} must be finite, got {value!r}")
     return value
@@ -44,6 +54,40 @@ def _nonnegative(key: str, value: Any) -> float:
     return value
 
 
+def _nonzero(key: str, value: Any) -> float:
+    value = _finite(key, value)
+    if value == 0:
+        raise ParameterError(f"{key} must be nonzero (it divides or scales the control), got 0")
+    return value
+
+
+def _bounded(base, lo: float, hi: float, why: str):
+    """`base`, then lo <= |value| <= hi unless value is 0 (which `base` admits or not).
+
+    Every key has such a range (analysis/paper.toml, README "Exit codes and safety"):
+    outside it the exact (sympy) or numerical checks overflow, underflow or would not
+    end, so a value there is refused here rather than met by a claim."""
+    def check(key: str, value: Any) -> float:
+        value = base(key, value)
+        if value != 0 and not lo <= abs(value) <= hi:
+            raise ParameterError(f"{key} must satisfy {lo:g} <= |value| <= {hi:g} ({why}), "
+                                 f"got {value!r}")
+        return value
+    return check
+
+
+_SCALE = "beyond it the exact and numerical checks overflow or underflow"
+_coef = _bounded(_nonzero, 1e-3, 1e3, _SCALE)
+_magnitude = _bounded(_finite, 1e-3, 1e3, _SCALE)
+_size = _bounded(_positive, 1e-3, 1e3, _SCALE)
+_level = _bounded(_nonnegative, 0.0, 1e3, _SCALE)
+_state = _bounded(_finite, 0.0, 1e3, _SCALE)
+# a disturbance or reference frequency: RK4 at dt = 0.01 s resolves up to ~100 rad/s;
+# below 1e-3 rad/s the exact (sympy) Lie derivatives of y_t do not finish
+_frequency = _bounded(_nonnegative, 1e-3, 100.0, "RK4 at dt = 0.01 s resolves it; "
+                                                  "below 1e-3 the exact derivatives do not finish")
+
+
 def _vector(length: int, element=_finite):
     def check(key: str, value: Any) -> tuple[float, ...]:
         if not isinstance(value, (list, tuple)):
@@ -60,19 +104,25 @@ def _delta(key: str, value: Any) -> float | str:
         if value not in DELTA_RULES:
             raise ParameterError(f"{key} must be > 0 or one of {DELTA_RULES}, got {value!r}")
         return value
-    return _positive(key, value)
+    return _size(key, value)
 
 
-def _count(key: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-        raise ParameterError(f"{key} must be a whole number >= 1, got {value!r}")
-    return value
+def _whole(lo: int, hi: int, why: str = ""):
+    def check(key: str, value: Any) -> int:
+        if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+            shown = value if not isinstance(value, int) or abs(value) < 10**30 else \
+                f"an integer of {len(str(abs(value)))} digits"
+            raise ParameterError(f"{key} must be a whole number in [{lo}, {hi}]"
+                                 f"{f' ({why})' if why else ''}, got {shown!r}")
+        return value
+    return check
 
 
-def _seed(key: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-        raise ParameterError(f"{key} must be a whole number >= 0, got {value!r}")
-    return value
+# Monte-Carlo trajectories: at least 100 so each part keeps the 50 runs of its accuracy
+# estimate; at most 1e6 (~3 h on two cores at the default t_final; reproduce asks for
+# --force above an hour anyway)
+_mc_size = _whole(100, 1_000_000, "each part needs 50 runs for its accuracy estimate")
+_seed = _whole(0, 2**64 - 1)
 
 
 def _sign(key: str, value: Any) -> int:
@@ -85,6 +135,45 @@ def _pitch(key: str, value: Any) -> float:
     value = _positive(key, value)
     if value >= math.pi / 2:
         raise ParameterError(f"{key} must be < pi/2 (cos x2 = 0 is singular), got {value!r}")
+    if value < 0.01:
+        raise ParameterError(f"{key} must be >= 0.01 rad (a narrower domain leaves no room "
+                             f"for the reference), got {value!r}")
+    return value
+
+
+# The simulations step at 0.01, 0.005, 0.0025 and 0.001 s and sample every 0.1 s (Monte
+# Carlo) or 1 s (sigma sweep, global runs): a run of whole seconds fits every grid.
+# 3600 s bounds one Monte-Carlo chunk's samples (1000 x 36000 x 6 doubles ~ 1.7 GB).
+T_FINAL_MAX = 3600
+
+
+def _t_final(key: str, value: Any) -> float:
+    value = _positive(key, value)
+    if value != round(value) or not 1 <= value <= T_FINAL_MAX:
+        raise ParameterError(f"{key} must be a whole number of seconds in [1, {T_FINAL_MAX}] "
+                             f"(the runs step at 0.01-0.001 s and sample every 1 s), got {value!r}")
+    return value
+
+
+def _cos_min(key: str, value: Any) -> float:
+    value = _positive(key, value)
+    if not 1e-12 <= value < 1:
+        raise ParameterError(f"{key} must be in [1e-12, 1) (a cosine), got {value!r}")
+    return value
+
+
+def _u_max(key: str, value: Any) -> float:
+    value = _positive(key, value)
+    if not 1 <= value <= 1e12:
+        raise ParameterError(f"{key} must be in [1, 1e12] (a blow-up guard on |u| in rad, "
+                             f"not the actuator limit), got {value!r}")
+    return value
+
+
+def _actuator(key: str, value: Any) -> float:
+    value = _positive(key, value)
+    if value > 90:
+        raise ParameterError(f"{key} must be in (0, 90] degrees, got {value!r}")
     return value
 
 
@@ -169,21 +258,39 @@ class Fuzzy:
 
 
 _SCHEMA: dict[str, tuple[type, dict[str, Any]]] = {
-    "physical": (Physical, dict(m_q=_positive, F_q=_finite, u0=_positive,
-                                theta1=_finite, theta7=_finite)),
-    "model": (Model, dict(depth_coef=_finite, x3_divisor=_finite, sin_divisor=_finite,
-                          input_gain=_finite)),
-    "disturbance": (Disturbance, dict(amplitude=_nonnegative, frequency=_nonnegative,
-                                      uncertainty_bound=_nonnegative)),
-    "reference": (Reference, dict(amplitude=_finite, frequency=_nonnegative)),
-    "controller": (Controller, dict(gains=_vector(3), sigma=_positive)),
-    "proof": (Proof, dict(delta=_delta, mu=_positive)),
+    "physical": (Physical, dict(m_q=_size, F_q=_coef, u0=_size,
+                                theta1=_magnitude, theta7=_magnitude)),
+    "model": (Model, dict(depth_coef=_coef, x3_divisor=_coef, sin_divisor=_coef,
+                          input_gain=_coef)),
+    "disturbance": (Disturbance, dict(amplitude=_level, frequency=_frequency,
+                                      uncertainty_bound=_level)),
+    "reference": (Reference, dict(amplitude=_magnitude, frequency=_frequency)),
+    "controller": (Controller, dict(gains=_vector(3, _coef),
+                                    sigma=_bounded(_positive, 1e-3, 10.0, _SCALE))),
+    "proof": (Proof, dict(delta=_delta, mu=_bounded(_positive, 1e-6, 1e6, _SCALE))),
     "domain": (Domain, dict(pitch_max=_pitch)),
-    "simulation": (Simulation, dict(t_final=_positive, initial_state=_vector(3),
-                                    cos_min=_positive, u_max=_positive,
-                                    mc_size=_count, mc_seed=_seed, actuator_limit_deg=_positive)),
-    "fuzzy": (Fuzzy, dict(e_range=_positive, edot_range=_positive, u_range=_positive, sign=_sign)),
+    "simulation": (Simulation, dict(t_final=_t_final, initial_state=_vector(3, _state),
+                                    cos_min=_cos_min, u_max=_u_max, mc_size=_mc_size,
+                                    mc_seed=_seed, actuator_limit_deg=_actuator)),
+    "fuzzy": (Fuzzy, dict(e_range=_size, edot_range=_size, u_range=_size, sign=_sign)),
 }
+
+
+def _consistent(p: "Params") -> None:
+    """Checks across keys, so that no claim is judged vacuously or on an undefined value."""
+    x2 = p.simulation.initial_state[1]
+    if abs(x2) > p.domain.pitch_max:
+        raise ParameterError(f"simulation.initial_state[1] (pitch) must satisfy |x2| <= "
+                             f"domain.pitch_max = {p.domain.pitch_max!r}, got {x2!r}")
+    if p.simulation.cos_min >= math.cos(p.domain.pitch_max):
+        raise ParameterError(f"simulation.cos_min must be < cos(domain.pitch_max) = "
+                             f"{math.cos(p.domain.pitch_max):.6g} (else runs stop inside the "
+                             f"domain), got {p.simulation.cos_min!r}")
+    rate = abs(p.reference.amplitude * p.reference.frequency)
+    if rate >= abs(p.model.depth_coef):
+        raise ParameterError(f"reference.amplitude * reference.frequency must be below "
+                             f"|model.depth_coef| = {abs(p.model.depth_coef)!r} (|x1'| <= "
+                             f"|depth_coef|, so no faster reference can be tracked), got {rate!r}")
 
 
 @dataclass(frozen=True)
@@ -254,14 +361,16 @@ def from_mapping(data: Mapping[str, Mapping[str, Any]]) -> Params:
                 raise ParameterError(f"missing key {section}.{key}")
             values[key] = check(f"{section}.{key}", table[key])
         built[section] = cls(**values)
-    return Params(**built)
+    params = Params(**built)
+    _consistent(params)
+    return params
 
 
 def _read_toml(text: str, origin: str) -> dict:
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"{origin} is not valid TOML: {exc}") from None
+        raise ParameterError(f"{origin} is not valid TOML: {str(exc).splitlines()[0]}") from None
 
 
 def paper() -> Params:
@@ -270,14 +379,32 @@ def paper() -> Params:
     return from_mapping(_read_toml(text, "paper.toml"))
 
 
+def read_text(path: str | Path, what: str = "parameter file",
+              error: type[ValueError] = ParameterError) -> str:
+    """The UTF-8 text of the regular file at `path`, at most MAX_FILE_BYTES.
+
+    Opened non-blocking and checked with fstat before reading, so a FIFO, a device
+    (/dev/zero) or a directory is refused instead of blocking or filling memory."""
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
+    except OSError as exc:
+        raise error(f"cannot read {what} {path}: {exc.strerror}") from None
+    with os.fdopen(fd, "rb") as f:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise error(f"{what} {path} is not a regular file (FIFOs, devices and "
+                        f"directories are refused)")
+        data = f.read(MAX_FILE_BYTES + 1)
+    if len(data) > MAX_FILE_BYTES:
+        raise error(f"{what} {path} is larger than {MAX_FILE_BYTES} bytes")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise error(f"{what} {path} is not UTF-8 text (invalid byte at offset {exc.start})") from None
+
+
 def load(path: str | Path | None) -> Params:
     """The paper's set, overridden by the TOML file at `path` (if given)."""
     base = paper()
     if path is None:
         return base
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ParameterError(f"cannot read parameter file {path}: {exc.strerror}") from None
-    return base.replace(_read_toml(text, str(path)))
+    return base.replace(_read_toml(read_text(path), str(path)))

@@ -32,9 +32,9 @@ BAD = [
     ("[simulation]\ninitial_state = [0.1, 0.0]", "simulation.initial_state must have 3 entries"),
     ("[controller\nsigma = 0.1", "is not valid TOML"),
     ("[fuzzy]\nsign = 0", "fuzzy.sign must be 1 or -1, got 0"),
-    ("[simulation]\nmc_size = 0", "simulation.mc_size must be a whole number >= 1, got 0"),
+    ("[simulation]\nmc_size = 0", "simulation.mc_size must be a whole number in [100, 1000000]"),
     ("[simulation]\nmc_size = 1e4", "simulation.mc_size must be a whole number"),
-    ("[simulation]\nmc_seed = -1", "simulation.mc_seed must be a whole number >= 0"),
+    ("[simulation]\nmc_seed = -1", "simulation.mc_seed must be a whole number in"),
     ("[fuzzy]\nu_range = -1.0", "fuzzy.u_range must be > 0"),
 ]
 
