@@ -2,8 +2,6 @@
 from __future__ import annotations
 
 import io
-import shutil
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,7 +14,8 @@ from claims import Context, all_claims, get, run  # noqa: E402
 from reproduce import writers  # noqa: E402
 from reproduce._progress import progress  # noqa: E402
 from reproduce.figures import all_figures  # noqa: E402
-from reproduce.paths import README, Layout  # noqa: E402
+from reproduce import outdir  # noqa: E402
+from reproduce.paths import README, ROOT, Layout  # noqa: E402
 from reproduce.provenance import provenance  # noqa: E402
 
 TITLE = ("Verification of 'Tracking Controller Design for Diving Behavior of an "
@@ -62,11 +61,13 @@ def _seeds(records, params) -> dict:
 
 
 def build_all(params_path: str | None, out: Path, ctx: Context | None = None) -> Build:
-    """Validate parameters first (ParameterError before anything is written), then build
-    into a temporary folder and move it into place, so a failure leaves `out` untouched.
+    """Check `out` and validate parameters first (OutDirError, ParameterError before any
+    computing), then build into a staging folder and swap it in (reproduce.outdir), so a
+    failure or a kill leaves the previous report complete.
 
     `ctx` lets a caller reuse claim results already computed for the same parameters.
     """
+    out = outdir.check(out, ROOT)
     ctx = ctx or Context(load(params_path))
     params = ctx.params
     records = tuple(run(c, ctx, contain=not ctx.is_default)
@@ -74,10 +75,8 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None) ->
     figures = tuple(all_figures())
     images = {f.name: _png(_draw(f, ctx)) for f in progress(figures, "figures")}
     prov = provenance(params, _seeds(records, params))
-    out = Path(out).resolve()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}-", dir=out.parent))
-    try:
+
+    def write(staging: Path) -> None:
         layout = Layout(staging)
         layout.figures.mkdir()
         for name, data in images.items():
@@ -85,13 +84,8 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None) ->
         layout.claims_json.write_text(writers.claims_json(records, params, prov))
         layout.report_md.write_text(writers.markdown(records, figures, params, prov, TITLE))
         layout.index_html.write_text(writers.index_html(records, figures, prov, TITLE))
-        if out.exists():
-            shutil.rmtree(out)
-        staging.rename(out)
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise
-    return Build(Layout(out), records, figures)
+
+    return Build(Layout(outdir.replace(out, write)), records, figures)
 
 
 def update_readme(records, readme: Path = README) -> bool:

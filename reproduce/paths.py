@@ -5,8 +5,26 @@ from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_OUT = ROOT / "report"
+# Run from a source checkout (pyproject.toml beside the packages) the outputs live in the
+# checkout; installed (ROOT is site-packages) they go under the current directory instead.
+SOURCE_TREE = (ROOT / "pyproject.toml").is_file()
 README = ROOT / "README.md"
+
+
+def base() -> Path:
+    """Where default outputs go: the checkout, or the current directory when installed."""
+    return ROOT if SOURCE_TREE else Path.cwd()
+
+
+def default_out(params_path: str | None) -> Path:
+    """`report/` for the paper's defaults; an audit goes to `audit/<params-stem>/` beside
+    it, never over the committed report."""
+    if params_path is None:
+        return base() / "report"
+    return base() / "audit" / Path(params_path).stem
+
+
+DEFAULT_OUT = ROOT / "report"   # the committed report (source tree)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,203 @@
+"""--out safety and the atomic report swap (reproduce.outdir): nothing this suite did not
+write is ever deleted, and a kill at any point leaves a complete report."""
+import os
+import signal
+import subprocess
+import sys
+import sysconfig
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+from reproduce import outdir
+from reproduce.cli import main
+from reproduce.paths import ROOT
+
+
+def _file(tmp):
+    (tmp / "f").write_text("keep")
+    return tmp / "f"
+
+
+def _under_file(tmp):
+    return _file(tmp) / "out"
+
+
+def _foreign(tmp):
+    (tmp / "x").mkdir()
+    (tmp / "x" / "keep.txt").write_text("keep")
+    return tmp / "x"
+
+
+def _git_clone(tmp):
+    (tmp / "clone" / ".git").mkdir(parents=True)
+    return tmp / "clone"
+
+
+def _link_to(target):
+    def make(tmp):
+        (tmp / "link").symlink_to(target)
+        return tmp / "link"
+    return make
+
+
+# (id, builds the --out argument from tmp_path, fragment of the one-line error)
+REFUSED = [
+    ("existing-file", _file, "is a file"),
+    ("under-a-file", _under_file, "is under the file"),
+    ("foreign-non-empty", _foreign, "not a report of this suite"),
+    ("git-clone", _git_clone, "not a report of this suite"),
+    ("dot", lambda tmp: Path("."), "the current directory"),
+    ("repo-root", lambda tmp: ROOT, "the repository root"),
+    ("home", lambda tmp: Path.home(), "a home directory"),
+    ("filesystem-root", lambda tmp: Path("/"), "an ancestor of"),
+    ("symlink-to-home", _link_to(Path.home()), "is a symlink"),
+    ("symlink-to-root", _link_to(ROOT), "is a symlink"),
+    ("site-packages", lambda tmp: Path(sysconfig.get_paths()["purelib"]) / "report",
+     "inside site-packages"),
+]
+
+
+@pytest.mark.parametrize("make, fragment", [r[1:] for r in REFUSED], ids=[r[0] for r in REFUSED])
+def test_bad_out_is_refused_before_computing(tmp_path, capsys, monkeypatch, make, fragment):
+    monkeypatch.chdir(tmp_path)   # so that "." is not also the repository root
+    out = make(tmp_path)
+    before = sorted(p.name for p in tmp_path.rglob("*"))
+    start = time.monotonic()
+    code = main(["all", "--out", str(out)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert (code, len(err), fragment in err[0], time.monotonic() - start < 5,
+            sorted(p.name for p in tmp_path.rglob("*"))) == (2, 1, True, True, before)
+
+
+@pytest.mark.parametrize("prepare", ["missing", "empty", "previous-report"])
+def test_check_accepts_new_empty_or_previous_report(tmp_path, prepare):
+    out = tmp_path / "out"
+    if prepare != "missing":
+        out.mkdir()
+    if prepare == "previous-report":
+        (out / outdir.MARKER).write_text(outdir.MARKER_TEXT)
+        (out / "claims.json").write_text("{}")
+    assert outdir.check(out, ROOT) == out.resolve()
+
+
+def _writer(text):
+    def write(folder):
+        (folder / "claims.json").write_text(text)
+    return write
+
+
+def test_replace_swaps_in_the_new_report_and_leaves_no_staging(tmp_path):
+    out = tmp_path / "out"
+    outdir.replace(out, _writer("old"))
+    outdir.replace(out, _writer("new"))
+    assert ((out / "claims.json").read_text(), outdir.is_report(out),
+            sorted(p.name for p in tmp_path.iterdir())) == ("new", True, ["out"])
+
+
+def test_a_failing_write_leaves_the_old_report(tmp_path):
+    out = tmp_path / "out"
+    outdir.replace(out, _writer("old"))
+
+    def boom(folder):
+        raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        outdir.replace(out, boom)
+    assert ((out / "claims.json").read_text(), sorted(p.name for p in tmp_path.iterdir())) == \
+        ("old", ["out"])
+
+
+CHILD = textwrap.dedent("""
+    import sys
+    from pathlib import Path
+    from reproduce import outdir
+    def write(folder):
+        (folder / "claims.json").write_text("new")
+    outdir.replace(Path(sys.argv[1]), write)
+""")
+
+
+def _dead_pid():
+    child = subprocess.Popen([sys.executable, "-c", "pass"])
+    child.wait()
+    return child.pid
+
+
+def _kill_at(tmp_path, hook, reached):
+    """Run a child that replaces tmp/out, SIGKILL it once `reached()` is true (it sleeps
+    at `hook`), return out."""
+    out = tmp_path / "out"
+    outdir.replace(out, _writer("old"))
+    env = {**os.environ, hook: "60"}
+    if hook == outdir.PAUSE_BETWEEN_RENAMES:
+        env[outdir.NO_EXCHANGE] = "1"
+    child = subprocess.Popen([sys.executable, "-c", CHILD, str(out)], env=env, cwd=ROOT)
+    deadline = time.monotonic() + 30
+    while not reached(tmp_path) and time.monotonic() < deadline and child.poll() is None:
+        time.sleep(0.05)
+    child.send_signal(signal.SIGKILL)
+    child.wait()
+    return out, child.pid
+
+
+def _staged(tmp):
+    return any((p / outdir.MARKER).exists() for p in tmp.glob(".out.staging-*"))
+
+
+def _between_renames(tmp):
+    return not (tmp / "out").exists() and any(tmp.glob(".out.old-*"))
+
+
+def test_kill_before_the_swap_leaves_the_old_report_and_the_next_run_cleans_up(tmp_path):
+    out, pid = _kill_at(tmp_path, outdir.PAUSE_BEFORE_SWAP, _staged)
+    complete = (out / "claims.json").read_text()
+    outdir.recover(out)
+    assert (complete, sorted(p.name for p in tmp_path.iterdir())) == ("old", ["out"])
+
+
+def test_kill_between_the_fallback_renames_is_recovered_by_the_next_run(tmp_path):
+    out, pid = _kill_at(tmp_path, outdir.PAUSE_BETWEEN_RENAMES, _between_renames)
+    old = tmp_path / f".out.old-{pid}"
+    held = (old / "claims.json").read_text(), outdir.is_report(old)
+    outdir.recover(out)
+    assert (held, (out / "claims.json").read_text(), sorted(p.name for p in tmp_path.iterdir())) \
+        == (("old", True), "old", ["out"])
+
+
+def test_recover_keeps_the_folders_of_a_live_run(tmp_path):
+    out = tmp_path / "out"
+    (tmp_path / f".out.staging-{os.getpid()}").mkdir()
+    (tmp_path / f".out.staging-{_dead_pid()}").mkdir()
+    outdir.recover(out)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f".out.staging-{os.getpid()}"]
+
+
+SIGNALLED = textwrap.dedent("""
+    import sys, time
+    from pathlib import Path
+    from reproduce import cli, outdir
+    def slow(args):
+        def write(folder):
+            (folder / "claims.json").write_text("new")
+            print("writing", flush=True)
+            time.sleep(60)
+        outdir.replace(Path(sys.argv[1]), write)
+    cli.COMMANDS["list"] = slow   # a long build without computing the claims
+    sys.exit(cli.main(["list"]))
+""")
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)],
+                         ids=["SIGINT", "SIGTERM"])
+def test_a_signal_ends_with_one_line_and_leaves_the_old_report(tmp_path, sig, code):
+    out = tmp_path / "out"
+    outdir.replace(out, _writer("old"))
+    child = subprocess.Popen([sys.executable, "-c", SIGNALLED, str(out)], cwd=ROOT,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert child.stdout.readline().strip() == "writing"
+    child.send_signal(sig)
+    _, err = child.communicate(timeout=30)
+    assert (child.returncode, err.strip(), (out / "claims.json").read_text(),
+            sorted(p.name for p in tmp_path.iterdir())) == (code, "reproduce: interrupted", "old", ["out"])
