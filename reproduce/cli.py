@@ -1,23 +1,41 @@
-"""`reproduce`: a thin command line over reproduce.build."""
+"""`reproduce`: a thin command line over reproduce.build.
+
+Exit codes: 0 done, 2 bad input (one line on stderr: parameters, files, --out, a run
+too large without --force), 130 interrupted (SIGINT), 143 terminated (SIGTERM).
+"""
 from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 from pathlib import Path
 
 from analysis.params import ParameterError
 from analysis.systems import SystemFileError
-from reproduce.paths import DEFAULT_OUT
+from reproduce.outdir import OutDirError
+from reproduce.paths import SOURCE_TREE, default_out
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C so every cleanup on the way out runs."""
+
+
+def _on_sigterm(signum, frame):
+    raise Terminated()
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="reproduce", description=__doc__)
+    parser = argparse.ArgumentParser(prog="reproduce", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
     everything = sub.add_parser("all", help="rebuild claims.json, the report and every figure")
     everything.add_argument("--params", metavar="FILE", help="TOML overriding the paper's parameters")
     everything.add_argument("--out", metavar="DIR", type=Path, default=None,
-                            help=f"output folder (default {DEFAULT_OUT})")
+                            help="output folder (default report/, or audit/<params-stem>/ with "
+                                 "--params; in the checkout, else the current directory)")
+    everything.add_argument("--force", action="store_true",
+                            help="run even if the estimate exceeds an hour or the memory")
     one = sub.add_parser("claim", help="run one claim and print its evidence")
     one.add_argument("id")
     one.add_argument("--params", metavar="FILE")
@@ -28,40 +46,69 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _all(args) -> None:
+    from analysis.params import load
+    from reproduce import budget, outdir
+    from reproduce.build import build_all, update_readme
+    from reproduce.paths import ROOT
+    from reproduce.writers import summary
+    out = outdir.check(args.out or default_out(args.params), ROOT)
+    params = load(args.params)
+    why = None if args.force else budget.refusal(params)
+    if why:
+        raise ParameterError(why)
+    result = build_all(args.params, out)
+    if args.params is None and args.out is None and SOURCE_TREE:
+        update_readme(result.records)
+    counts = {k: v for k, v in summary(result.records).items() if v}
+    print(f"wrote {result.layout.out}: {len(result.records)} claims "
+          f"({', '.join(f'{k} {v}' for k, v in sorted(counts.items()))}), "
+          f"{len(result.figures)} figures")
+
+
+def _claim(args) -> None:
+    from reproduce.build import one_claim
+    record = one_claim(args.id, args.params)
+    print(f"{record.id} ({', '.join(record.equations)}): {record.status.value}")
+    print(record.finding)
+    print(json.dumps({"printed": record.printed, "recomputed": record.recomputed,
+                      "evidence": record.evidence}, indent=2))
+
+
+def _system(args) -> None:
+    from reproduce.build import system_report
+    print(system_report(args.file, args.params))
+
+
+def _list(args) -> None:
+    from claims import all_claims
+    for c in all_claims():
+        print(f"{c.id:28s} {', '.join(c.equations)}")
+
+
+COMMANDS = {"all": _all, "claim": _claim, "system": _system, "list": _list}
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        if args.command == "all":
-            from reproduce.build import build_all, update_readme
-            out = args.out or DEFAULT_OUT
-            result = build_all(args.params, out)
-            if args.params is None and args.out is None:
-                update_readme(result.records)
-            from reproduce.writers import summary
-            counts = {k: v for k, v in summary(result.records).items() if v}
-            print(f"wrote {result.layout.out}: {len(result.records)} claims "
-                  f"({', '.join(f'{k} {v}' for k, v in sorted(counts.items()))}), "
-                  f"{len(result.figures)} figures")
-        elif args.command == "claim":
-            from reproduce.build import one_claim
-            record = one_claim(args.id, args.params)
-            print(f"{record.id} ({', '.join(record.equations)}): {record.status.value}")
-            print(record.finding)
-            print(json.dumps({"printed": record.printed, "recomputed": record.recomputed,
-                              "evidence": record.evidence}, indent=2))
-        elif args.command == "system":
-            from reproduce.build import system_report
-            print(system_report(args.file, args.params))
-        else:
-            from claims import all_claims
-            for c in all_claims():
-                print(f"{c.id:28s} {', '.join(c.equations)}")
-    except (ParameterError, SystemFileError) as exc:
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:   # not the main thread: leave SIGTERM to the caller
+        previous = None
+    try:
+        COMMANDS[args.command](args)
+    except (ParameterError, SystemFileError, OutDirError) as exc:
         print(f"reproduce: error: {exc}", file=sys.stderr)
         return 2
     except KeyError as exc:
         print(f"reproduce: error: {exc.args[0]}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt as exc:
+        print("reproduce: interrupted", file=sys.stderr)
+        return 143 if isinstance(exc, Terminated) else 130
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     return 0
 
 
