@@ -389,10 +389,11 @@ def read_text(path: str | Path, what: str = "parameter file",
         fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
     except OSError as exc:
         raise error(f"cannot read {what} {path}: {exc.strerror}") from None
+    if not stat.S_ISREG(os.fstat(fd).st_mode):
+        os.close(fd)
+        raise error(f"{what} {path} is not a regular file (FIFOs, devices and "
+                    f"directories are refused)")
     with os.fdopen(fd, "rb") as f:
-        if not stat.S_ISREG(os.fstat(fd).st_mode):
-            raise error(f"{what} {path} is not a regular file (FIFOs, devices and "
-                        f"directories are refused)")
         data = f.read(MAX_FILE_BYTES + 1)
     if len(data) > MAX_FILE_BYTES:
         raise error(f"{what} {path} is larger than {MAX_FILE_BYTES} bytes")
