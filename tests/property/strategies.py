@@ -144,3 +144,45 @@ def initial_states(name):
 
 phases = st.floats(0.0, 2 * np.pi)
 # ------------------------------------------------------------------------------------
+
+
+# --- parameter files (section owned by tests/property/test_params_fuzz.py) -----------
+# TOML texts overriding a random subset of the paper's keys with the fuzz campaign's
+# values: special floats, huge integers, wrong types, and scalings of the default.
+from analysis.params import paper  # noqa: E402  (section-local import)
+
+_DEFAULTS = paper().to_dict()
+SPECIAL_VALUES = ("nan", "inf", "-inf", "0", "0.0", "-1", "1e308", "-1e308", "1e-308",
+                  "'text'", "true", "[]")
+_scalings = st.sampled_from([0.0, -1.0, 1e-3, 0.5, 2.0, 10.0, 1e3])
+
+
+def _scaled(default):
+    if isinstance(default, str) or isinstance(default, bool):
+        return st.just(repr(default))
+    return _scalings.map(lambda f: repr(type(default)(default * f)) if isinstance(default, float)
+                         else str(int(default * f)))
+
+
+def _value(default):
+    if isinstance(default, list):
+        return st.lists(_value(default[0]), min_size=3, max_size=3).map(
+            lambda v: "[" + ", ".join(v) + "]") | st.sampled_from(SPECIAL_VALUES)
+    return st.one_of(
+        st.sampled_from(SPECIAL_VALUES),
+        _scaled(default),
+        st.floats(allow_nan=False, allow_infinity=False).map(repr),
+        st.integers(-10**400, 10**400).map(str),
+    )
+
+
+@st.composite
+def parameter_files(draw, max_keys=4):
+    """The text of a parameter file overriding 1..max_keys keys of the paper's set."""
+    keys = [(s, k) for s, table in _DEFAULTS.items() for k in table]
+    chosen = draw(st.lists(st.sampled_from(keys), min_size=1, max_size=max_keys, unique=True))
+    sections: dict[str, list[str]] = {}
+    for section, key in chosen:
+        sections.setdefault(section, []).append(f"{key} = {draw(_value(_DEFAULTS[section][key]))}")
+    return "\n".join(f"[{s}]\n" + "\n".join(lines) for s, lines in sections.items()) + "\n"
+# ------------------------------------------------------------------------------------
