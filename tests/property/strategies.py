@@ -168,9 +168,9 @@ def _value(default):
     if isinstance(default, list):
         return st.lists(_value(default[0]), min_size=3, max_size=3).map(
             lambda v: "[" + ", ".join(v) + "]") | st.sampled_from(SPECIAL_VALUES)
-    return st.one_of(
+    return st.one_of(       # scalings three times, so about half the files are valid
+        _scaled(default), _scaled(default), _scaled(default),
         st.sampled_from(SPECIAL_VALUES),
-        _scaled(default),
         st.floats(allow_nan=False, allow_infinity=False).map(repr),
         st.integers(-10**400, 10**400).map(str),
     )
