@@ -88,6 +88,12 @@ _frequency = _bounded(_nonnegative, 1e-3, 100.0, "RK4 at dt = 0.01 s resolves it
                                                   "below 1e-3 the exact derivatives do not finish")
 
 
+# sigma: the closed-loop poles scale as 1/sigma (~1.2/sigma at the paper's gains); at the
+# fixed RK4 step of 0.01 s, sigma >= 0.01 keeps dt * |pole| ~ 1.2 inside RK4's stability
+# interval (2.78), so the runs measure the controller, not the integrator's blow-up
+_sigma = _bounded(_positive, 0.01, 10.0, "RK4 at dt = 0.01 s is stable for the poles ~1/sigma")
+
+
 def _vector(length: int, element=_finite):
     def check(key: str, value: Any) -> tuple[float, ...]:
         if not isinstance(value, (list, tuple)):
@@ -143,14 +149,16 @@ def _pitch(key: str, value: Any) -> float:
 
 # The simulations step at 0.01, 0.005, 0.0025 and 0.001 s and sample every 0.1 s (Monte
 # Carlo) or 1 s (sigma sweep, global runs): a run of whole seconds fits every grid.
-# 3600 s bounds one Monte-Carlo chunk's samples (1000 x 36000 x 6 doubles ~ 1.7 GB).
-T_FINAL_MAX = 3600
+# 3600 s bounds one Monte-Carlo chunk's samples (1000 x 36000 x 6 doubles ~ 1.7 GB);
+# 20 s is the least: claims read the Fig. 5 run after 10 s and the tails from t_final / 2,
+# after the slowest closed-loop mode (~1/s) has decayed.
+T_FINAL_MIN, T_FINAL_MAX = 20, 3600
 
 
 def _t_final(key: str, value: Any) -> float:
     value = _positive(key, value)
-    if value != round(value) or not 1 <= value <= T_FINAL_MAX:
-        raise ParameterError(f"{key} must be a whole number of seconds in [1, {T_FINAL_MAX}] "
+    if value != round(value) or not T_FINAL_MIN <= value <= T_FINAL_MAX:
+        raise ParameterError(f"{key} must be a whole number of seconds in [{T_FINAL_MIN}, {T_FINAL_MAX}] "
                              f"(the runs step at 0.01-0.001 s and sample every 1 s), got {value!r}")
     return value
 
@@ -265,8 +273,7 @@ _SCHEMA: dict[str, tuple[type, dict[str, Any]]] = {
     "disturbance": (Disturbance, dict(amplitude=_level, frequency=_frequency,
                                       uncertainty_bound=_level)),
     "reference": (Reference, dict(amplitude=_magnitude, frequency=_frequency)),
-    "controller": (Controller, dict(gains=_vector(3, _coef),
-                                    sigma=_bounded(_positive, 1e-3, 10.0, _SCALE))),
+    "controller": (Controller, dict(gains=_vector(3, _coef), sigma=_sigma)),
     "proof": (Proof, dict(delta=_delta, mu=_bounded(_positive, 1e-6, 1e6, _SCALE))),
     "domain": (Domain, dict(pitch_max=_pitch)),
     "simulation": (Simulation, dict(t_final=_t_final, initial_state=_vector(3, _state),

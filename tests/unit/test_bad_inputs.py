@@ -67,6 +67,7 @@ ROWS = [
     ("missing-file", lambda tmp: tmp / "absent.toml", "claim", "cannot read parameter file"),
     # 6: late errors
     ("t_final-100.003", _toml("[simulation]\nt_final = 100.003"), "claim", "whole number of seconds"),
+    ("t_final-1", _toml("[simulation]\nt_final = 1"), "claim", "whole number of seconds in [20, 3600]"),
     # 7: vacuous acceptance
     ("cos_min-1e308", _toml("[simulation]\ncos_min = 1e308"), "claim", "simulation.cos_min must be in"),
     ("cos_min-past-domain", _toml("[simulation]\ncos_min = 0.5"), "claim", "cos(domain.pitch_max)"),
