@@ -88,7 +88,11 @@ def montecarlo(ctx) -> MonteCarlo:
                 acc[name] = {"dt": b.dt, "t_final": b.t_final, "estimate": est,
                              "runs_used": used, "tolerance": C.STATE_TOL}
         return MonteCarlo(SC.Summary.concatenate(parts), np.array(names), acc)
-    return ctx.memo("sim.montecarlo", compute)
+    mc = ctx.memo("sim.montecarlo", compute)
+    if not mc.summary.completed.any():   # a bound judged on no trajectory is vacuous
+        raise Inapplicable(f"none of the {mc.summary.completed.size} Monte-Carlo trajectories "
+                           "stayed in the controller's domain (simulation.cos_min, u_max)")
+    return mc
 
 
 def on_reference(params) -> list[float]:
