@@ -36,11 +36,12 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
-def _draw(fig, ctx):
-    """The figure; in an audit of other parameters, a figure that cannot be drawn there is
-    replaced by a panel that says why (on the paper's defaults every figure must draw)."""
+def _image(fig, ctx) -> bytes:
+    """The figure as PNG; in an audit of other parameters, a figure that cannot be drawn
+    or rendered there (e.g. a raster overflow at extreme scales) is replaced by a panel
+    that says why (on the paper's defaults every figure must draw)."""
     try:
-        return fig.draw(ctx)
+        return _png(fig.draw(ctx))
     except Exception as exc:
         if ctx.is_default:
             raise
@@ -49,7 +50,7 @@ def _draw(fig, ctx):
         out.text(0.02, 0.5, f"{fig.name}: not drawn for these parameters\n"
                             f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}",
                  va="center", fontsize=9)
-        return out
+        return _png(out)
 
 
 def _seeds(records, params) -> dict:
@@ -73,7 +74,7 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None) ->
     records = tuple(run(c, ctx, contain=not ctx.is_default)
                     for c in progress(all_claims(), "claims "))
     figures = tuple(all_figures())
-    images = {f.name: _png(_draw(f, ctx)) for f in progress(figures, "figures")}
+    images = {f.name: _image(f, ctx) for f in progress(figures, "figures")}
     prov = provenance(params, _seeds(records, params))
 
     def write(staging: Path) -> None:
