@@ -35,3 +35,8 @@ def test_committed_report_text_matches_a_fresh_build(fresh):
 def test_committed_figures_match_a_fresh_build(fresh):
     names = sorted(p.name for p in fresh.layout.figures.glob("*.png"))
     assert names == sorted(p.name for p in (DEFAULT_OUT / "figures").glob("*.png"))
+
+
+def test_committed_report_carries_the_marker_a_fresh_build_writes(fresh):
+    from reproduce.outdir import MARKER
+    assert (DEFAULT_OUT / MARKER).read_text() == (fresh.layout.out / MARKER).read_text()
