@@ -69,6 +69,7 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None) ->
     `ctx` lets a caller reuse claim results already computed for the same parameters.
     """
     out = outdir.check(out, ROOT)
+    outdir.recover(out)   # a killed run's leftovers, before the long computation
     ctx = ctx or Context(load(params_path))
     params = ctx.params
     records = tuple(run(c, ctx, contain=not ctx.is_default)

@@ -201,3 +201,9 @@ def test_a_signal_ends_with_one_line_and_leaves_the_old_report(tmp_path, sig, co
     _, err = child.communicate(timeout=30)
     assert (child.returncode, err.strip(), (out / "claims.json").read_text(),
             sorted(p.name for p in tmp_path.iterdir())) == (code, "reproduce: interrupted", "old", ["out"])
+
+
+def test_an_audit_defaults_beside_the_committed_report():
+    from reproduce.paths import default_out
+    assert (default_out(None), default_out("some/where/mine.toml")) == \
+        (ROOT / "report", ROOT / "audit" / "mine")
