@@ -34,7 +34,7 @@ def sigma(ctx, printed=SIGMA_PRINTED):
         Status.HOLDS if ok else Status.REFUTED, recomputed={"N2": k.N2, "sigma": ctx.params.controller.sigma},
         finding=(f"sigma = {ctx.params.controller.sigma} gives N2 = {k.N2:.4g} > 0; N2 > 0 needs "
                  f"sigma < {min(chosen, default=0.0):.4g} at delta = {k.delta:.4g} and "
-                 f"sigma < {min(best):.4g} for the best delta"),
+                 f"sigma < {min(best, default=0.0):.4g} for the best delta"),
         evidence={"sigma_limit_chosen_delta": chosen, "sigma_limit_best_delta": best, "exact": True,
                   "note": "sigma is a design choice the paper makes; it is not derived"})
 
