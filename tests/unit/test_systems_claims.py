@@ -27,7 +27,10 @@ def test_vehicle_zero_dynamics_are_vacuous_on_the_defaults():
 
 
 def test_vehicle_without_depth_kinematics_has_no_normal_form():
-    ctx = Context(paper().replace({"model": {"depth_coef": 0.0}}))
+    # depth_coef = 0 is refused by parameter validation (other claims divide by it), so
+    # the claim's own answer to it is checked on a set built past the validation
+    p = paper()
+    ctx = Context(replace(p, model=replace(p.model, depth_coef=0.0)))
     assert run(get("zd-vehicle-vacuous"), ctx).status == Status.REFUTED
 
 
