@@ -18,7 +18,7 @@ from analysis.params import Params
 # attraction found for sigma = 0.1) over the full horizon, and wide starts (exits, starts
 # outside B_r for (55)) over 30 s, by which the slowest closed-loop mode (~1/s) has decayed
 # to e^-30. RK4 steps: each part's accuracy estimate (`accuracy`, Richardson, most violent
-# completed starts) stays below sim_checks.STATE_TOL = 1e-6 at these steps: near 2.0e-7 at
+# completed starts) stays below measures.STATE_TOL = 1e-6 at these steps: near 2.0e-7 at
 # 0.005 s (4.3e-6 at 0.01 s), wide ~4e-7 at 0.001 s (1.0e-6 at 0.00125 s, 1.6e-5 at 0.0025 s).
 NEAR_BOX = ((-0.15, 0.15), (-0.3, 0.3), (-0.5, 0.5))
 WIDE_BOX = ((-0.6, 0.6), (-1.5, 1.5), (-15.0, 15.0))
