@@ -6,7 +6,14 @@ states on which suprema are taken. Expressions are strings parsed by sympy's
 `parse_expr` only after every name in them has been checked against a
 whitelist (the states, the file's named constants, a few functions); nothing is
 `eval`-ed on unchecked text. Decimal numbers become exact rationals by their
-decimal expansion (3.495 -> 699/200). Every error names the key.
+decimal expansion (3.495 -> 699/200). Every error names the key and quotes at most
+MAX_QUOTE characters of the input.
+
+Limits, checked before sympy sees the text (each is an error naming the key):
+an expression has at most MAX_EXPR_CHARS characters; an exponent is a constant of
+magnitude at most MAX_EXPONENT (no towers like 9**9**9**9, which sympy would try to
+evaluate); every number is finite (1e999999 is not). Unknown tables and keys are errors, with the
+nearest known name.
 
 Layout (see analysis/systems/*.toml)::
 
@@ -20,6 +27,8 @@ Layout (see analysis/systems/*.toml)::
 """
 from __future__ import annotations
 
+import ast
+import difflib
 import io
 import keyword
 import math
@@ -33,6 +42,7 @@ from typing import Any
 import sympy as sp
 from sympy.parsing.sympy_parser import auto_number, parse_expr, rationalize
 
+from analysis.params import read_text
 from analysis.symbolic.model import System, exact
 
 FUNCTIONS = {"sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "atan": sp.atan, "exp": sp.exp,
@@ -42,8 +52,80 @@ _PARSER_GLOBALS = {"Integer": sp.Integer, "Float": sp.Float, "Rational": sp.Rati
                    "__builtins__": {}}
 
 
+MAX_EXPR_CHARS = 2000   # longer than any system of this class needs; bounds parse time
+MAX_EXPONENT = 64       # x**64 is far beyond the polynomial degrees SOS handles here
+MAX_QUOTE = 80          # characters of user input echoed in an error message
+SIGMA_RANGE = (1e-3, 1e3)   # e_bar_i = sigma^(i-1) e_i, (21) scales by sigma^-r: beyond
+                            # this the checks' horizons (seconds) miss the loop's time scale
+SCHEMA = {
+    "system": {"name", "source", "states", "output"},
+    "constants": None,           # any names
+    "dynamics": {"f", "g", "q"},
+    "disturbance": {"theta_d_bound", "theta_u_bound"},
+    "controller": {"gains", "sigma"},
+    "domain": None,              # state names, checked below
+    "zero_dynamics": {"eta", "manifold"},
+}
+
+
 class SystemFileError(ValueError):
     """A system file is malformed; the message names the key."""
+
+
+def _quote(value: Any) -> str:
+    """repr(value), shortened to MAX_QUOTE characters."""
+    text = repr(value)
+    return text if len(text) <= MAX_QUOTE else text[:MAX_QUOTE - 5] + "...'" + f" ({len(text)} chars)"
+
+
+def _nearest(name: str, known) -> str:
+    match = difflib.get_close_matches(name, sorted(known), n=1)
+    return f"; did you mean {match[0]!r}?" if match else f"; known: {', '.join(sorted(known))}"
+
+
+def _check_schema(data: dict) -> None:
+    for table, value in data.items():
+        if table not in SCHEMA:
+            raise SystemFileError(f"unknown table [{table}]{_nearest(table, SCHEMA)}")
+        keys = SCHEMA[table]
+        if not isinstance(value, dict):
+            raise SystemFileError(f"[{table}] must be a table, got {_quote(value)}")
+        for key in value:
+            if keys is not None and key not in keys:
+                raise SystemFileError(f"unknown key {table}.{key}{_nearest(key, keys)}")
+
+
+def _constant_exponent(node: ast.AST, key: str, text: str) -> None:
+    """An exponent must be a small constant: numbers and + - * / only, |value| <= MAX_EXPONENT."""
+    def value(n):
+        if isinstance(n, ast.Constant) and isinstance(n.value, (int, float)):
+            return float(n.value)
+        if isinstance(n, ast.UnaryOp) and isinstance(n.op, (ast.USub, ast.UAdd)):
+            v = value(n.operand)
+            return -v if isinstance(n.op, ast.USub) else v
+        if isinstance(n, ast.BinOp) and isinstance(n.op, (ast.Add, ast.Sub, ast.Mult, ast.Div)):
+            a, b = value(n.left), value(n.right)
+            if isinstance(n.op, ast.Div) and b == 0:
+                raise SystemFileError(f"{key}: division by zero in an exponent of {_quote(text)}")
+            return {ast.Add: a + b, ast.Sub: a - b, ast.Mult: a * b}.get(type(n.op), a / b if b else 0.0)
+        raise SystemFileError(f"{key}: an exponent must be a constant number in {_quote(text)}")
+    if not abs(value(node)) <= MAX_EXPONENT:
+        raise SystemFileError(f"{key}: exponent beyond +-{MAX_EXPONENT} in {_quote(text)}")
+
+
+def _check_shape(text: str, key: str) -> None:
+    """Size, exponents and literals of `text`, on Python's own parse tree (no evaluation)."""
+    if len(text) > MAX_EXPR_CHARS:
+        raise SystemFileError(f"{key}: expression longer than {MAX_EXPR_CHARS} characters")
+    try:
+        tree = ast.parse(text.replace("^", "**"), mode="eval")
+    except SyntaxError as exc:
+        raise SystemFileError(f"{key}: cannot parse {_quote(text)}: {exc.msg}") from None
+    for node in ast.walk(tree):
+        if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Pow):
+            _constant_exponent(node.right, key, text)
+        if isinstance(node, ast.Constant) and isinstance(node.value, float) and not math.isfinite(node.value):
+            raise SystemFileError(f"{key}: number out of range in {_quote(text)}")
 
 
 @dataclass(frozen=True)
@@ -89,31 +171,36 @@ def eta_symbols(k: int) -> tuple[sp.Symbol, ...]:
 def parse(text: str, key: str, names: dict[str, Any]) -> sp.Expr:
     """Parse `text` as an expression over the whitelisted `names` (and FUNCTIONS)."""
     if not isinstance(text, str):
-        raise SystemFileError(f"{key} must be a string expression, got {text!r}")
+        raise SystemFileError(f"{key} must be a string expression, got {_quote(text)}")
+    if len(text) > MAX_EXPR_CHARS:
+        raise SystemFileError(f"{key}: expression longer than {MAX_EXPR_CHARS} characters")
     allowed = {**FUNCTIONS, **names}
     try:
         tokens = list(tokenize.generate_tokens(io.StringIO(text).readline))
     except (tokenize.TokenError, IndentationError, SyntaxError) as exc:
-        raise SystemFileError(f"{key}: cannot read {text!r}: {exc}") from None
+        raise SystemFileError(f"{key}: cannot read {_quote(text)}: {exc}") from None
     for tok in tokens:
         if tok.type == tokenize.NAME:
             if tok.string not in allowed or keyword.iskeyword(tok.string):
                 raise SystemFileError(
-                    f"{key}: unknown name {tok.string!r} in {text!r}; allowed: "
-                    f"{', '.join(sorted(allowed))}")
+                    f"{key}: unknown name {_quote(tok.string)} in {_quote(text)}"
+                    f"{_nearest(tok.string, allowed)}")
         elif tok.type == tokenize.OP:
             if tok.string not in _OPERATORS:
-                raise SystemFileError(f"{key}: operator {tok.string!r} not allowed in {text!r}")
+                raise SystemFileError(f"{key}: operator {tok.string!r} not allowed in {_quote(text)}")
         elif tok.type not in (tokenize.NUMBER, tokenize.NEWLINE, tokenize.ENDMARKER,
                               tokenize.NL):
-            raise SystemFileError(f"{key}: unexpected {tok.string!r} in {text!r}")
+            raise SystemFileError(f"{key}: unexpected {_quote(tok.string)} in {_quote(text)}")
+    _check_shape(text, key)
     try:
         expr = parse_expr(text, local_dict=dict(allowed), global_dict=dict(_PARSER_GLOBALS),
                           transformations=(auto_number, rationalize))
     except Exception as exc:  # sympy raises many types for malformed input
-        raise SystemFileError(f"{key}: cannot parse {text!r}: {exc}") from None
+        raise SystemFileError(f"{key}: cannot parse {_quote(text)}: {str(exc)[:MAX_QUOTE]}") from None
     if not isinstance(expr, sp.Expr):
-        raise SystemFileError(f"{key}: {text!r} is not an expression")
+        raise SystemFileError(f"{key}: {_quote(text)} is not an expression")
+    if expr.has(sp.oo, -sp.oo, sp.zoo, sp.nan):
+        raise SystemFileError(f"{key}: {_quote(text)} is not finite")
     return expr
 
 
@@ -125,7 +212,13 @@ def _table(data: dict, key: str) -> dict:
 
 
 def _number(value: Any, key: str, *, positive: bool = False) -> sp.Rational:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SystemFileError(f"{key} must be a finite number, got {_quote(value)}")
+    try:
+        value = float(value)
+    except OverflowError:
+        raise SystemFileError(f"{key} is too large for a float") from None
+    if not math.isfinite(value):
         raise SystemFileError(f"{key} must be a finite number, got {value!r}")
     if positive and value <= 0:
         raise SystemFileError(f"{key} must be > 0, got {value!r}")
@@ -134,7 +227,7 @@ def _number(value: Any, key: str, *, positive: bool = False) -> sp.Rational:
 
 def _list(value: Any, key: str, length: int | None = None) -> list:
     if not isinstance(value, list):
-        raise SystemFileError(f"{key} must be a list, got {value!r}")
+        raise SystemFileError(f"{key} must be a list, got {_quote(value)}")
     if length is not None and len(value) != length:
         raise SystemFileError(f"{key} must have {length} entries, got {len(value)}")
     return value
@@ -145,13 +238,14 @@ def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise SystemFileError(f"{origin} is not valid TOML: {exc}") from None
+        raise SystemFileError(f"{origin} is not valid TOML: {str(exc)[:MAX_QUOTE]}") from None
+    _check_schema(data)
     head = _table(data, "system")
     state_names = _list(head.get("states"), "system.states")
     if not state_names or not all(isinstance(s, str) and s.isidentifier() for s in state_names):
-        raise SystemFileError(f"system.states must be a list of names, got {state_names!r}")
+        raise SystemFileError(f"system.states must be a list of names, got {_quote(state_names)}")
     if len(set(state_names)) != len(state_names):
-        raise SystemFileError(f"system.states has a repeated name: {state_names!r}")
+        raise SystemFileError(f"system.states has a repeated name: {_quote(state_names)}")
     states = tuple(sp.Symbol(s, real=True) for s in state_names)
     n = len(states)
     consts = {}
@@ -164,7 +258,12 @@ def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
     dyn = _table(data, "dynamics")
     f = [parse(e, f"dynamics.f[{i}]", names) for i, e in enumerate(_list(dyn.get("f"), "dynamics.f", n))]
     g = [parse(e, f"dynamics.g[{i}]", names) for i, e in enumerate(_list(dyn.get("g"), "dynamics.g", n))]
-    qcols = _list(dyn.get("q", []), "dynamics.q")
+    if "q" not in dyn:
+        raise SystemFileError("dynamics.q is missing: list the disturbance directions q*_i of "
+                              "(1a), one list of n expressions each")
+    qcols = _list(dyn["q"], "dynamics.q")
+    if not qcols:
+        raise SystemFileError("dynamics.q must list at least one disturbance direction")
     q = [[parse(e, f"dynamics.q[{j}][{i}]", names)
           for i, e in enumerate(_list(col, f"dynamics.q[{j}]", n))] for j, col in enumerate(qcols)]
     h = parse(head.get("output"), "system.output", names)
@@ -183,6 +282,9 @@ def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
     gains = tuple(_number(v, f"controller.gains[{i}]")
                   for i, v in enumerate(_list(ctl.get("gains"), "controller.gains")))
     sigma = _number(ctl.get("sigma"), "controller.sigma", positive=True)
+    if not SIGMA_RANGE[0] <= sigma <= SIGMA_RANGE[1]:
+        raise SystemFileError(f"controller.sigma must be in [{SIGMA_RANGE[0]:g}, {SIGMA_RANGE[1]:g}] "
+                              f"(the checks' time scale), got {float(sigma):g}")
 
     domain = []
     for name, bounds in data.get("domain", {}).items():
@@ -190,7 +292,7 @@ def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
             raise SystemFileError(f"domain.{name}: not a state; states are {state_names}")
         lo, hi = (_number(v, f"domain.{name}") for v in _list(bounds, f"domain.{name}", 2))
         if not lo < hi:
-            raise SystemFileError(f"domain.{name} must be [lo, hi] with lo < hi, got {bounds!r}")
+            raise SystemFileError(f"domain.{name} must be [lo, hi] with lo < hi, got {_quote(bounds)}")
         domain.append((names[name], lo, hi))
 
     zd = data.get("zero_dynamics", {})
@@ -203,7 +305,7 @@ def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
             raise SystemFileError("zero_dynamics.manifold needs zero_dynamics.eta")
         table = zd["manifold"]
         if not isinstance(table, dict) or set(table) != set(state_names):
-            raise SystemFileError(f"zero_dynamics.manifold must give every state {state_names}")
+            raise SystemFileError(f"zero_dynamics.manifold must give every state {_quote(state_names)}")
         enames = {str(s): s for s in eta_symbols(len(eta))}
         manifold = tuple(parse(table[s], f"zero_dynamics.manifold.{s}", {**consts, **enames})
                          for s in state_names)
@@ -219,11 +321,7 @@ def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
 
 def load(path: str | Path) -> SystemSpec:
     """Read a system file."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise SystemFileError(f"cannot read system file {path}: {exc.strerror}") from None
+    text = read_text(path, "system file", SystemFileError)
     return from_toml(text, str(path))
 
 

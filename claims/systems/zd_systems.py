@@ -304,10 +304,26 @@ def _verdict(fn, spec, pre, reference):
 
 
 def system_verdicts(spec, reference):
-    """Every zero-dynamics check on a user's system file: [(suffix, equations, statement, Verdict)]."""
-    pre = _analysed_or_none(spec)
-    return [(suffix, eqs, statement, _verdict(fn, spec, pre, reference))
+    """Every zero-dynamics check on a user's system file: [(suffix, equations, statement, Verdict)].
+
+    A user's system may break a check in ways the shipped ones cannot (a q22 singular at
+    e_bar = 0, say): such a check is `inconclusive` naming the error, never a traceback."""
+    try:
+        pre = _analysed_or_none(spec)
+    except Exception:       # reported by each check below, which meets the same error
+        pre = None
+    return [(suffix, eqs, statement, _contained(fn, spec, pre, reference))
             for suffix, eqs, fn, statement in TABLE]
+
+
+def _contained(fn, spec, pre, reference) -> Verdict:
+    try:
+        return _verdict(fn, spec, pre, reference)
+    except Exception as exc:
+        first = (str(exc).splitlines() or [""])[0][:120]
+        return Verdict(Status.INCONCLUSIVE, None,
+                       f"could not be evaluated for this system: {type(exc).__name__}: {first} "
+                       "(a singular or non-polynomial term where the check needs it finite?)")
 
 
 def _register(name: str, expect: dict[str, str]):

@@ -30,6 +30,14 @@ def _fifo(tmp):
     return tmp / "fifo"
 
 
+def _system(old, new):
+    """The shipped textbook system file with one edit."""
+    from importlib import resources
+    text = resources.files("analysis.systems").joinpath("textbook.toml").read_text()
+    assert old in text
+    return _toml(text.replace(old, new))
+
+
 def _big(tmp):
     (tmp / "p.toml").write_text("# padding\n" * 200_000)
     return tmp / "p.toml"
@@ -80,6 +88,14 @@ ROWS = [
     ("nan", _toml("[controller]\nsigma = nan"), "claim", "controller.sigma must be finite"),
     ("-inf", _toml("[fuzzy]\nu_range = -inf"), "claim", "fuzzy.u_range must be finite"),
     ("-1", _toml("[simulation]\nu_max = -1"), "claim", "simulation.u_max must be > 0"),
+    # 5: system files (`reproduce system FILE`); the reader's own table is tests/unit/test_systems.py
+    ("system-misspelt-table", _system("[disturbance]", "[disturbances]"), "system", "did you mean 'disturbance'"),
+    ("system-missing-q", _system('q = [["0", "1", "1"]]', ""), "system", "dynamics.q is missing"),
+    ("system-1e999999", _system("k1*x1", "1e999999*x1"), "system", "out of range"),
+    ("system-tower", _system("x3**3", "x3**9**9**9**9"), "system", "exponent"),
+    ("system-sigma-1e308", _system("sigma = 0.3", "sigma = 1e308"), "system", "controller.sigma"),
+    ("system-fifo", _fifo, "system", "is not a regular file"),
+    ("system-binary", _bytes(b"\xff\xfe[system]\x00"), "system", "is not UTF-8 text"),
 ]
 
 
@@ -87,9 +103,11 @@ ROWS = [
 def test_bad_input_is_one_line_exit_2_before_computing(tmp_path, capsys, make, command, fragment):
     params = make(tmp_path)
     out = tmp_path / "out"
-    argv = ["all", "--out", str(out)] if command == "all" else ["claim", "hurwitz-62"]
+    argv = {"all": ["all", "--out", str(out), "--params", str(params)],
+            "claim": ["claim", "hurwitz-62", "--params", str(params)],
+            "system": ["system", str(params)]}[command]
     start = time.monotonic()
-    code = main([*argv, "--params", str(params)])
+    code = main(argv)
     err = capsys.readouterr().err.strip().splitlines()
     assert (code, len(err), fragment in err[0], out.exists(), time.monotonic() - start < 10) == \
         (2, 1, True, False, True), err
