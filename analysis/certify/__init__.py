@@ -1,0 +1,21 @@
+"""Where Theorem 4's guarantee is certified: the largest invariant ellipsoid
+{e_bar' P e_bar <= c} of the error dynamics (34b) inside the controller's domain
+|x2| <= pitch_max (optionally also within an actuator limit on |u| of (21)), for every
+disturbance |theta| <= its bound, with the reference's derivatives bounded as in (4).
+The problem data in exact rationals (`problem`); the S-procedure LMI in Q = P^-1, one
+SDP (cvxpy + clarabel) per value of the multiplier in a 1-D search (`lmi`); the exact
+re-verification of the rounded certificate, positive definiteness and the LMI by exact
+LDL^T and the containment in rational arithmetic (`verify`); and the region read off in
+the quantities compared with simulation, the level-start interval of depth errors and
+the pitch extent (`region`). Eqs. (4), (11), (14), (16), (21), (22d), (34b).
+"""
+from analysis.certify.lmi import SdpPoint, search, solve_sdp
+from analysis.certify.problem import RegionProblem, region_problem, sin_lower, sqrt_lower, sqrt_upper
+from analysis.certify.region import (CertifiedRegion, certified_region, level_start_interval,
+                                     level_start_section, start_state)
+from analysis.certify.verify import Verification, actuator_bound, inverse, invariance_matrix, verify
+
+__all__ = ["CertifiedRegion", "RegionProblem", "SdpPoint", "Verification", "actuator_bound",
+           "certified_region", "invariance_matrix", "inverse", "level_start_interval",
+           "level_start_section", "region_problem", "search", "sin_lower", "solve_sdp",
+           "sqrt_lower", "sqrt_upper", "start_state", "verify"]

@@ -1,0 +1,140 @@
+"""The largest certified invariant ellipsoid by semidefinite programs (cvxpy + clarabel).
+
+In Q = P^-1 (congruence by diag(Q, 1)) the S-procedure condition of
+`analysis.certify.verify` reads, for the set {e' Q^-1 e <= 1},
+
+    [Q A' + A Q + lambda Q, B; B', -lambda / w_bar^2] <= 0,
+
+which is linear in Q for a fixed multiplier lambda; so are the containment constraints
+(|e_bar2| <= slab on the set: Q_22 <= slab^2; |n . e_bar| <= budget: n' Q n <= budget^2)
+and the objective. The problem is bilinear in (Q, lambda): lambda is searched in one
+dimension (a geometric grid on (0, 2 alpha), alpha = -spectral abscissa of A_pvc, beyond
+which no Q exists, then golden-section refinement of the best bracket), one SDP per
+value. With w_bar = 0 the weakest condition lambda = 0 is the only one solved.
+
+Objective (chosen): the length of the level-start segment {(e1, e_bar2(0), e_bar3(0))}
+inside the set, i.e. the extent along the depth-error direction through the level
+start that the simulated region of attraction is compared with: two points (lo, .),
+(hi, .) of that line must lie in the set ([1, p'; p, Q] >= 0, a Schur complement), and
+hi - lo is maximised.
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import cvxpy as cp
+import numpy as np
+
+from analysis.certify.problem import RegionProblem
+from analysis.systems.sos import solve
+
+# Strict margin of the LMI: M(Q) <= -MARGIN * I. The optimum makes the LMI singular;
+# the margin keeps it strictly negative so that rounding P to 12 significant digits
+# (relative error 1e-12) cannot make it indefinite; 1e-9 is still far below what moves
+# the interval (it shrinks the set by a relative ~1e-9 / |lambda-scale|).
+MARGIN = 1e-9
+# Containment is imposed with this relative back-off (slab^2 (1 - BACKOFF)): clarabel's
+# feasibility tolerance is 1e-8, so the rounded optimum stays inside the slab exactly.
+BACKOFF = 1e-7
+GRID = 12            # geometric grid points of the multiplier search
+GOLDEN_STEPS = 10    # golden-section refinements of the best bracket
+
+
+@dataclass(frozen=True)
+class SdpPoint:
+    """One SDP: the multiplier, cvxpy's status, the objective (hi - lo) and the solution."""
+    multiplier: float
+    status: str
+    width: float
+    interval: tuple[float, float] | None
+    Q: np.ndarray | None
+
+
+def _floats(problem: RegionProblem):
+    A = np.array([[float(v) for v in row] for row in problem.A])
+    start = np.array([float(v) for v in problem.start_offset])
+    return A, start
+
+
+def solve_sdp(problem: RegionProblem, multiplier: float, linear_budget: float | None = None,
+              slab: float | None = None, offset=None) -> SdpPoint:
+    """maximise hi - lo over Q for a fixed multiplier (see the module docstring).
+
+    linear_budget : bound on |n . e_bar| over the set (actuator constraint), or None
+    slab : bound on |e_bar2| over the set (default the problem's pitch slab)
+    offset : (e_bar2, e_bar3) of the segment's line (default the level start's)
+    """
+    A, start = _floats(problem)
+    start = start if offset is None else np.asarray(offset, float)
+    wb = float(problem.w_bar)
+    slab = float(problem.slab) if slab is None else slab
+    Q = cp.Variable((3, 3), PSD=True)
+    lo, hi = cp.Variable(), cp.Variable()
+    lyap = Q @ A.T + A @ Q + multiplier * Q
+    if wb > 0:
+        b = np.array([[0.0], [0.0], [1.0]])
+        lmi = cp.bmat([[lyap, b], [b.T, np.array([[-multiplier / wb**2]])]])
+    else:
+        lmi = lyap
+    size = lmi.shape[0]
+    cons = [0.5 * (lmi + lmi.T) << -MARGIN * np.eye(size),
+            Q[1, 1] <= slab**2 * (1 - BACKOFF), hi >= lo]
+    for t in (lo, hi):
+        p = cp.reshape(cp.hstack([t, start[0], start[1]]), (3, 1), order="F")
+        cons.append(cp.bmat([[np.ones((1, 1)), p.T], [p, Q]]) >> 0)
+    if linear_budget is not None:
+        n = np.array([float(v) for v in problem.gains])
+        cons.append(cp.quad_form(n, Q) <= linear_budget**2 * (1 - BACKOFF))
+    prob = cp.Problem(cp.Maximize(hi - lo), cons)
+    with warnings.catch_warnings():
+        # "solution may be inaccurate" is cvxpy's word for status optimal_inaccurate,
+        # which is rejected below; the warning itself adds nothing
+        warnings.simplefilter("ignore", UserWarning)
+        out = solve(prob)
+    if out.status != "optimal" or Q.value is None:
+        return SdpPoint(multiplier, out.status, -math.inf, None, None)
+    return SdpPoint(multiplier, out.status, float(hi.value - lo.value),
+                    (float(lo.value), float(hi.value)), 0.5 * (Q.value + Q.value.T))
+
+
+def decay_bound(problem: RegionProblem) -> float:
+    """2 alpha, alpha = -max Re eig(A_pvc): the LMI needs A + lambda/2 I Hurwitz."""
+    A, _ = _floats(problem)
+    return -2.0 * float(np.linalg.eigvals(A).real.max())
+
+
+def search(problem: RegionProblem, **constraints) -> tuple[SdpPoint, list[SdpPoint]]:
+    """The best SDP over the multiplier, and every point solved (in order)."""
+    if problem.w_bar == 0:
+        point = solve_sdp(problem, 0.0, **constraints)
+        return point, [point]
+    top = decay_bound(problem)
+    if top <= 0:
+        return SdpPoint(0.0, "A_pvc not Hurwitz", -math.inf, None, None), []
+    grid = top * np.geomspace(1e-4, 0.999, GRID)
+    points = [solve_sdp(problem, float(x), **constraints) for x in grid]
+    k = int(np.argmax([p.width for p in points]))
+    if not math.isfinite(points[k].width):
+        return points[k], points
+    a = grid[max(k - 1, 0)]
+    b = grid[min(k + 1, GRID - 1)]
+    ratio = (math.sqrt(5) - 1) / 2
+    best = points[k]
+    x1, x2 = b - ratio * (b - a), a + ratio * (b - a)
+    f1, f2 = solve_sdp(problem, x1, **constraints), solve_sdp(problem, x2, **constraints)
+    points += [f1, f2]
+    for _ in range(GOLDEN_STEPS):
+        if f1.width >= f2.width:
+            b, x2, f2 = x2, x1, f1
+            x1 = b - ratio * (b - a)
+            f1 = solve_sdp(problem, x1, **constraints)
+            points.append(f1)
+        else:
+            a, x1, f1 = x1, x2, f2
+            x2 = a + ratio * (b - a)
+            f2 = solve_sdp(problem, x2, **constraints)
+            points.append(f2)
+    best = max([best, f1, f2], key=lambda p: p.width)
+    return best, points
