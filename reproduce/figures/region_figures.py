@@ -1,0 +1,61 @@
+"""The certified region (claim region-certified) drawn on the region-of-attraction map."""
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+
+from analysis.certify import level_start_section
+from claims.dynamic._sim_common import ROA_DEPTHS, ROA_PITCHES, roa
+from claims.dynamic.region_certified import region, simulated
+from reproduce.figures import figure
+
+# Okabe-Ito colours (distinguishable under the common colour-vision deficiencies)
+VERMILLION, BLUE, GREEN = "#D55E00", "#0072B2", "#009E73"
+EXITS, TRACKED = "#8c8c8c", "#f2f2f2"
+
+
+@figure("region_certified", caption="Certified region on the region-of-attraction map: starts x0 = "
+        "(e1(0), x2(0), 0) that (21) tracks for 30 s (light) or that reach |cos x2| -> 0 (grey), "
+        "d_q of the parameters; the section x3 = 0 of the certified invariant ellipsoid (claim "
+        "region-certified, every |theta| <= the disturbance bound) mapped to the state (curve), "
+        "its level-start interval (thick segment at x2 = 0) and the simulated level-start limits "
+        "(diamonds), for each sigma of the map.")
+def certified_map(ctx) -> Figure:
+    maps = roa(ctx)
+    fig = Figure(figsize=(12, 4.0), layout="constrained")
+    extent = [np.degrees(ROA_PITCHES[0]), np.degrees(ROA_PITCHES[-1]), ROA_DEPTHS[0], ROA_DEPTHS[-1]]
+    cmap = ListedColormap([EXITS, TRACKED])
+    for i, (sigma, (ok, _)) in enumerate(maps.items()):
+        ax = fig.add_subplot(1, len(maps), i + 1)
+        ax.imshow(ok.astype(float), origin="lower", aspect="auto", extent=extent, cmap=cmap,
+                  vmin=0.0, vmax=1.0, interpolation="nearest")
+        r = region(ctx, sigma)
+        sim_lo, sim_hi = simulated(ctx, sigma)
+        ax.plot([0.0, 0.0], [sim_lo, sim_hi], "D", color=GREEN, ms=5)
+        if r.verified:
+            sec = level_start_section(r)
+            ax.plot(np.degrees(sec[:, 1]), sec[:, 0], color=VERMILLION, lw=1.4)
+            lo, hi = r.depth_interval
+            ax.plot([0.0, 0.0], [lo, hi], color=BLUE, lw=3.0, solid_capstyle="butt")
+            title = (f"sigma = {sigma:g}: certified [{lo:.3g}, {hi:.3g}] m,\n"
+                     f"simulated [{sim_lo:.3g}, {sim_hi:.3g}] m")
+        else:
+            title = f"sigma = {sigma:g}: no certificate\n({r.reason[:60]})"
+        ax.set_title(title, fontsize=9)
+        ax.set_xlim(extent[0], extent[1])
+        ax.set_ylim(extent[2], extent[3])
+        ax.set_xlabel("initial pitch x2(0) [deg]")
+        if i == 0:
+            ax.set_ylabel("initial depth error e1(0) [m]")
+    handles = [Patch(facecolor=TRACKED, edgecolor="k", lw=0.5, label="tracked (simulated)"),
+               Patch(facecolor=EXITS, label="leaves the domain (simulated)"),
+               Line2D([], [], color=VERMILLION, lw=1.4, label="certified set, section x3 = 0"),
+               Line2D([], [], color=BLUE, lw=3.0, label="certified level-start interval"),
+               Line2D([], [], color=GREEN, marker="D", ls="", label="simulated level-start limits")]
+    fig.legend(handles=handles, loc="outside lower center", ncol=5, fontsize=8)
+    fig.suptitle("Where the tracking guarantee is certified (invariant ellipsoid of (34b)) "
+                 "and where the loop tracks in simulation", fontsize=10)
+    return fig
