@@ -32,9 +32,12 @@ from analysis.systems.sos import solve
 
 # Strict margin of the LMI: M(Q) <= -MARGIN * I. The optimum makes the LMI singular;
 # the margin keeps it strictly negative so that rounding P to 12 significant digits
-# (relative error 1e-12) cannot make it indefinite; 1e-9 is still far below what moves
-# the interval (it shrinks the set by a relative ~1e-9 / |lambda-scale|).
+# (relative error 1e-12) cannot make it indefinite; 1e-9 is far below what moves the
+# interval. For small sets (entries of Q ~ 1e-5, of P ~ 1e5) an absolute margin is too
+# small against the rounding of P B: `relative_margins` then re-solves at the chosen
+# multiplier with a margin scaled to the LMI's blocks (`margin` of solve_sdp).
 MARGIN = 1e-9
+RELATIVE_MARGINS = (1e-8, 1e-6, 1e-4)
 # Containment is imposed with this relative back-off (slab^2 (1 - BACKOFF)): clarabel's
 # feasibility tolerance is 1e-8, so the rounded optimum stays inside the slab exactly.
 BACKOFF = 1e-7
@@ -59,12 +62,14 @@ def _floats(problem: RegionProblem):
 
 
 def solve_sdp(problem: RegionProblem, multiplier: float, linear_budget: float | None = None,
-              slab: float | None = None, offset=None) -> SdpPoint:
+              slab: float | None = None, offset=None,
+              margin: tuple[float, float] | None = None) -> SdpPoint:
     """maximise hi - lo over Q for a fixed multiplier (see the module docstring).
 
     linear_budget : bound on |n . e_bar| over the set (actuator constraint), or None
     slab : bound on |e_bar2| over the set (default the problem's pitch slab)
     offset : (e_bar2, e_bar3) of the segment's line (default the level start's)
+    margin : (top-left, bottom-right) strict margins of the LMI, default MARGIN for both
     """
     A, start = _floats(problem)
     start = start if offset is None else np.asarray(offset, float)
@@ -79,7 +84,8 @@ def solve_sdp(problem: RegionProblem, multiplier: float, linear_budget: float | 
     else:
         lmi = lyap
     size = lmi.shape[0]
-    cons = [0.5 * (lmi + lmi.T) << -MARGIN * np.eye(size),
+    top, corner = (MARGIN, MARGIN) if margin is None else margin
+    cons = [0.5 * (lmi + lmi.T) << -np.diag([top] * 3 + [corner] * (size - 3)),
             Q[1, 1] <= slab**2 * (1 - BACKOFF), hi >= lo]
     for t in (lo, hi):
         p = cp.reshape(cp.hstack([t, start[0], start[1]]), (3, 1), order="F")
@@ -99,33 +105,44 @@ def solve_sdp(problem: RegionProblem, multiplier: float, linear_budget: float | 
                     (float(lo.value), float(hi.value)), 0.5 * (Q.value + Q.value.T))
 
 
+def relative_margins(problem: RegionProblem, point: SdpPoint):
+    """Margins (top-left, bottom-right) proportional to trace(Q) and lambda / w_bar^2 of a
+    solved point, one pair per RELATIVE_MARGINS."""
+    wb = float(problem.w_bar)
+    corner = point.multiplier / wb**2 if wb > 0 else 0.0
+    scale = float(np.trace(point.Q))
+    return [(r * scale, r * corner) for r in RELATIVE_MARGINS]
+
+
 def decay_bound(problem: RegionProblem) -> float:
     """2 alpha, alpha = -max Re eig(A_pvc): the LMI needs A + lambda/2 I Hurwitz."""
     A, _ = _floats(problem)
     return -2.0 * float(np.linalg.eigvals(A).real.max())
 
 
-def search(problem: RegionProblem, **constraints) -> tuple[SdpPoint, list[SdpPoint]]:
-    """The best SDP over the multiplier, and every point solved (in order)."""
+def search(problem: RegionProblem, grid: int = GRID, golden: int = GOLDEN_STEPS,
+           **constraints) -> tuple[SdpPoint, list[SdpPoint]]:
+    """The best SDP over the multiplier (`grid` geometric points, `golden` refinements),
+    and every point solved (in order); constraints go to `solve_sdp`."""
     if problem.w_bar == 0:
         point = solve_sdp(problem, 0.0, **constraints)
         return point, [point]
     top = decay_bound(problem)
     if top <= 0:
         return SdpPoint(0.0, "A_pvc not Hurwitz", -math.inf, None, None), []
-    grid = top * np.geomspace(1e-4, 0.999, GRID)
-    points = [solve_sdp(problem, float(x), **constraints) for x in grid]
+    values = top * np.geomspace(1e-4, 0.999, grid)
+    points = [solve_sdp(problem, float(x), **constraints) for x in values]
     k = int(np.argmax([p.width for p in points]))
     if not math.isfinite(points[k].width):
         return points[k], points
-    a = grid[max(k - 1, 0)]
-    b = grid[min(k + 1, GRID - 1)]
+    a = values[max(k - 1, 0)]
+    b = values[min(k + 1, grid - 1)]
     ratio = (math.sqrt(5) - 1) / 2
     best = points[k]
     x1, x2 = b - ratio * (b - a), a + ratio * (b - a)
     f1, f2 = solve_sdp(problem, x1, **constraints), solve_sdp(problem, x2, **constraints)
     points += [f1, f2]
-    for _ in range(GOLDEN_STEPS):
+    for _ in range(golden):
         if f1.width >= f2.width:
             b, x2, f2 = x2, x1, f1
             x1 = b - ratio * (b - a)

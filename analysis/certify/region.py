@@ -25,8 +25,9 @@ DIGITS = 12   # P and the multiplier are rounded to 12 significant digits (exact
 # Actuator search (chosen): pitch budgets [rad] tried for the actuator-limited set, and
 # the share of the limit given to the linear term n . e_bar / (sigma^3 c k cos x2) of (21)
 # (the rest covers the x3, sin x2 and y_t''' terms; the exact bound decides).
-ACTUATOR_PITCHES = tuple(math.radians(d) for d in (60.0, 30.0, 15.0, 8.0, 4.0))
+ACTUATOR_PITCHES = tuple(math.radians(d) for d in (30.0, 15.0, 8.0, 4.0))
 ACTUATOR_SHARES = (0.9, 0.5)
+ACTUATOR_SEARCH = dict(grid=12, golden=4)   # a shorter refinement per budget
 
 
 def rational(x: float, digits: int = DIGITS) -> Fraction:
@@ -113,7 +114,25 @@ OFFSETS = {"level": None, "reference": ON_REFERENCE}
 
 
 def _certify(problem: RegionProblem, point: lmi.SdpPoint, solves: int, sigma: float,
-             start: str = "level") -> CertifiedRegion:
+             start: str = "level", constraints: dict | None = None) -> CertifiedRegion:
+    """Round and re-verify `point`; if the rounding breaks it, re-solve at its multiplier
+    with margins scaled to the LMI (lmi.relative_margins) and try again."""
+    region = _rounded_region(problem, point, solves, sigma, start)
+    if region.verified or point.Q is None:
+        return region
+    for margin in lmi.relative_margins(problem, point):
+        again = lmi.solve_sdp(problem, point.multiplier, margin=margin, **(constraints or {}))
+        solves += 1
+        if again.Q is None:
+            break
+        retry = _rounded_region(problem, again, solves, sigma, start)
+        if retry.verified:
+            return retry
+    return replace(region, solves=solves)
+
+
+def _rounded_region(problem: RegionProblem, point: lmi.SdpPoint, solves: int, sigma: float,
+                    start: str) -> CertifiedRegion:
     base = dict(sigma=sigma, problem=problem, actuator_limit_deg=problem.actuator_limit_deg,
                 solves=solves, start=start)
     if point.Q is None:
@@ -189,11 +208,14 @@ def _actuator_search(problem: RegionProblem, sigma: float, start: str) -> Certif
         slab = min(slab, float(problem.slab))
         for share in ACTUATOR_SHARES:
             budget = share * sigma**3 * c * k * math.cos(pitch) * limit
-            point, points = lmi.search(problem, linear_budget=budget, slab=slab,
-                                       offset=None if OFFSETS[start] is None else (0.0, 0.0))
+            constraints = dict(linear_budget=budget, slab=slab,
+                               offset=None if OFFSETS[start] is None else (0.0, 0.0))
+            point, points = lmi.search(problem, **constraints, **ACTUATOR_SEARCH)
             solves += len(points)
-            region = _certify(problem, point, solves, sigma, start)
+            region = _certify(problem, point, solves, sigma, start, constraints)
             last = region
+            if point.Q is None:
+                break   # a smaller share of the limit is infeasible too
             if region.verified:
                 if best is None or _width(region) > _width(best):
                     best = region

@@ -54,6 +54,19 @@ def _strings(r) -> dict:
             "pitch_margin": float(r.verification.pitch_margin)}
 
 
+def _actuator(act, limit) -> dict:
+    if act is None:
+        return {"limit_deg": limit, "certificate": "not computed: no region without the limit"}
+    return {"limit_deg": limit, "certificate": _certificate(act), "starts": act.start,
+            "depth_interval_m": _interval(act),
+            "pitch_extent_deg": math.degrees(act.pitch_extent) if act.pitch_extent else None,
+            "u_bound_rad": float(act.verification.actuator_bound) if act.verified else None,
+            "method": "|u| of (21) bounded term by term on the set (analysis.certify.verify."
+                      "actuator_bound); the SDP gives the linear term n.e_bar/(sigma^3 c k cos x2) "
+                      "a share of the limit under a pitch budget, the exact bound decides; "
+                      "starts 'reference' means no level start keeps |u| within the limit"}
+
+
 @claim(id="region-certified", equations=["34b", "16", "5"], kind="finding",
        statement="Not a claim of the paper: the local replacement for the refuted global claim "
                  "(sim-global-solvable). An ellipsoid {e_bar' P e_bar <= c} (P found by an LMI, "
@@ -74,7 +87,7 @@ def certified(ctx):
         rs = region(ctx, s)
         per.append({"sigma": s, "depth_interval_m": _interval(rs),
                     "simulated_depth_interval_m": list(simulated(ctx, s))})
-    act = region(ctx, actuator_limit=p.simulation.actuator_limit_deg)
+    act = region(ctx, actuator_limit=p.simulation.actuator_limit_deg) if r.verified else None
     width = sim_hi - sim_lo
     ratio = ((r.depth_interval[1] - r.depth_interval[0]) / width
              if r.verified and width > 0 else None)
@@ -90,16 +103,7 @@ def certified(ctx):
                                   for d in per},
         "depth_extent_m": r.depth_extent,
         **_strings(r),
-        "with_actuator_limit": {
-            "limit_deg": p.simulation.actuator_limit_deg, "certificate": _certificate(act),
-            "starts": act.start, "depth_interval_m": _interval(act),
-            "pitch_extent_deg": math.degrees(act.pitch_extent) if act.pitch_extent else None,
-            "u_bound_rad": (float(act.verification.actuator_bound)
-                            if act.verified else None),
-            "method": "|u| of (21) bounded term by term on the set (analysis.certify.verify."
-                      "actuator_bound); the SDP gives the linear term n.e_bar/(sigma^3 c k cos x2) "
-                      "a share of the limit under a pitch budget, the exact bound decides; "
-                      "starts 'reference' means no level start keeps |u| within the limit"},
+        "with_actuator_limit": _actuator(act, p.simulation.actuator_limit_deg),
         "method": "S-procedure LMI [A'P + PA + lambda P, P B; B'P, -lambda/w_bar^2] <= 0 with "
                   "w_bar = sigma^3 |c| sup|theta| ((22d): Phi_xi = (0, 0, -sigma^3 c cos x2)); "
                   "bilinear in (P, lambda): lambda searched on a 12-point geometric grid then "

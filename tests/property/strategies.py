@@ -144,3 +144,25 @@ def initial_states(name):
 
 phases = st.floats(0.0, 2 * np.pi)
 # ------------------------------------------------------------------------------------
+
+
+# --- certified region (section owned by tests/property/test_certified_region.py) ------
+# Points z of the closed unit ball in R^3 (rows), half of them on the sphere: mapped
+# through e = R^-1 z (P = R'R) they cover {e' P e <= 1}, its boundary (the stress case)
+# included. Directions are normalised Gaussian-like triples; near-zero ones are dropped.
+_direction = st.tuples(*[st.floats(-1.0, 1.0, allow_nan=False)] * 3).filter(
+    lambda v: sum(c * c for c in v) > 1e-4)
+_radius = st.one_of(st.just(1.0), st.floats(0.0, 1.0, allow_nan=False))
+
+
+@st.composite
+def unit_ball_points(draw, size):
+    rows = []
+    for _ in range(size):
+        v = np.array(draw(_direction))
+        rows.append(draw(_radius) * v / np.linalg.norm(v))
+    return np.array(rows)
+
+
+region_seeds = st.integers(0, 2**32 - 1)   # seeds of analysis.simulation.disturbances.random_mix
+# ------------------------------------------------------------------------------------
