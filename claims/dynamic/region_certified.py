@@ -72,7 +72,8 @@ def _actuator(act, limit) -> dict:
                  "(sim-global-solvable). An ellipsoid {e_bar' P e_bar <= c} (P found by an LMI, "
                  "not the P of (16)) is invariant under (34b) for every |theta| <= the "
                  "disturbance bound and keeps |x2| <= domain.pitch_max, so from every start in "
-                 "it (21) stays defined and Theorem 4's bounds apply.",
+                 "it (21) stays defined and (34b) holds for all time: the domain on which "
+                 "Theorem 4's proof runs.",
        printed={"claim_of_paper": False})
 def certified(ctx):
     p = ctx.params
@@ -122,6 +123,8 @@ def certified(ctx):
                        finding=f"no certified region: {r.reason}", evidence=evidence,
                        figures=("region_certified",))
     lo, hi = r.depth_interval
+    bound = p.disturbance.bound
+    against = f"every |theta| <= {bound:g}" if bound > 0 else "no disturbance"
     if not inside:
         return Verdict(Status.INCONCLUSIVE, recomputed={"depth_interval_m": [lo, hi]},
                        finding=(f"the certified level-start interval [{lo:.3g}, {hi:.3g}] m is not "
@@ -135,7 +138,7 @@ def certified(ctx):
         recomputed={"depth_interval_m": [lo, hi], "pitch_extent_deg": evidence["pitch_extent_deg"],
                     "certified_over_simulated": ratio},
         finding=(f"from a level start the guarantee is certified (exactly re-verified invariant "
-                 f"ellipsoid, every |theta| <= {p.disturbance.bound:g}) for initial depth errors in "
+                 f"ellipsoid, {against}) for initial depth errors in "
                  f"[{lo:.3g}, {hi:.3g}] m against [{sim_lo:.3g}, {sim_hi:.3g}] m simulated "
                  f"({ratio:.0%} of the width; sigma = {p.controller.sigma:g}); the set keeps "
                  f"|x2| <= {evidence['pitch_extent_deg']:.1f} deg"
