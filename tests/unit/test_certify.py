@@ -8,6 +8,7 @@ from dataclasses import replace
 from fractions import Fraction
 
 import numpy as np
+
 import pytest
 from scipy.optimize import brentq
 
@@ -101,12 +102,14 @@ def test_zero_disturbance_certifies_a_wider_set(region):
 
 
 def test_a_reference_faster_than_the_vehicle_dives_has_no_region():
-    fast = certified_region(PAPER.replace({"reference": {"amplitude": 20.0}}))
+    # validation refuses A w >= |c| (no faster reference can be tracked); the certificate's
+    # own answer to it is checked on a set built past the validation
+    fast = certified_region(replace(PAPER, reference=replace(PAPER.reference, amplitude=20.0)))
     assert not fast.verified and "pitch margin" in fast.reason
 
 
 def test_a_huge_disturbance_has_no_region():
-    storm = certified_region(PAPER.replace({"disturbance": {"amplitude": 5e3}}))
+    storm = certified_region(PAPER.replace({"disturbance": {"amplitude": 1e3}}))
     assert not storm.verified and "no feasible" in storm.reason
 
 
@@ -141,7 +144,7 @@ VERDICTS = [  # (id, parameter overrides, expected status, a word of the finding
     ("no-disturbance", {"disturbance": {"amplitude": 0.0}}, Status.CONDITIONAL, "certified"),
     ("gains-6-11-6", {"controller": {"gains": [6.0, 11.0, 6.0]}}, Status.CONDITIONAL, "certified"),
     ("not-hurwitz", {"controller": {"gains": [2.0, 0.5, 1.0]}}, Status.INCONCLUSIVE, "not Hurwitz"),
-    ("storm", {"disturbance": {"amplitude": 5e3}}, Status.INCONCLUSIVE, "no certified region"),
+    ("storm", {"disturbance": {"amplitude": 1e3}}, Status.INCONCLUSIVE, "no certified region"),
 ]
 
 
