@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 
 from analysis.params import load  # noqa: E402
 from claims import Context, all_claims, get, run  # noqa: E402
-from reproduce import writers  # noqa: E402
+from reproduce import page, writers  # noqa: E402
 from reproduce._progress import progress  # noqa: E402
 from reproduce.figures import all_figures  # noqa: E402
 from reproduce.paths import README, Layout  # noqa: E402
@@ -31,9 +31,16 @@ class Build:
     figures: tuple
 
 
-def _png(fig) -> bytes:
+# a fixed salt for the SVG element ids and no date: a rebuild is byte-identical
+SVG_RC = {"svg.hashsalt": "uuv-diving-report", "svg.fonttype": "path"}
+
+
+def figure_bytes(fig) -> bytes:
+    """The figure as SVG (text as paths, so it looks the same without the fonts); artists
+    marked rasterized (dense filled contours) are embedded at 200 dpi."""
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
+    with matplotlib.rc_context(SVG_RC):
+        fig.savefig(buf, format="svg", dpi=200, metadata={"Date": None, "Creator": None})
     return buf.getvalue()
 
 
@@ -72,8 +79,8 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None) ->
     records = tuple(run(c, ctx, contain=not ctx.is_default)
                     for c in progress(all_claims(), "claims "))
     figures = tuple(all_figures())
-    images = {f.name: _png(_draw(f, ctx)) for f in progress(figures, "figures")}
-    prov = provenance(params, _seeds(records, params))
+    images = {f.name: figure_bytes(_draw(f, ctx)) for f in progress(figures, "figures")}
+    prov = provenance(params, _seeds(records, params), ctx.is_default)
     out = Path(out).resolve()
     out.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{out.name}-", dir=out.parent))
@@ -84,7 +91,7 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None) ->
             layout.figure(name).write_bytes(data)
         layout.claims_json.write_text(writers.claims_json(records, params, prov))
         layout.report_md.write_text(writers.markdown(records, figures, params, prov, TITLE))
-        layout.index_html.write_text(writers.index_html(records, figures, prov, TITLE))
+        layout.index_html.write_text(page.index_html(records, figures, params, prov, TITLE))
         if out.exists():
             shutil.rmtree(out)
         staging.rename(out)

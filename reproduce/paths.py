@@ -7,6 +7,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_OUT = ROOT / "report"
 README = ROOT / "README.md"
+FIGURE_SUFFIX = ".svg"
+
+
+def figure_href(name: str) -> str:
+    """A figure's address relative to the report's pages."""
+    return f"figures/{name}{FIGURE_SUFFIX}"
 
 
 @dataclass(frozen=True)
@@ -30,4 +36,4 @@ class Layout:
         return self.out / "figures"
 
     def figure(self, name: str) -> Path:
-        return self.figures / f"{name}.png"
+        return self.figures / f"{name}{FIGURE_SUFFIX}"

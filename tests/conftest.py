@@ -9,3 +9,17 @@ settings.register_profile("ci", derandomize=True, deadline=None, max_examples=30
 settings.register_profile("dev", deadline=None, max_examples=200,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+import pytest  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def fresh_report(request, tmp_path_factory):
+    """`reproduce all` on the paper's defaults into a temporary folder, once per session
+    (the claims are shared with the claim items through claims.shared_context)."""
+    if request.config.getoption("--params"):
+        pytest.skip("the committed report is for the paper's defaults")
+    from claims import shared_context
+    from reproduce.build import build_all
+    return build_all(None, tmp_path_factory.mktemp("report") / "report", ctx=shared_context(None))

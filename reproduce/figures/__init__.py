@@ -1,8 +1,11 @@
 """Figure registry: every module here defines figures with `@figure`.
 
 A figure function takes a `claims.Context` and returns a matplotlib Figure; the
-build writes it to report/figures/<name>.png. Figures read the same analysis
-(and ctx.memo caches) as the claims.
+build writes it to report/figures/<name>.svg. Figures read the same analysis
+(and ctx.memo caches) as the claims. `alt` says what the figure shows for a reader who
+cannot see it; `claims` names the claims it illustrates (besides those whose verdict
+names the figure). Figures are drawn in the house style (`_style.STYLE`: a
+colour-blind-safe palette, readable type).
 """
 from __future__ import annotations
 
@@ -11,20 +14,33 @@ import pkgutil
 from dataclasses import dataclass
 from typing import Callable
 
+import matplotlib
+
+from reproduce.figures._style import STYLE
+
 
 @dataclass(frozen=True)
 class Figure:
     name: str
     caption: str
     draw: Callable
+    alt: str = ""
+    claims: tuple[str, ...] = ()
+
+    @property
+    def alt_text(self) -> str:
+        return self.alt or self.caption
 
 
 _FIGURES: dict[str, Figure] = {}
 
 
-def figure(name: str, caption: str):
+def figure(name: str, caption: str, *, alt: str = "", claims: tuple[str, ...] = ()):
     def register(draw):
-        _FIGURES[name] = Figure(name, caption, draw)
+        def styled(ctx):
+            with matplotlib.rc_context(STYLE):
+                return draw(ctx)
+        _FIGURES[name] = Figure(name, caption, styled, alt, tuple(claims))
         return draw
     return register
 

@@ -15,31 +15,44 @@ from analysis.fuzzy.inference import PEAKS, fuzzy_params, memberships
 from analysis.fuzzy.rules import TERMS
 from claims.fuzzy.fuzzy_composite import radius, sweep, table
 from reproduce.figures import figure
+from reproduce.figures._style import BLACK, GREY, RATIO_CMAP, letter
 
 
 @figure("fuzzy_fig2", caption="Figure 2 rebuilt: the seven triangular terms NB..PB of e, de/dt "
         "and u_fuzzy on the suite's universes (the paper's Figure 2 and its universes are lost; "
-        "FuzzyParams defaults).")
+        "FuzzyParams defaults).",
+        alt="Three panels of seven overlapping triangular membership functions, evenly spaced "
+            "from NB to PB, for the error e in metres, its rate in metres per second, and the "
+            "normalised fuzzy output.",
+        claims=("fuzzy-table1-macvicar-whelan", "fuzzy-56-convergence"))
 def fig2(ctx):
     fp = fuzzy_params(ctx.params)
     fig = Figure(figsize=(10, 3))
     x = np.linspace(-1.0, 1.0, 601)
     grades = memberships(x)
-    for ax, scale, label in zip(fig.subplots(1, 3), (fp.e_range, fp.edot_range, fp.u_range),
-                                ("(a) e(t) [m]", "(b) de/dt(t) [m/s]", "(c) u_fuzzy")):
+    axes = fig.subplots(1, 3)
+    for ax, scale, label, title in zip(axes, (fp.e_range, fp.edot_range, fp.u_range),
+                                       ("e(t) [m]", "de/dt(t) [m/s]", "u_fuzzy (normalised)"),
+                                       ("input e", "input de/dt", "output u_fuzzy")):
         for k, name in enumerate(TERMS):
             ax.plot(scale * x, grades[:, k], lw=1.2)
-            ax.text(scale * PEAKS[k], 1.04, name, ha="center", fontsize=7)
+            ax.text(scale * PEAKS[k], 1.04, name, ha="center", fontsize=8)
         ax.set_xlabel(label)
-        ax.set_ylim(0, 1.12)
-    fig.axes[0].set_ylabel("membership grade")
+        ax.set_ylim(0, 1.14)
+        ax.set_ylabel("membership grade (0 to 1)")
+        ax.set_title(title, loc="right")
+    letter(axes)
     fig.tight_layout()
     return fig
 
 
 @figure("fuzzy_surface", caption="Control surface u_fuzzy(e, de/dt) of the Mamdani controller "
         "(Table 1 with its lost cell read as NB, min/clip/max, exact centroid); inputs saturate at "
-        "the universe's edges.")
+        "the universe's edges.",
+        alt="Filled contour map of the fuzzy output over the error (metres, horizontal) and its "
+            "rate (metres per second, vertical): positive where both are negative, negative where "
+            "both are positive, with the zero contour running along the anti-diagonal.",
+        claims=("fuzzy-table1-macvicar-whelan", "fuzzy-56-convergence"))
 def surface(ctx):
     fp = fuzzy_params(ctx.params)
     grid_map = table(ctx)
@@ -47,19 +60,27 @@ def surface(ctx):
     ax = fig.subplots()
     g = grid_map.grid
     cs = ax.contourf(fp.e_range * g, fp.edot_range * g, fp.u_range * grid_map.values.T, levels=29,
-                     cmap="RdBu_r")
-    ax.contour(fp.e_range * g, fp.edot_range * g, grid_map.values.T, levels=[0.0], colors="k",
+                     cmap="PuOr_r")
+    cs.set_rasterized(True)   # 29 filled levels as vector paths would be over a megabyte
+    ax.contour(fp.e_range * g, fp.edot_range * g, grid_map.values.T, levels=[0.0], colors=BLACK,
                linewidths=0.8)
     fig.colorbar(cs, ax=ax, label="u_fuzzy")
     ax.set_xlabel("e(t) [m]")
     ax.set_ylabel("de/dt(t) [m/s]")
+    ax.set_title("Mamdani control surface (black: u_fuzzy = 0)", loc="right")
     fig.tight_layout()
     return fig
 
 
 @figure("fuzzy_tracking", caption="Tracking error under (21) alone and under (56) with the default "
         "scaling (sign +1 as printed) and with the sweep's best scaling, from a state outside B_r; "
-        "paper's disturbance d_q = 0.5 sin t.")
+        "paper's disturbance d_q = 0.5 sin t.",
+        alt="Two line plots against time from a state outside the ball B_r: (a) the tracking "
+            "error, (b) the norm of the error vector on a log scale with the radius r dashed. "
+            "(21) alone and (56) with the default scaling nearly coincide and oscillate for about "
+            "6 s; the sweep's best scaling (u_fuzzy subtracted) damps the oscillation within "
+            "about a second and reaches the disturbance floor near 1e-4 by 2 s.",
+        claims=("fuzzy-56-convergence", "fuzzy-56-ball"))
 def tracking(ctx):
     res = sweep(ctx)
     r = radius(ctx)
@@ -76,20 +97,30 @@ def tracking(ctx):
                         t_final=res.spec.t_final, dt=res.spec.dt)
         ax1.plot(tr.times, tr.errors()[0, :, 0], lw=1, label=label)
         ax2.semilogy(tr.times, np.maximum(np.linalg.norm(tr.ebar()[0], axis=-1), 1e-12), lw=1)
-    ax2.axhline(r, color="k", ls="--", lw=0.8)
+    ax2.axhline(r, color=BLACK, ls="--", lw=0.8)
     ax2.text(res.spec.t_final, r, " r", va="center")
     ax1.set_xlabel("t [s]")
-    ax1.set_ylabel("e1 = x1 - sin 0.1t [m]")
+    ax1.set_ylabel("e1 = x1 − sin 0.1t [m]")
+    ax1.set_title("tracking error", loc="right")
     ax2.set_xlabel("t [s]")
-    ax2.set_ylabel("||e_bar||")
-    ax1.legend(fontsize=6)
+    ax2.set_ylabel("‖ē‖ (log scale)")
+    ax2.set_title("distance to the ball B_r", loc="right")
+    ax1.legend(fontsize=7)
+    letter([ax1, ax2])
     fig.tight_layout()
     return fig
 
 
 @figure("fuzzy_sweep", caption="Worst-case (over the initial states) ratio of the decay rate of "
-        "||e_bar|| under (56) to that under (21), over the scaling sweep; grey = some trajectory "
-        "left the controller's domain; outlined = improves in the claim's sense.")
+        "||e_bar|| under (56) to that under (21), over the scaling sweep (rows: the factors on "
+        "e_range and edot_range; columns: u_range), with u_fuzzy added as printed (a) and "
+        "subtracted (b). Colour is centred on 1 (no change): orange faster, purple slower; "
+        "grey = some trajectory left the controller's domain; outlined = improves in the claim's sense.",
+        alt="Two heat maps of the decay-rate ratio over 15 input scalings by 6 output scalings, "
+            "with the diverging colour centred on 1. With the printed sign few cells improve and "
+            "large output scalings slow the decay or leave the domain; with the sign reversed "
+            "many cells improve, several by more than twice.",
+        claims=("fuzzy-56-convergence", "fuzzy-56-ball"))
 def sweep_figure(ctx):
     res = sweep(ctx)
     spec = res.spec
@@ -97,8 +128,11 @@ def sweep_figure(ctx):
     done, better = res.completed(), res.improves()
     rows = [(ef, df) for ef in spec.e_factors for df in spec.edot_factors]
     base = fuzzy_params(ctx.params)
-    fig = Figure(figsize=(10, 5))
+    fig = Figure(figsize=(10, 6.5), layout="constrained")
     axes = fig.subplots(1, len(spec.signs), sharey=True)
+    from matplotlib.colors import TwoSlopeNorm
+    norm = TwoSlopeNorm(vcenter=1.0, vmin=min(float(ratio.min()), 0.5),
+                        vmax=max(float(ratio.max()), 1.5))
     for ax, sign in zip(np.atleast_1d(axes), spec.signs):
         grid = np.zeros((len(rows), len(spec.u_ranges)))
         mask = np.ones_like(grid, dtype=bool)
@@ -110,14 +144,18 @@ def sweep_figure(ctx):
                 k = index[fp]
                 grid[i, j], mask[i, j] = ratio[k], not done[k]
                 if better[k]:
-                    ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, lw=1.5, ec="k"))
+                    ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, lw=2, ec=BLACK))
         masked = np.ma.masked_array(grid, mask)
-        cmap = matplotlib.colormaps["viridis"].with_extremes(bad="0.8")
-        im = ax.imshow(masked, cmap=cmap, vmin=0, vmax=max(float(ratio.max()), 1.0),
-                       aspect="auto", origin="lower")
+        cmap = matplotlib.colormaps[RATIO_CMAP].with_extremes(bad=GREY)
+        im = ax.imshow(masked, cmap=cmap, norm=norm, aspect="auto", origin="lower")
         ax.set_xticks(range(len(spec.u_ranges)), [f"{u:g}" for u in spec.u_ranges])
-        ax.set_yticks(range(len(rows)), [f"e x{ef:g}, de x{df:g}" for ef, df in rows], fontsize=6)
+        ax.set_yticks(range(len(rows)), [f"e ×{ef:g}, ė ×{df:g}" for ef, df in rows])
         ax.set_xlabel("u_range")
-        ax.set_title(f"sign {sign:+d}" + (" (as printed in (56))" if sign == 1 else ""))
-    fig.colorbar(im, ax=list(np.atleast_1d(axes)), label="min rate ratio (56)/(21)")
+        ax.grid(False)
+        ax.set_title(f"sign {sign:+d}" + (" (as printed in (56))" if sign == 1 else " (subtracted)"),
+                     loc="right")
+    axes = list(np.atleast_1d(axes))
+    axes[0].set_ylabel("input scaling: e_range ×, edot_range ×")
+    letter(axes)
+    fig.colorbar(im, ax=axes, label="worst rate ratio (56)/(21); 1 = no change")
     return fig

@@ -3,18 +3,29 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.patches import Patch
 
 from claims.dynamic._sim_common import (FIG5_DEPTHS, ROA_DEPTHS, ROA_PITCHES,
                                 fig5, fig5_family, roa, sweep)
 from reproduce.figures import figure
+from reproduce.figures._style import BLACK, OKABE_ITO, letter
 
 FLOOR = 1e-16  # plotted floor for log axes (V reaches the integrator's noise floor)
 
 
-@figure("sim_fig5_tracking", caption="Figure 5 rebuilt: tracking error x1 - sin 0.1t under (21) with "
-        "the parameters' disturbance and sigma (paper: d_q = 0.5 sin t, sigma = 0.1), from x0 = "
-        "simulation.initial_state (default 0.1 m depth offset, level; chosen: the paper gives none). Right: the same for level starts with other initial "
-        "depth errors; a cross marks a run stopped where |cos x2| -> 0.")
+@figure("sim_fig5_tracking", caption="Figure 5 rebuilt. The paper's image is lost (only its caption "
+        "survives: the tracking error x1 - sin 0.1t driven by u); the suite chose the inputs it does "
+        "not state: the initial state simulation.initial_state (default 0.1 m depth offset, level), "
+        "the horizon simulation.t_final and (21) without the fuzzy term (whose universes are lost "
+        "too); sigma and the disturbance are the parameters' (paper: sigma = 0.1, d_q = 0.5 sin t). "
+        "(a) the run, with the tail t >= 5 s enlarged; (b) level starts with other initial depth "
+        "errors over the first 5 s; a cross marks a run stopped where |cos x2| -> 0.",
+        alt="Two line plots of the depth tracking error in metres against time. Left: from the "
+            "chosen initial state the error falls from 0.1 m to below a millimetre within a few "
+            "seconds and then oscillates with the disturbance. Right: level starts with initial "
+            "depth errors from 0 to 0.25 m; all but the largest converge, the 0.25 m start stops "
+            "where the pitch reaches 90 degrees.",
+        claims=("sim-fig5-tracking", "sim-47-pointwise", "global-thm4-vehicle"))
 def tracking(ctx) -> Figure:
     tr, _ = fig5(ctx)
     fam = fig5_family(ctx)
@@ -23,12 +34,12 @@ def tracking(ctx) -> Figure:
     e1 = tr.errors()[0, :, 0]
     ax.plot(tr.times, e1, lw=0.8)
     ax.set_xlabel("t [s]")
-    ax.set_ylabel("x1 - sin 0.1t [m]")
-    ax.set_title(f"x0 = {tuple(float(v) for v in tr.batch.x0[0])}")
+    ax.set_ylabel("tracking error x1 − sin 0.1t [m]")
+    ax.set_title(f"x0 = {tuple(float(v) for v in tr.batch.x0[0])}", loc="right")
     inset = ax.inset_axes([0.45, 0.45, 0.5, 0.45])
     late = tr.times >= 5.0
     inset.plot(tr.times[late], e1[late], lw=0.6)
-    inset.set_title("t >= 5 s", fontsize=8)
+    inset.set_title("t ≥ 5 s", fontsize=8)
     inset.tick_params(labelsize=7)
     ax2 = fig.add_subplot(1, 2, 2)
     e = fam.errors()[..., 0]
@@ -39,15 +50,24 @@ def tracking(ctx) -> Figure:
             ax2.plot(fam.times[ok][-1], e[i, ok][-1], "x", color=line.get_color(), ms=9)
     ax2.set_xlim(0, 5)
     ax2.set_xlabel("t [s]")
-    ax2.set_ylabel("x1 - sin 0.1t [m]")
-    ax2.legend(fontsize=7)
+    ax2.set_ylabel("tracking error x1 − sin 0.1t [m]")
+    ax2.set_title("level starts, first 5 s", loc="right")
+    ax2.legend(fontsize=8)
+    letter([ax, ax2])
     fig.tight_layout()
     return fig
 
 
-@figure("sim_fig5_panels", caption="Beside Figure 5: pitch angle, commanded stern-plane angle "
-        "(degrees; dashed: the actuator limit simulation.actuator_limit_deg, not from the paper), and V(t) "
-        "of (37) against the bound (46), for the exact P of (16) and the printed P of (63).")
+@figure("sim_fig5_panels", caption="Beside Figure 5: (a) pitch angle, (b) commanded stern-plane "
+        "angle (log time axis; dashed: the actuator limit simulation.actuator_limit_deg, not from "
+        "the paper), (c) V(t) of (37) against the bound (46), for the exact P of (16) and the "
+        "printed P of (63).",
+        alt="Three line plots of the Figure 5 run against time. (a) The pitch angle swings by up "
+            "to about 20 degrees in the first second, then follows the reference within a few "
+            "degrees. (b) The stern-plane angle starts above 250 degrees and settles inside the "
+            "plus or minus 20 degree limit only after about two seconds. (c) V(t) on a log scale "
+            "stays below the bound (46) for the exact P; with the printed P it is not a valid bound.",
+        claims=("sim-46-lyapunov", "finding-actuator-limit", "sim-fig5-tracking"))
 def panels(ctx) -> Figure:
     tr, rd = fig5(ctx)
     fig = Figure(figsize=(12, 3.4))
@@ -55,14 +75,18 @@ def panels(ctx) -> Figure:
     ax.plot(tr.times, np.degrees(tr.x[0, :, 1]), lw=0.8)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("pitch x2 [deg]")
+    ax.set_title("pitch", loc="right")
+    axes = [ax]
     ax = fig.add_subplot(1, 3, 2)
+    axes.append(ax)
     ax.semilogx(tr.times[1:], np.degrees(tr.u[0, 1:]), lw=0.8)
     for sgn in (-1, 1):
-        ax.axhline(sgn * ctx.params.simulation.actuator_limit_deg, ls="--", color="k", lw=0.7)
-    ax.set_title(f"u(0) = {np.degrees(tr.u[0, 0]):.0f} deg", fontsize=9)
+        ax.axhline(sgn * ctx.params.simulation.actuator_limit_deg, ls="--", color=BLACK, lw=0.7)
+    ax.set_title(f"stern plane, u(0) = {np.degrees(tr.u[0, 0]):.0f}°", loc="right")
     ax.set_xlabel("t [s]")
-    ax.set_ylabel("stern plane delta_q [deg]")
+    ax.set_ylabel("stern-plane angle δq [deg]")
     ax = fig.add_subplot(1, 3, 3)
+    axes.append(ax)
     sup = np.maximum.accumulate(np.abs(tr.theta[0]))
     for k, style in zip(rd, ("-", ":")):
         v, _ = tr.lyapunov(k.P, k.delta)
@@ -72,31 +96,53 @@ def panels(ctx) -> Figure:
         ax.semilogy(tr.times, np.maximum(bound, FLOOR), "--", color=line.get_color(), lw=0.8,
                     label=f"(46) ({k.label})")
     ax.set_xlabel("t [s]")
+    ax.set_ylabel("V [m²] (log scale)")
+    ax.set_title("V against (46)", loc="right")
     ax.legend(fontsize=7)
+    letter(axes)
     fig.tight_layout()
     return fig
 
 
 @figure("sim_roa", caption="Region of attraction: starts x0 = (e1(0), x2(0), 0) from which (21) "
-        "tracks for 30 s (white) or reaches |cos x2| -> 0 (black), for three sigma; d_q = 0.5 sin t. "
-        "Not a question the paper asks.")
+        "tracks for 30 s (blue) or reaches |cos x2| -> 0 (orange), one panel per sigma; d_q = 0.5 sin t. "
+        "Not a question the paper asks; it shows how far from “global” the tracking is.",
+        alt="Three maps of initial depth error (metres, vertical) against initial pitch (degrees, "
+            "horizontal), one per sigma. The starts that track form a tilted band "
+            "around zero depth error that narrows as sigma falls; everywhere else the pitch reaches 90 degrees and "
+            "the controller is undefined.",
+        claims=("sim-global-solvable", "sim-attractor-50-51", "sim-pitch-unrestricted",
+                "global-thm4-vehicle", "no-small-pitch"))
 def region(ctx) -> Figure:
     maps = roa(ctx)
     fig = Figure(figsize=(12, 3.6), layout="constrained")
     extent = [np.degrees(ROA_PITCHES[0]), np.degrees(ROA_PITCHES[-1]), ROA_DEPTHS[0], ROA_DEPTHS[-1]]
+    from matplotlib.colors import ListedColormap
+    cmap = ListedColormap([OKABE_ITO[1], OKABE_ITO[0]])
+    axes = []
     for i, (sigma, (ok, _)) in enumerate(maps.items()):
         ax = fig.add_subplot(1, len(maps), i + 1)
-        ax.imshow(ok.astype(float), origin="lower", aspect="auto", extent=extent, cmap="gray",
-                  vmin=0.0, vmax=1.0)
-        ax.set_title(f"sigma = {sigma:g}: {ok.mean():.0%} of the grid tracked", fontsize=9)
-        ax.set_xlabel("initial pitch [deg]")
-        if i == 0:
-            ax.set_ylabel("initial depth error [m]")
+        axes.append(ax)
+        ax.imshow(ok.astype(float), origin="lower", aspect="auto", extent=extent, cmap=cmap,
+                  vmin=0.0, vmax=1.0, interpolation="nearest")
+        ax.set_title(f"σ = {sigma:g}: {ok.mean():.0%} tracked", loc="right")
+        ax.set_xlabel("initial pitch x2(0) [deg]")
+        ax.set_ylabel("initial depth error e1(0) [m]")
+        ax.grid(False)
+    letter(axes)
+    fig.legend(handles=[Patch(color=OKABE_ITO[0], label="tracks for 30 s"),
+                        Patch(color=OKABE_ITO[1], label="reaches |cos x2| → 0 (u undefined)")],
+               loc="outside lower center", ncols=2)
     return fig
 
 
 @figure("sim_attenuation", caption="Attenuation by N2: worst |e1| over t in [50, 100] s (measured) "
-        "and the disturbance term of (47) against sigma, for delta = 2 and for the delta maximising N2.")
+        "and the disturbance term of (47) against sigma, for delta = 2 and for the delta maximising N2.",
+        alt="Log-log plot against sigma from 0.025 to 0.2. The measured worst tail error falls "
+            "steeply (about as sigma cubed) from millimetres to micrometres; the bound's "
+            "disturbance term stays near 1.5 m for delta = 2 and falls only when delta maximises N2, "
+            "always orders of magnitude above the measurement.",
+        claims=("sim-attenuation-N2", "attenuation-47-algebra"))
 def attenuation(ctx) -> Figure:
     sw = sweep(ctx)
     sig = np.array(sw["sigma"])
@@ -107,9 +153,10 @@ def attenuation(ctx) -> Figure:
         m = rule == r
         ax.loglog(sig[m], np.array(sw["bound_disturbance_term"])[m], style, label=f"(47) term, delta: {r}")
     m = rule == "2.0"
-    ax.loglog(sig[m], np.array(sw["measured_tail_e1"])[m], "k^-", label="measured worst |e1|")
-    ax.set_xlabel("sigma")
-    ax.set_ylabel("m")
-    ax.legend(fontsize=7)
+    ax.loglog(sig[m], np.array(sw["measured_tail_e1"])[m], "^-", color=BLACK, label="measured worst |e1|")
+    ax.set_xlabel("σ (log scale)")
+    ax.set_ylabel("tail |e1| and (47) term [m] (log scale)")
+    ax.set_title("attenuation by N2 as σ falls", loc="right")
+    ax.legend(fontsize=8)
     fig.tight_layout()
     return fig

@@ -8,6 +8,7 @@ from claims.systems.zd_systems import analysed
 from analysis.systems.files import shipped_system
 from analysis.systems.check import bound_47, closed_loop, simulate
 from reproduce.figures import figure
+from reproduce.figures._style import letter
 
 SYSTEMS = ("textbook", "heave_pitch")
 X0_DEPTH = 0.01   # initial output error; the other states start at 0 (chosen, in the domain)
@@ -16,9 +17,14 @@ X0_DEPTH = 0.01   # initial output error; the other states start at 0 (chosen, i
 @figure("zd_bound47", caption="Shipped systems with zero dynamics (regulation, y_t = 0): "
         "|e1(t)| (solid) and the bound (47) with the certified constants (dashed); "
         "theta_i = bound_i sin t. The disturbance term of (47) dominates; for heave-pitch "
-        "sigma = 0.1 makes L_k ~ sigma^(1-r) large and N2 tiny, so the bound is vacuous.")
+        "sigma = 0.1 makes L_k ~ sigma^(1-r) large and N2 tiny, so the bound is vacuous.",
+        alt="Two log-scale plots of the output error against time, for the textbook system and "
+            "the heave-pitch vehicle: the error stays orders of magnitude below the dashed bound "
+            "(47), which is about 1 for the textbook system and hundreds for heave-pitch.",
+        claims=("zd-textbook-47-49", "zd-heave_pitch-47-49"))
 def draw(ctx) -> Figure:
-    fig = Figure(figsize=(9, 3.4))
+    fig = Figure(figsize=(9, 3.6))
+    axes = []
     for k, name in enumerate(SYSTEMS):
         spec = ctx.memo(f"zd.spec.{name}", lambda name=name: shipped_system(name))
         nf, gc = ctx.memo(f"zd.analysed.{name}", lambda spec=spec: analysed(spec))
@@ -30,8 +36,11 @@ def draw(ctx) -> Figure:
         ax = fig.add_subplot(1, 2, k + 1)
         ax.semilogy(tr.t, np.maximum(np.abs(tr.e1), 1e-12), label="|e1|")
         ax.semilogy(tr.t, bound_47(cl, tr, float(np.sqrt(bound @ bound))), "--", label="(47)")
-        ax.set_title(f"{name}: N2 = {float(gc.n2):.3g}")
+        ax.set_title(f"{name}: N2 = {float(gc.n2):.3g}", loc="right")
         ax.set_xlabel("t [s]")
+        ax.set_ylabel("|e1| and bound (47) (log scale)")
         ax.legend(loc="best")
+        axes.append(ax)
+    letter(axes)
     fig.tight_layout()
     return fig

@@ -4,18 +4,11 @@ import re
 
 import pytest
 
-from claims import shared_context
-from reproduce.build import build_all
-from reproduce.paths import DEFAULT_OUT
+from reproduce.paths import DEFAULT_OUT, FIGURE_SUFFIX
+from reproduce.writers import VOLATILE_END, VOLATILE_START
 
-PROVENANCE_LINE = re.compile(r"^Parameters sha256 .*$", re.M)
-
-
-@pytest.fixture(scope="module")
-def fresh(request, tmp_path_factory):
-    if request.config.getoption("--params"):
-        pytest.skip("the committed report is for the paper's defaults")
-    return build_all(None, tmp_path_factory.mktemp("report") / "report", ctx=shared_context(None))
+# commit, modified flag, package versions and the rebuild command (it names the commit)
+VOLATILE = re.compile(re.escape(VOLATILE_START) + ".*?" + re.escape(VOLATILE_END), re.S)
 
 
 def _doc(path):
@@ -23,15 +16,29 @@ def _doc(path):
     return {"claims": doc["claims"], "parameters": doc["parameters"]}
 
 
-def test_committed_claims_json_matches_a_fresh_build(fresh):
-    assert _doc(DEFAULT_OUT / "claims.json") == _doc(fresh.layout.claims_json)
+def _stable(path):
+    return VOLATILE.sub("", path.read_text())
 
 
-def test_committed_report_text_matches_a_fresh_build(fresh):
-    committed = PROVENANCE_LINE.sub("", (DEFAULT_OUT / "report.md").read_text())
-    assert committed == PROVENANCE_LINE.sub("", fresh.layout.report_md.read_text())
+def test_committed_claims_json_matches_a_fresh_build(fresh_report):
+    assert _doc(DEFAULT_OUT / "claims.json") == _doc(fresh_report.layout.claims_json)
 
 
-def test_committed_figures_match_a_fresh_build(fresh):
-    names = sorted(p.name for p in fresh.layout.figures.glob("*.png"))
-    assert names == sorted(p.name for p in (DEFAULT_OUT / "figures").glob("*.png"))
+def test_committed_report_text_matches_a_fresh_build(fresh_report):
+    assert _stable(DEFAULT_OUT / "report.md") == _stable(fresh_report.layout.report_md)
+
+
+def _figures(folder):
+    return {p.name: p.read_bytes() for p in (folder / "figures").glob(f"*{FIGURE_SUFFIX}")}
+
+
+def test_committed_figures_match_a_fresh_build(fresh_report):
+    assert sorted(_figures(DEFAULT_OUT)) == sorted(_figures(fresh_report.layout.out))
+
+
+def test_committed_figures_are_byte_identical_with_the_same_packages(fresh_report):
+    committed = json.loads((DEFAULT_OUT / "claims.json").read_text())["provenance"]["packages"]
+    fresh = json.loads(fresh_report.layout.claims_json.read_text())["provenance"]["packages"]
+    if committed != fresh:
+        pytest.skip("other package versions draw other bytes; the names are checked above")
+    assert _figures(DEFAULT_OUT) == _figures(fresh_report.layout.out)

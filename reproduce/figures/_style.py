@@ -1,0 +1,23 @@
+"""The house style of the figures: Okabe-Ito colours (distinguishable with the common
+colour-vision deficiencies), type large enough to read at the page's width, panel letters."""
+from __future__ import annotations
+
+from cycler import cycler
+
+# Okabe & Ito (2008), without yellow (too light on white) and black (kept for bounds)
+OKABE_ITO = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9")
+BLACK, GREY = "#000000", "#999999"
+RATIO_CMAP = "PuOr_r"    # diverging, colour-blind safe; centred on 1 with TwoSlopeNorm
+
+STYLE = {
+    "axes.prop_cycle": cycler(color=OKABE_ITO),
+    "font.size": 10, "axes.titlesize": 10, "axes.labelsize": 10,
+    "xtick.labelsize": 9, "ytick.labelsize": 9, "legend.fontsize": 8,
+    "axes.grid": True, "grid.alpha": 0.3, "lines.linewidth": 1.2,
+}
+
+
+def letter(axes) -> None:
+    """Panel letters (a), (b), ... in the top-left corner of each axes, outside the plot."""
+    for k, ax in enumerate(axes):
+        ax.set_title(f"({chr(ord('a') + k)})", loc="left", fontweight="bold")

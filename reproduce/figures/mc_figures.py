@@ -1,0 +1,84 @@
+"""The Monte-Carlo ratios against the bounds of Theorem 4, and how tight the bounds are."""
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from claims import get, run
+from claims.dynamic._sim_common import montecarlo
+from reproduce.figures import figure
+from reproduce.figures._style import BLACK, OKABE_ITO, letter
+from reproduce.notation import unicode
+
+BINS = 60
+PANELS = (  # (bound, what is observed, summary field or None for (41), limit)
+    ("(47)", "|e1(t)| / bound, max over t", "ratio_47", 1.0),
+    ("(49)", "∫ e1² / bound, max over t", "ratio_49", 1.0),
+    ("(46)", "V(t) / bound, max over t", "ratio_46", 1.0),
+    ("(41)", "(dV/dt − rhs) / scale, max over t", None, 0.0),
+)
+
+
+@figure("sim_mc_ratios", caption="The Monte-Carlo trajectories (simulation.mc_size, seed "
+        "simulation.mc_seed) that stay in the domain, against each bound: histograms of the worst "
+        "observed/bound ratio per trajectory for (47), (49), (46), and of the worst relative excess "
+        "of dV/dt over the right-hand side of (41); the dashed line is where the bound is met with "
+        "equality (ratio 1, excess 0). Two readings of the constants: the suite's (exact P of (16)) "
+        "and the printed (P of (63), N2 = 1.75).",
+        alt="Four histograms of per-trajectory ratios, counts on a log scale. For (47) and (49) "
+            "every trajectory lies well left of the bound (ratios below about 0.5) for both "
+            "readings. For (46) the suite's reading reaches 1 only at t = 0, while the printed "
+            "reading passes 1. For (41) the suite's excess stays at or below 0 and the "
+            "printed reading has many trajectories with positive excess, up to 1: the printed P "
+            "violates (41).",
+        claims=("sim-47-pointwise", "sim-49-integral", "sim-46-lyapunov", "sim-41-derivative",
+                "finding-tightness"))
+def ratio_histograms(ctx) -> Figure:
+    s = montecarlo(ctx).summary
+    done = s.completed
+    fig = Figure(figsize=(10, 6.4), layout="constrained")
+    axes = list(fig.subplots(2, 2).ravel())
+    for ax, (bound, what, field, limit) in zip(axes, PANELS):
+        values = (getattr(s, field) if field else s.excess_41 / np.maximum(s.scale_41, 1e-300))[done]
+        edges = np.histogram_bin_edges(values, bins=BINS)
+        for j, label in enumerate(s.labels):
+            ax.hist(values[:, j], bins=edges, histtype="step", lw=1.5, color=OKABE_ITO[j],
+                    label=f"{label} constants (worst {values[:, j].max():.3g})")
+        ax.axvline(limit, ls="--", color=BLACK, lw=1, label="bound met with equality")
+        ax.set_yscale("log")
+        ax.set_xlabel(what)
+        ax.set_ylabel("trajectories (log scale)")
+        ax.set_title(f"bound {bound}", loc="right")
+        ax.legend(fontsize=7, loc="upper center")
+    letter(axes)
+    fig.suptitle(f"{int(done.sum())} of {len(done)} Monte-Carlo trajectories stay in the domain",
+                 fontsize=10)
+    return fig
+
+
+@figure("sim_tightness", caption="How tight the bounds of Theorem 4 are on the vehicle: the worst "
+        "observed/bound ratio over the Monte-Carlo trajectories that stay in the domain, for each "
+        "bound (1 = the bound is met; (46) is 1 at t = 0 by construction), from the claim "
+        "finding-tightness (not a claim of the paper).",
+        alt="Horizontal bar chart on a log scale of the worst observed-to-bound ratio, one bar "
+            "each for (47), (49), (46), (55) and the tail of (51), with the value printed beside "
+            "each bar; on the paper's parameters all are at or below the line at 1, (46) only at "
+            "t = 0 and the rest well below it.",
+        claims=("finding-tightness",))
+def tightness(ctx) -> Figure:
+    record = run(get("finding-tightness"), ctx)
+    ratios = {k: v for k, v in record.recomputed.items() if k.startswith("(")}
+    fig = Figure(figsize=(7.5, 3.4), layout="constrained")
+    ax = fig.subplots()
+    names = [unicode(k) for k in ratios]
+    y = np.arange(len(names))[::-1]
+    ax.barh(y, list(ratios.values()), color=OKABE_ITO[0])
+    for yy, v in zip(y, ratios.values()):
+        ax.text(v, yy, f" {v:.2g}", va="center", fontsize=9)
+    ax.axvline(1.0, ls="--", color=BLACK, lw=1)
+    ax.set_xscale("log")
+    ax.set_xlim(min(ratios.values()) / 2, 3)
+    ax.set_yticks(y, names)
+    ax.set_xlabel("worst observed / bound (log scale; 1 = bound met)")
+    ax.set_title("tightness of the bounds", loc="right")
+    return fig

@@ -1,0 +1,237 @@
+"""report/index.html: one self-contained page (inline style and a few lines of script).
+
+Reading order: the summary (verdict counts by kind, the paper's claims by verdict with
+their one-line reasons), the claims by section of the paper (one anchor per claim id),
+the figures (one anchor `figure-NAME` each, linked both ways with their claims), and the
+provenance. The status filter is revealed by its script; without script the page is
+complete and the filter stays hidden.
+"""
+from __future__ import annotations
+
+import html
+
+from reproduce import evidence as E
+from reproduce import notation, outline
+from reproduce.paths import figure_href
+from reproduce.provenance import toml_text
+
+esc = html.escape
+MARK = {"holds": "✓", "refuted": "✗", "corrected": "✎", "conditional": "◐", "inconclusive": "?"}
+
+STYLE = """
+:root{--fg:#1a1a1a;--muted:#555;--rule:#ccc;--bg2:#f5f5f2}
+*{box-sizing:border-box}
+body{font:16px/1.5 system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;color:var(--fg);
+ max-width:70rem;margin:0 auto;padding:0 1rem 4rem}
+h1{font-size:1.6rem;line-height:1.25}h2{margin-top:2.5rem;border-bottom:2px solid var(--rule)}
+h3{margin-top:2rem}h4{margin:0 0 .4rem;font-size:1.05rem}
+a{color:#0b5394}code,pre,.finding,dd,li,figcaption{overflow-wrap:anywhere}
+td,th,td code,th code{overflow-wrap:break-word}
+code{font-size:.92em;background:var(--bg2);padding:0 .2em;border-radius:3px}
+pre{white-space:pre-wrap;background:var(--bg2);padding:.6rem;border-radius:4px;font-size:.85rem}
+nav ol{columns:2 18rem}nav li{margin:.15rem 0}
+.scroll{overflow-x:auto;max-width:100%}
+table{border-collapse:collapse;margin:.5rem 0}caption{text-align:left;font-weight:600;padding:.2rem 0}
+th,td{border:1px solid var(--rule);padding:.25rem .5rem;vertical-align:top;text-align:left}
+thead th{background:var(--bg2)}
+table.matrix td{border:0;padding:.1rem .6rem;text-align:right;font-variant-numeric:tabular-nums}
+table.matrix{border-left:2px solid var(--fg);border-right:2px solid var(--fg)}
+table.counts td{text-align:right}table.grid td{text-align:center;min-width:2.6rem}td.lost{outline:3px dashed #D55E00;outline-offset:-4px;font-style:italic}
+.status{display:inline-block;font-weight:700;border:2px solid;border-radius:1em;padding:0 .55em;
+ font-size:.9rem;white-space:nowrap}
+.holds{color:#1b6b3a}.refuted{color:#a4001d}.corrected{color:#8a4b00}.conditional{color:#004f8a}
+.inconclusive{color:#555}
+.kind{font-size:.85rem;color:var(--muted);border:1px dashed var(--muted);border-radius:1em;padding:0 .5em}
+article.claim{border-top:1px solid var(--rule);padding:1rem 0}
+article.claim>dl>dt{font-weight:600;margin-top:.5rem}article.claim>dl>dd{margin-left:0}
+dl.ev{margin:.2rem 0 .2rem .8rem}dl.ev dt{font-style:italic;color:var(--muted)}dl.ev dd{margin:0 0 .3rem 1rem}
+details>summary{cursor:pointer;font-weight:600}
+figure{margin:1.5rem 0;border-top:1px solid var(--rule);padding-top:1rem}
+figure img{max-width:100%;height:auto;display:block}
+@media (min-width:40rem){dl.ev{display:grid;grid-template-columns:minmax(6rem,max-content) 1fr;gap:0 1rem}
+ dl.ev dd{margin:0}}
+#status-filter{border:1px solid var(--rule);border-radius:4px;margin:1rem 0}
+#status-filter label{margin-right:1rem;white-space:nowrap}
+[hidden]{display:none!important}
+.summary li{margin:.3rem 0}
+@media (max-width:40rem){body{padding:0 .6rem 3rem;font-size:15px}figure img{max-width:none;width:36rem}th,td{padding:.2rem .3rem}
+ .status{font-size:.8rem;padding:0 .4em}h1{font-size:1.35rem}}
+"""
+
+SCRIPT = """
+(function(){var f=document.getElementById('status-filter');if(!f)return;f.hidden=false;
+var n=document.getElementById('filter-count');
+function apply(){var on={},shown=0,all=document.querySelectorAll('article.claim');
+f.querySelectorAll('input').forEach(function(i){on[i.value]=i.checked});
+all.forEach(function(a){a.hidden=!on[a.dataset.status];if(!a.hidden)shown++});
+n.textContent=shown+' of '+all.length+' claims shown';}
+f.addEventListener('change',apply);apply();})();
+"""
+
+
+def _m(text, ids) -> str:
+    return notation.html(text, ids)
+
+
+def _status(status: str) -> str:
+    return f"<span class='status {status}'>{MARK[status]} {status}</span>"
+
+
+def _node(node, ids, caption: str = "") -> str:
+    if isinstance(node, E.Text):
+        return _m(node.text, ids)
+    if isinstance(node, E.Summary):
+        return f"<span class='summary-of-array'>{_m(node.text, ids)}</span>"
+    if isinstance(node, E.Matrix):
+        rows = "".join("<tr>" + "".join(f"<td>{_m(c, ())}</td>" for c in row) + "</tr>"
+                       for row in node.rows)
+        return f"<div class='scroll'><table class='matrix' aria-label='{esc(caption or 'matrix')}'>" \
+               f"<tbody>{rows}</tbody></table></div>"
+    if isinstance(node, E.Table):
+        head = "".join(f"<th scope='col'>{_m(c, ())}</th>" for c in node.columns)
+        body = "".join("<tr>" + "".join(f"<td>{_m(v, ids)}</td>" for v in row) + "</tr>"
+                       for row in node.rows)
+        more = f"<p>… {node.more} more rows in claims.json</p>" if node.more else ""
+        return (f"<div class='scroll'><table><caption>{esc(caption)}</caption><thead><tr>{head}</tr>"
+                f"</thead><tbody>{body}</tbody></table></div>{more}")
+    if isinstance(node, E.Items):
+        more = f"<li>… {node.more} more in claims.json</li>" if node.more else ""
+        return "<ol>" + "".join(f"<li>{_node(i, ids, caption)}</li>" for i in node.items) + more + "</ol>"
+    return "<dl class='ev'>" + "".join(f"<dt>{_m(k, ())}</dt><dd>{_node(v, ids, k)}</dd>"
+                                       for k, v in node.items) + "</dl>"
+
+
+def _grid(grid: E.Grid) -> str:
+    head = "".join(f"<th scope='col'>{t}</th>" for t in grid.terms)
+    rows = []
+    for i, row in enumerate(grid.cells):
+        cells = "".join(f"<td class='lost'>{c}<br><small>(lost)</small></td>" if grid.lost == (i, j)
+                        else f"<td>{c}</td>" for j, c in enumerate(row))
+        rows.append(f"<tr><th scope='row'>{grid.terms[i]}</th>{cells}</tr>")
+    return (f"<div class='scroll'><table class='grid'><caption>Table 1 as printed, u<sub>fuzzy</sub> "
+            f"by de/dt (rows) and e (columns)</caption><thead><tr><th scope='col'>de/dt \\ e</th>"
+            f"{head}</tr></thead><tbody>{''.join(rows)}</tbody></table></div><p>{esc(grid.note)}</p>")
+
+
+def _claim(r, figures_of, ids) -> str:
+    kind = "" if r.kind.value == "paper" else \
+        f" <span class='kind'>{'suite finding, not a claim of the paper' if r.kind.value == 'finding' else 'other system'}</span>"
+    grid = E.rule_grid(r)
+    printed = _grid(grid) if grid else _node(E.tree(r.printed), ids, "printed")
+    figs = ", ".join(f"<a href='#figure-{esc(n)}'>{esc(n)}</a>" for n in figures_of[r.id])
+    reruns = "<br>".join(f"<code>{esc(c)}</code>" for c in E.rerun(r))
+    return (f"<article class='claim' id='{esc(r.id)}' data-status='{r.status.value}'>"
+            f"<h4><code>{esc(r.id)}</code> ({esc(', '.join(r.equations))}) {_status(r.status.value)}{kind}</h4>"
+            f"<p class='finding'><b>Verdict:</b> {_m(r.finding, ids)}</p><dl>"
+            f"<dt>The paper says</dt><dd>{_m(r.statement, ids)}</dd>"
+            f"<dt>Printed</dt><dd>{printed}</dd>"
+            f"<dt>Recomputed</dt><dd>{_node(E.tree(r.recomputed), ids, 'recomputed')}</dd>"
+            f"<dt>Evidence</dt><dd><details><summary>labelled values</summary>"
+            f"{_node(E.evidence(r), ids)}</details></dd>"
+            f"<dt>Rerun</dt><dd>{reruns}</dd>"
+            + (f"<dt>Figures</dt><dd>{figs}</dd>" if figs else "") + "</dl></article>")
+
+
+def _counts(records) -> str:
+    counts = outline.counts(records)
+    head = "".join(f"<th scope='col'>{esc(name)}</th>" for _, name in outline.KINDS_SHORT)
+    rows = "".join(f"<tr><th scope='row'>{_status(s)}</th>"
+                   + "".join(f"<td>{counts[kind][s]}</td>" for kind, _ in outline.KINDS_SHORT) + "</tr>"
+                   for s in outline.STATUSES)
+    return (f"<p>{esc(outline.lead(records))}</p><div class='scroll'><table class='counts'><caption>"
+            f"Verdicts by status, kept apart for each kind of record</caption><thead><tr>"
+            f"<th scope='col'>status</th>{head}</tr></thead><tbody>{rows}</tbody></table></div>")
+
+
+def _summary_lists(records, ids) -> str:
+    out = []
+    for status, heading, groups in outline.summary_groups(records):
+        items = []
+        for section, rs in groups:
+            if status == "holds":
+                links = ", ".join(f"<a href='#{esc(r.id)}'><code>{esc(r.id)}</code></a>" for r in rs)
+                items.append(f"<li>{_m(section.title, ())}: {links}</li>")
+            else:
+                items += [f"<li><a href='#{esc(r.id)}'><code>{esc(r.id)}</code></a> "
+                          f"({esc(', '.join(r.equations))}): {_m(r.finding, ids)}</li>"
+                          for r in rs]
+        out.append(f"<h3>{_status(status)} {esc(heading)}</h3><ul class='summary'>{''.join(items)}</ul>")
+    findings = [r for r in outline.ordered(records) if r.kind.value == "finding"]
+    if findings:
+        out.append("<h3>The suite's findings (not claims of the paper)</h3><ul class='summary'>"
+                   + "".join(f"<li><a href='#{esc(r.id)}'><code>{esc(r.id)}</code></a> "
+                             f"{_status(r.status.value)}: {_m(r.finding, ids)}</li>"
+                             for r in findings) + "</ul>")
+    return "".join(out)
+
+
+def _design_summary_section(records, params) -> str:
+    """The design summary of `reproduce.summary` (the verdicts for the user's parameters),
+    where that module exists; empty otherwise."""
+    try:
+        from reproduce.summary import design_summary
+    except ImportError:
+        return ""
+    return (f"<h3 id='design-summary'>Design summary for these parameters</h3>"
+            f"<pre>{esc(design_summary(records, params).to_text())}</pre>")
+
+
+def _figures(figures, claims_of) -> str:
+    out = []
+    for f in figures:
+        used = ", ".join(f"<a href='#{esc(c)}'><code>{esc(c)}</code></a>" for c in claims_of[f.name])
+        href = esc(figure_href(f.name))
+        out.append(f"<figure id='figure-{esc(f.name)}'><div class='scroll'><a href='{href}'>"
+                   f"<img src='{href}' alt='{esc(notation.unicode(f.alt_text))}'></a></div>"
+                   f"<figcaption><b>{esc(f.name)}</b>: {_m(f.caption, ())}"
+                   f"<br>Claims: {used or 'none'}.</figcaption></figure>")
+    return "".join(out)
+
+
+def _provenance(params, prov) -> str:
+    modified = {True: "yes", False: "no", None: "unknown"}[prov["source_modified"]]
+    versions = "".join(f"<tr><th scope='row'>{esc(k)}</th><td>{esc(v)}</td></tr>"
+                       for k, v in prov["packages"].items())
+    seeds = "".join(f"<li><code>{esc(str(k))}</code>: {esc(str(v))}</li>" for k, v in prov["seeds"].items())
+    rebuild = "".join(f"<li><pre>{esc(c)}</pre></li>" for c in prov.get("rebuild", []))
+    return (f"<dl><dt>Source commit</dt><dd><code>{esc(prov['source_commit'])}</code> "
+            f"(source modified since: {modified})</dd>"
+            f"<dt>Parameters sha256 (of their canonical JSON)</dt><dd><code>{esc(prov['parameters_sha256'])}</code></dd>"
+            f"<dt>Seeds</dt><dd><ul>{seeds}</ul></dd>"
+            f"<dt>Rebuild this page</dt><dd><ol>{rebuild}</ol></dd></dl>"
+            f"<div class='scroll'><table><caption>Package versions</caption><thead><tr><th scope='col'>"
+            f"package</th><th scope='col'>version</th></tr></thead><tbody>{versions}</tbody></table></div>"
+            f"<details><summary>Parameters (TOML)</summary><pre>{esc(toml_text(params.to_dict()))}</pre></details>")
+
+
+def index_html(records, figures, params, provenance, title: str) -> str:
+    ids = [r.id for r in records]
+    figures_of, claims_of = outline.figure_links(records, figures)
+    secs = outline.sections(records)
+    toc = "".join(f"<li><a href='#{s.anchor}'>{_m(s.title, ())}</a> ({len(s.records)})</li>" for s in secs)
+    body = []
+    for s in secs:
+        body.append(f"<section id='{s.anchor}' aria-labelledby='{s.anchor}-h'><h3 id='{s.anchor}-h'>"
+                    f"{_m(s.title, ())}</h3>" + "".join(_claim(r, figures_of, ids) for r in s.records)
+                    + "</section>")
+    boxes = "".join(f"<label><input type='checkbox' value='{s}' checked> {_status(s)}</label>"
+                    for s in outline.STATUSES)
+    return (
+        f"<!doctype html><html lang='en'><head><meta charset='utf-8'>"
+        f"<meta name='viewport' content='width=device-width, initial-scale=1'>"
+        f"<title>{esc(title)}</title><style>{STYLE}</style></head><body>"
+        f"<header><h1>{esc(title)}</h1><p>Each claim of the paper is an executable check; its verdict "
+        f"(<b>holds</b>, <b>refuted</b>, <b>corrected</b>, <b>conditional</b> or <b>inconclusive</b>) comes "
+        f"from computation, with the paper's printed value beside what the suite recomputed "
+        f"(how it was built: <a href='#provenance'>provenance</a>).</p>"
+        f"<nav aria-label='Contents'><h2 id='contents'>Contents</h2><ol><li><a href='#summary'>Summary</a></li>"
+        f"<li><a href='#claims'>Claims by section of the paper</a><ol>{toc}</ol></li>"
+        f"<li><a href='#figures'>Figures</a></li><li><a href='#provenance'>Provenance</a></li></ol></nav></header>"
+        f"<main><section id='summary'><h2>Summary</h2>{_counts(records)}"
+        f"{_design_summary_section(records, params)}{_summary_lists(records, ids)}</section>"
+        f"<section id='claims'><h2>Claims by section of the paper</h2>"
+        f"<fieldset id='status-filter' hidden><legend>Show claims with status</legend>{boxes}"
+        f" <span id='filter-count' aria-live='polite'></span></fieldset>{''.join(body)}</section>"
+        f"<section id='figures'><h2>Figures</h2>{_figures(figures, claims_of)}</section>"
+        f"<section id='provenance'><h2>Provenance</h2>{_provenance(params, provenance)}</section>"
+        f"</main><script>{SCRIPT}</script></body></html>\n")

@@ -1,0 +1,94 @@
+"""report/index.html in a real browser: loads cleanly, links resolve, the status filter
+works, nothing overflows at phone width, and the page is complete without JavaScript."""
+import pytest
+
+from claims import Status
+
+DESKTOP, PHONE = 1400, 390   # px: a desktop window and a phone held upright
+
+STATUSES = [s.value for s in Status]
+
+
+def _load(driver, url):
+    driver.get(url)
+    driver.execute_script("return document.readyState")
+    return driver
+
+
+@pytest.fixture(scope="module")
+def desktop(browser, page_url):
+    return _load(browser(DESKTOP), page_url)
+
+
+@pytest.fixture(scope="module")
+def phone(browser, page_url):
+    return _load(browser(PHONE), page_url)
+
+
+@pytest.fixture(scope="module")
+def no_js(browser, page_url):
+    return _load(browser(DESKTOP, javascript=False), page_url)
+
+
+def test_no_console_errors(desktop):
+    assert [e for e in desktop.get_log("browser") if e["level"] == "SEVERE"] == []
+
+
+IMAGES_NOT_LOADED = """return [...document.images]
+  .filter(i => !(i.complete && i.naturalWidth > 0 && i.getBoundingClientRect().width > 0))
+  .map(i => i.getAttribute('src'));"""
+
+
+def test_every_image_loaded(desktop):
+    assert (desktop.execute_script("return document.images.length") > 0,
+            desktop.execute_script(IMAGES_NOT_LOADED)) == (True, [])
+
+
+def test_every_internal_link_has_a_target(desktop):
+    missing = desktop.execute_script("""return [...document.querySelectorAll('a[href^="#"]')]
+      .map(a => decodeURIComponent(a.getAttribute('href').slice(1)))
+      .filter(id => !document.getElementById(id));""")
+    assert missing == []
+
+
+def test_headings_descend_one_level_at_a_time(desktop):
+    levels = desktop.execute_script(
+        "return [...document.querySelectorAll('h1,h2,h3,h4,h5,h6')].map(h => +h.tagName[1]);")
+    assert (levels[0], [b for a, b in zip(levels, levels[1:]) if b > a + 1]) == (1, [])
+
+
+def test_language_and_viewport_are_declared(desktop):
+    assert desktop.execute_script(
+        "return [document.documentElement.lang, !!document.querySelector('meta[name=viewport]')];"
+    ) == ["en", True]
+
+
+SHOWN = """return Object.fromEntries(%s.map(s => [s,
+  [...document.querySelectorAll('article.claim[data-status="' + s + '"]')]
+    .filter(a => a.offsetParent !== null).length]));"""
+
+
+@pytest.mark.parametrize("status", STATUSES)
+def test_status_filter_hides_exactly_that_status(desktop, status):
+    shown = SHOWN % STATUSES
+    before = desktop.execute_script(shown)
+    box = desktop.find_element("css selector", f"#status-filter input[value='{status}']")
+    box.click()
+    hidden = desktop.execute_script(shown)
+    box.click()
+    after = desktop.execute_script(shown)
+    assert (hidden, after) == ({**before, status: 0}, before)
+
+
+def test_nothing_overflows_at_phone_width(phone, screenshots):
+    phone.save_screenshot(str(screenshots / "report-phone.png"))
+    width, scroll, client = phone.execute_script(
+        "const e = document.documentElement; return [window.innerWidth, e.scrollWidth, e.clientWidth];")
+    assert (width <= PHONE, scroll <= client) == (True, True)
+
+
+def test_without_javascript_every_claim_shows_and_the_filter_is_absent(no_js, fresh_report):
+    shown = no_js.execute_script("""return [
+      [...document.querySelectorAll('article.claim')].filter(a => a.offsetParent !== null).length,
+      document.getElementById('status-filter').offsetParent === null];""")
+    assert shown == [len(fresh_report.records), True]
