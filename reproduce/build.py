@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 
 from analysis.params import load  # noqa: E402
 from claims import Context, all_claims, get, run  # noqa: E402
-from reproduce import writers  # noqa: E402
+from reproduce import page, writers  # noqa: E402
 from reproduce._progress import progress  # noqa: E402
 from reproduce.figures import all_figures  # noqa: E402
 from reproduce import outdir  # noqa: E402
@@ -30,18 +30,25 @@ class Build:
     figures: tuple
 
 
-def _png(fig) -> bytes:
+# a fixed salt for the SVG element ids and no date: a rebuild is byte-identical
+SVG_RC = {"svg.hashsalt": "uuv-diving-report", "svg.fonttype": "path"}
+
+
+def figure_bytes(fig) -> bytes:
+    """The figure as SVG (text as paths, so it looks the same without the fonts); artists
+    marked rasterized (dense filled contours) are embedded at 200 dpi."""
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
+    with matplotlib.rc_context(SVG_RC):
+        fig.savefig(buf, format="svg", dpi=200, metadata={"Date": None, "Creator": None})
     return buf.getvalue()
 
 
 def _image(fig, ctx) -> bytes:
-    """The figure as PNG; in an audit of other parameters, a figure that cannot be drawn
+    """The figure as SVG; in an audit of other parameters, a figure that cannot be drawn
     or rendered there (e.g. a raster overflow at extreme scales) is replaced by a panel
     that says why (on the paper's defaults every figure must draw)."""
     try:
-        return _png(fig.draw(ctx))
+        return figure_bytes(fig.draw(ctx))
     except Exception as exc:
         if ctx.is_default:
             raise
@@ -50,7 +57,7 @@ def _image(fig, ctx) -> bytes:
         out.text(0.02, 0.5, f"{fig.name}: not drawn for these parameters\n"
                             f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}",
                  va="center", fontsize=9)
-        return _png(out)
+        return figure_bytes(out)
 
 
 def _seeds(records, params) -> dict:
@@ -76,7 +83,7 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None) ->
                     for c in progress(all_claims(), "claims "))
     figures = tuple(all_figures())
     images = {f.name: _image(f, ctx) for f in progress(figures, "figures")}
-    prov = provenance(params, _seeds(records, params))
+    prov = provenance(params, _seeds(records, params), ctx.is_default)
 
     def write(staging: Path) -> None:
         layout = Layout(staging)
@@ -85,7 +92,7 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None) ->
             layout.figure(name).write_bytes(data)
         layout.claims_json.write_text(writers.claims_json(records, params, prov))
         layout.report_md.write_text(writers.markdown(records, figures, params, prov, TITLE))
-        layout.index_html.write_text(writers.index_html(records, figures, prov, TITLE))
+        layout.index_html.write_text(page.index_html(records, figures, params, prov, TITLE))
 
     return Build(Layout(outdir.replace(out, write)), records, figures)
 

@@ -9,6 +9,12 @@ ROOT = Path(__file__).resolve().parent.parent
 # checkout; installed (ROOT is site-packages) they go under the current directory instead.
 SOURCE_TREE = (ROOT / "pyproject.toml").is_file()
 README = ROOT / "README.md"
+FIGURE_SUFFIX = ".svg"
+
+
+def figure_href(name: str) -> str:
+    """A figure's address relative to the report's pages."""
+    return f"figures/{name}{FIGURE_SUFFIX}"
 
 
 def base() -> Path:
@@ -48,4 +54,4 @@ class Layout:
         return self.out / "figures"
 
     def figure(self, name: str) -> Path:
-        return self.figures / f"{name}.png"
+        return self.figures / f"{name}{FIGURE_SUFFIX}"

@@ -11,9 +11,9 @@ from analysis.certify import level_start_section
 from claims.dynamic._sim_common import ROA_DEPTHS, ROA_PITCHES, roa
 from claims.dynamic.region_certified import region, simulated
 from reproduce.figures import figure
+from reproduce.figures._style import OKABE_ITO
 
-# Okabe-Ito colours (distinguishable under the common colour-vision deficiencies)
-VERMILLION, BLUE, GREEN = "#D55E00", "#0072B2", "#009E73"
+BLUE, VERMILLION, GREEN = OKABE_ITO[:3]
 EXITS, TRACKED = "#8c8c8c", "#f2f2f2"
 
 
@@ -22,7 +22,13 @@ EXITS, TRACKED = "#8c8c8c", "#f2f2f2"
         "d_q of the parameters; the section x3 = 0 of the certified invariant ellipsoid (claim "
         "region-certified, every |theta| <= the disturbance bound) mapped to the state (curve), "
         "its level-start interval (thick segment at x2 = 0) and the simulated level-start limits "
-        "(diamonds), for each sigma of the map.")
+        "(diamonds), for each sigma of the map.",
+        alt="Three maps, one per sigma, of initial depth error (metres, vertical) against initial "
+            "pitch (degrees, horizontal): light cells are starts the loop tracks in simulation, grey "
+            "cells leave the domain. On each, a red closed curve (the certified ellipsoid's section) "
+            "lies inside the light region, a thick blue segment at zero pitch marks the certified "
+            "level-start interval, and green diamonds the wider simulated limits.",
+        claims=("region-certified", "sim-global-solvable"))
 def certified_map(ctx) -> Figure:
     maps = roa(ctx)
     fig = Figure(figsize=(12, 4.0), layout="constrained")
@@ -40,10 +46,10 @@ def certified_map(ctx) -> Figure:
             ax.plot(np.degrees(sec[:, 1]), sec[:, 0], color=VERMILLION, lw=1.4)
             lo, hi = r.depth_interval
             ax.plot([0.0, 0.0], [lo, hi], color=BLUE, lw=3.0, solid_capstyle="butt")
-            title = (f"sigma = {sigma:g}: certified [{lo:.3g}, {hi:.3g}] m,\n"
+            title = (f"({chr(97 + i)}) sigma = {sigma:g}: certified [{lo:.3g}, {hi:.3g}] m,\n"
                      f"simulated [{sim_lo:.3g}, {sim_hi:.3g}] m")
         else:
-            title = f"sigma = {sigma:g}: no certificate\n({r.reason[:60]})"
+            title = f"({chr(97 + i)}) sigma = {sigma:g}: no certificate\n({r.reason[:60]})"
         ax.set_title(title, fontsize=9)
         ax.set_xlim(extent[0], extent[1])
         ax.set_ylim(extent[2], extent[3])
