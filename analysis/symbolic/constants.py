@@ -87,7 +87,8 @@ def vehicle_constants(params: Params, P: sp.Matrix | None = None) -> VehicleCons
     lam_min, lam_max = eig.mid(0), eig.mid(len(eig.intervals) - 1)
     phi = phi_xi(system, sigma)
     phi_sup = sup_norm_on_domain(phi, system, exact(params.domain.pitch_max))
-    p_norm = sp.Rational(lam_max)  # spectral norm of a symmetric positive definite P
+    p_norm_f = max(abs(lam_min), abs(lam_max))  # spectral norm of a symmetric P (definite or not)
+    p_norm = sp.Rational(p_norm_f)
     delta, rule = resolve_delta(params.proof.delta, phi_sup, p_norm)
     m11 = bounds.m11(delta, phi_sup, p_norm)
     n1 = bounds.n1(exact(params.disturbance.bound))
@@ -98,6 +99,6 @@ def vehicle_constants(params: Params, P: sp.Matrix | None = None) -> VehicleCons
     alpha = bounds.alpha_star(n1, n2, w2, r) if (positive and r > 0) else n2 / w2
     return VehicleConstants(
         P=P, phi_xi=phi, phi_xi_sup=phi_sup, lam_min=lam_min, lam_max=lam_max,
-        p_norm=lam_max, delta=float(delta), delta_rule=rule, mu=params.proof.mu,
+        p_norm=p_norm_f, delta=float(delta), delta_rule=rule, mu=params.proof.mu,
         m11=float(m11), N1=float(n1), N2=float(n2), r=float(r),
         omega1=float(w1), omega2=float(w2), alpha_star=float(alpha))
