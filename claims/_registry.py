@@ -39,7 +39,35 @@ class ClaimError(RuntimeError):
 
 class Inapplicable(Exception):
     """Raised by a check whose claim is undefined for the parameters (e.g. N2 <= 0, so the
-    bounds of Theorem 4 do not exist); `run` records it as `inconclusive` with the reason."""
+    bounds of Theorem 4 do not exist); `run` records it as `inconclusive`, its finding
+    starting "not applicable:", with the failing hypotheses and their margins in
+    evidence["not_applicable"].
+
+    hypotheses : [{"name", "margin", "detail"}] of the failing hypotheses (may be empty).
+    """
+
+    def __init__(self, reason: str, hypotheses=()):
+        super().__init__(reason)
+        self.hypotheses = [dict(h) for h in hypotheses]
+
+
+# Where the paper states each equation (Section 2.1 up to the proof of Theorem 4, which
+# ends at (55); Section 2.2 the fuzzy controller; Section 3 the vehicle, (57)-(64)).
+_PLACES = ((1, 20, "Section 2.1"), (21, 23, "Section 2.1, Theorem 4"),
+           (24, 55, "Section 2.1, proof of Theorem 4"), (56, 56, "Section 2.2"),
+           (57, 64, "Section 3"))
+
+
+def where_in_paper(equations) -> str:
+    """'Section 3, (62); Section 2.1, (14)': each equation's place, in the claim's order."""
+    places: dict[str, list[str]] = {}
+    for eq in equations:
+        digits = "".join(ch for ch in eq if ch.isdigit())
+        place = ("Section 2.2" if eq.lower().startswith("table") else
+                 next((p for lo, hi, p in _PLACES if digits and lo <= int(digits) <= hi), None))
+        if place:
+            places.setdefault(place, []).append(eq if eq.lower().startswith("table") else f"({eq})")
+    return "; ".join(f"{p}, {', '.join(eqs)}" for p, eqs in places.items())
 
 
 @dataclass(frozen=True)
@@ -68,6 +96,7 @@ class Claim:
     expect: Status | None = None   # the suite's finding on the paper's defaults, if it fails there
     module: str = ""
     kind: Kind = Kind.PAPER
+    where: str = ""   # where the paper states it (derived from the equations unless given)
 
 
 @dataclass(frozen=True)
@@ -81,16 +110,54 @@ class Record:
     status: Status
     evidence: dict[str, Any]
     kind: Kind = Kind.PAPER
+    where: str = ""
 
     @property
     def finding(self) -> str:
         return self.evidence["finding"]
 
+    @property
+    def not_applicable(self) -> bool:
+        """A hypothesis the claim depends on fails for these parameters."""
+        return "not_applicable" in self.evidence
+
+    @property
+    def vacuous(self) -> bool:
+        """The claim holds only because it promises nothing (reason in evidence["vacuous"])."""
+        return "vacuous" in self.evidence
+
     def to_json(self) -> dict[str, Any]:
-        return {"id": self.id, "kind": self.kind.value, "equations": list(self.equations),
+        return {"id": self.id, "kind": self.kind.value, "where": self.where,
+                "equations": list(self.equations),
                 "statement": self.statement,
                 "printed": self.printed, "recomputed": self.recomputed,
                 "status": self.status.value, "evidence": self.evidence}
+
+
+def count_by_kind(rows) -> dict[str, dict[str, int]]:
+    """{kind: {status: count}} from Records or (kind, status, not_applicable, vacuous) rows.
+
+    Kinds stay apart (paper, finding, system); a not-applicable record counts as "not
+    applicable" rather than inconclusive; vacuous records are counted again under
+    "of which vacuous"."""
+    out: dict[str, dict[str, int]] = {}
+    for row in rows:
+        if isinstance(row, Record):
+            row = (row.kind.value, row.status.value, row.not_applicable, row.vacuous)
+        kind, status, not_applicable, vacuous = row
+        counts = out.setdefault(kind, {})
+        key = "not applicable" if not_applicable else status
+        counts[key] = counts.get(key, 0) + 1
+        if vacuous:
+            counts["of which vacuous"] = counts.get("of which vacuous", 0) + 1
+    order = [k.value for k in Kind]
+    return {k: out[k] for k in sorted(out, key=lambda k: order.index(k) if k in order else 99)}
+
+
+def counts_line(counts: dict[str, dict[str, int]]) -> str:
+    """'paper: holds 12, conditional 9; finding: ...; system: ...'."""
+    return "; ".join(f"{kind}: " + ", ".join(f"{k} {v}" for k, v in c.items())
+                     for kind, c in counts.items())
 
 
 def silent(items, label: str, total: int | None = None):
@@ -123,15 +190,18 @@ _CLAIMS: dict[str, Claim] = {}
 
 
 def claim(*, id: str, equations: tuple[str, ...] | list[str], statement: str, printed: Any,
-          expect: str | None = None, kind: str = "paper"):
-    """Register the decorated function `check(ctx) -> Verdict` as a claim (kind: see Kind)."""
+          expect: str | None = None, kind: str = "paper", where: str | None = None):
+    """Register the decorated function `check(ctx) -> Verdict` as a claim (kind: see Kind;
+    where: the place in the paper, derived from the equations unless given)."""
     def register(check: Callable[[Context], Verdict]) -> Callable[[Context], Verdict]:
         if id in _CLAIMS and _CLAIMS[id].module != check.__module__:
             raise ClaimError(f"claim id {id!r} defined twice")
         _CLAIMS[id] = Claim(id=id, equations=tuple(equations), statement=statement,
                             printed=printed, check=check,
                             expect=Status(expect) if expect else None,
-                            module=check.__module__, kind=Kind(kind))
+                            module=check.__module__, kind=Kind(kind),
+                            where=where if where is not None else
+                            "" if kind == Kind.FINDING.value else where_in_paper(equations))
         return check
     return register
 
@@ -180,7 +250,8 @@ def run(c: Claim, ctx: Context, *, contain: bool = False) -> Record:
     try:
         return ctx.memo(f"record:{c.id}", lambda: _evaluate(c, ctx))
     except Inapplicable as exc:
-        return _inconclusive(c, f"not applicable: {exc}")
+        return _inconclusive(c, f"not applicable: {exc}", not_applicable={
+            "reason": str(exc), "failing_hypotheses": exc.hypotheses})
     except Exception as exc:
         if not contain:
             raise
@@ -192,7 +263,7 @@ def run(c: Claim, ctx: Context, *, contain: bool = False) -> Record:
 def _inconclusive(c: Claim, finding: str, **evidence) -> Record:
     return Record(id=c.id, equations=c.equations, statement=c.statement, printed=c.printed,
                   recomputed=None, status=Status.INCONCLUSIVE, evidence={"finding": finding, **evidence},
-                  kind=c.kind)
+                  kind=c.kind, where=c.where)
 
 
 _SHARED: dict[str | None, Context] = {}
@@ -217,7 +288,8 @@ def _evaluate(c: Claim, ctx: Context) -> Record:
     if verdict.figures:
         evidence["figures"] = list(verdict.figures)
     record = Record(id=c.id, equations=c.equations, statement=c.statement, printed=c.printed,
-                    recomputed=verdict.recomputed, status=status, evidence=evidence, kind=c.kind)
+                    recomputed=verdict.recomputed, status=status, evidence=evidence, kind=c.kind,
+                    where=c.where)
     try:
         json.dumps(record.to_json(), allow_nan=False)
     except (TypeError, ValueError) as exc:

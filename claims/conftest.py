@@ -15,6 +15,7 @@ import pytest
 
 from analysis.params import ParameterError
 from claims import Context, Status, all_claims, run, shared_context
+from claims._registry import count_by_kind, counts_line
 
 
 def _context(config) -> Context:
@@ -43,7 +44,9 @@ class ClaimItem(pytest.Item):
     def runtest(self):
         ctx = _context(self.config)
         record = run(self.claim, ctx)
-        self.user_properties.append(("status", record.status.value))
+        self.user_properties += [("status", record.status.value), ("kind", record.kind.value),
+                                 ("not_applicable", record.not_applicable),
+                                 ("vacuous", record.vacuous)]
         expect = self.claim.expect if ctx.is_default else None
         if expect is not None:
             if record.status == expect:
@@ -80,3 +83,17 @@ def pytest_collect_file(parent, file_path):
     if (file_path.suffix == ".py" and "claims" in file_path.parent.parts
             and not file_path.name.startswith(("_", "conftest"))):
         return ClaimFile.from_parent(parent, path=file_path)
+
+
+def pytest_terminal_summary(terminalreporter):
+    rows = []
+    for reports in terminalreporter.stats.values():
+        for rep in reports:
+            props = dict(getattr(rep, "user_properties", ()) or ())
+            if getattr(rep, "when", None) == "call" and "kind" in props:
+                rows.append((props["kind"], props["status"], props["not_applicable"], props["vacuous"]))
+    if not rows:
+        return
+    terminalreporter.section("claims by kind")
+    for line in counts_line(count_by_kind(rows)).split("; "):
+        terminalreporter.write_line(line)

@@ -24,9 +24,36 @@ EXTRA_STATES = ((-0.15, 0.0, 0.0), (0.2, 0.0, 0.0), (0.0, 0.0, 20.0), (0.0, 0.0,
                 (0.2, 0.2, -10.0))
 
 
-def comparison_states(params: Params) -> np.ndarray:
-    """Initial states of the comparison, shape (B, 3)."""
-    return np.array((tuple(params.simulation.initial_state),) + EXTRA_STATES, float)
+REFERENCE_SIGMA = 0.1   # the sigma (the paper's) for which EXTRA_STATES and FuzzyParams were set
+
+
+def comparison_states(params: Params, radius: float | None = None,
+                      reference_radius: float | None = None) -> np.ndarray:
+    """Initial states of the comparison, shape (B, 3): params.simulation.initial_state and
+    EXTRA_STATES rescaled for the parameters' sigma and radius r of B_r.
+
+    Depth offsets scale by min(r / r0, sigma / 0.1) (they must stay inside B_r and inside
+    the depth region of attraction, which shrinks about as sigma); pitch rates scale so
+    that sigma^2 |x3| / r, hence ||e_bar(0)|| / r, is unchanged. The identity on the
+    paper's sigma and r (r0 = reference_radius; no rescaling when either is None).
+    """
+    sigma = params.controller.sigma
+    extra = np.array(EXTRA_STATES, float)
+    if radius is not None and reference_radius and (sigma, radius) != (REFERENCE_SIGMA, reference_radius):
+        extra[:, 0] *= min(radius / reference_radius, sigma / REFERENCE_SIGMA)
+        extra[:, 2] *= (radius / reference_radius) * (REFERENCE_SIGMA / sigma) ** 2
+    return np.vstack([np.array(params.simulation.initial_state, float)[None], extra])
+
+
+def scaled_fuzzy(base: FuzzyParams, sigma: float, radius: float, reference_radius: float) -> FuzzyParams:
+    """The default universes rescaled for other parameters: e_range with r (it is chosen
+    about r), edot_range = e_range / sigma (on B_r, |e2| <= r / sigma); `base` itself on
+    the paper's sigma and r."""
+    if (sigma, radius) == (REFERENCE_SIGMA, reference_radius):
+        return base
+    e_range = base.e_range * radius / reference_radius
+    return replace(base, e_range=e_range,
+                   edot_range=e_range / sigma * (base.edot_range * REFERENCE_SIGMA / base.e_range))
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,7 @@ from analysis.simulation import measures as C
 from analysis.simulation import scenarios as SC
 from analysis.simulation import core as S
 from claims import Inapplicable
+from claims._audit import THEOREM_CONSTANTS, comparable, design, require
 from claims.model.eq62_lyapunov import P_PRINTED, _matrix
 
 PRINTED_N2 = 1.75            # "m11 = 1.75, ..., N2 = 1.75" after (63)
@@ -30,6 +31,7 @@ def readings(ctx, sigma, bound=None):
     """(suite, printed) BoundConstants for per-trajectory sigma, shape (B,)."""
     p = ctx.params
     bound = p.disturbance.bound if bound is None else bound
+    require(ctx)  # names the failing hypothesis of Theorem 4 with its margin
     suite = C.constants(p, sigma, bound, label="suite")
     if suite.lam_min <= 0 or (suite.N2 <= 0).any():
         raise Inapplicable(
@@ -38,6 +40,26 @@ def readings(ctx, sigma, bound=None):
             f"{f'N2 = {float(suite.N2.min()):.4g} <= 0 at the chosen delta' if (suite.N2 <= 0).any() else ''}"
             "; the bounds (41)-(55) are undefined (see claims n2-22a, hurwitz-62)")
     return (suite, C.constants(p, sigma, bound, P=_matrix(P_PRINTED), N2=PRINTED_N2, label="printed"))
+
+
+def printed_reading_comparable(ctx) -> bool:
+    """Whether the "printed" reading (P of (63), N2 = 1.75) was printed for these inputs."""
+    return comparable(ctx, THEOREM_CONSTANTS)
+
+
+def accuracy_line(ctx, mc) -> str:
+    """One line: why the Monte Carlo's fixed steps are not accurate enough here."""
+    worst_part = max(mc.accuracy, key=lambda n: mc.accuracy[n]["estimate"])
+    a = mc.accuracy[worst_part]
+    return (f"not decided: the Monte-Carlo steps are fixed (dt = {a['dt']:g} s in part "
+            f"'{worst_part}') while the fastest closed-loop pole is {design(ctx).fastest_pole:.3g}/s "
+            f"(|eig A_pvc| / sigma), so the integrator accuracy estimate {a['estimate']:.2g} exceeds "
+            f"the tolerance {a['tolerance']:g} the bounds are granted")
+
+
+def fig5_plain(ctx):
+    """Fig. 5's run without the (47) envelopes: simulable whether or not Theorem 4 applies."""
+    return ctx.memo("sim.fig5_plain", lambda: S.simulate(S.batch(ctx.params)))
 
 
 def fig5(ctx):

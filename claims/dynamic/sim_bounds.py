@@ -15,7 +15,9 @@ from analysis.simulation.core import REASONS
 from analysis.simulation.measures import Summary
 from analysis.simulation.scenarios import MC_PARTS, MC_SAVE_DT
 from claims import Status, Verdict, claim
-from claims.dynamic._sim_common import PRINTED_N2, montecarlo, rest_start, worst
+from claims._audit import NOT_COMPARABLE
+from claims.dynamic._sim_common import (PRINTED_N2, accuracy_line, montecarlo,
+                                        printed_reading_comparable, rest_start, worst)
 
 # (41) is algebraic in (e_bar, x2, theta): its two sides are sums of O(10) float terms,
 # so a relative excess below 1e-9 is rounding; any real violation seen is O(1e-2) or more.
@@ -43,7 +45,7 @@ def _mc(ctx) -> dict:
 
 
 def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
-          accurate: bool = True):
+          accurate: bool = True, printed_comparable: bool = True, inaccurate: str = ""):
     """Verdict parts from per-trajectory values (B, J) that must stay <= limit per reading,
     judged on the trajectories that stay in the domain.
 
@@ -51,7 +53,10 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
     only on the trajectories that stay in the controller's domain, some having left it
     (the bounds are claimed for all); corrected: the printed reading fails and the
     suite's holds; refuted: the suite's reading fails as well; inconclusive: the
-    integrator's accuracy estimate exceeds the tolerance the bounds are granted.
+    integrator's accuracy estimate exceeds the tolerance the bounds are granted (the
+    finding then starts with `inaccurate`, one line saying why). With printed_comparable
+    False (an audit whose parameters are not those the paper printed P, N2 for) the
+    printed reading is reported but does not decide the verdict.
     """
     every = s.completed
     per = {}
@@ -61,17 +66,19 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
         case = _case(s, j, k)
         case["rerun"] = case["rerun"].replace("ID", rerun)
         per[label] = {"worst": value, **case, "violations": int((values[every, j] > limit).sum())}
-        if value > limit:
+        if value > limit and (printed_comparable or label != "printed"):
             fails[label] = value
     suite_ok = "suite" not in fails
     within = Status.HOLDS if every.all() else Status.CONDITIONAL
     status = (Status.INCONCLUSIVE if not accurate else within if not fails else
               Status.CORRECTED if suite_ok else Status.REFUTED)
-    parts = [f"{lab}: worst {what} {per[lab]['worst']:.3g}" for lab in s.labels]
+    parts = [f"{lab}: worst {what} {per[lab]['worst']:.3g}"
+             if printed_comparable or lab != "printed" else f"{lab}: {NOT_COMPARABLE}"
+             for lab in s.labels]
     finding = (f"{'; '.join(parts)} over the {int(every.sum())} of {len(s.reason)} Monte-Carlo "
                f"trajectories that stay in the domain")
     if status is Status.INCONCLUSIVE:
-        finding = "integrator accuracy estimate above tolerance: " + finding
+        finding = (inaccurate or "integrator accuracy estimate above tolerance") + ": " + finding
     if status is Status.CORRECTED:
         finding = "fails with the printed constants, holds with the exact P: " + finding
     return status, finding, per
@@ -84,7 +91,8 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
 def pointwise_47(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
-    status, finding, per = judge(s, s.ratio_47, 1.0, "|e1| / bound", "sim-47-pointwise", mc.accurate)
+    status, finding, per = judge(s, s.ratio_47, 1.0, "|e1| / bound", "sim-47-pointwise", mc.accurate,
+                                 printed_reading_comparable(ctx), accuracy_line(ctx, mc))
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
@@ -105,7 +113,8 @@ def pointwise_47(ctx):
 def integral_49(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
-    status, finding, per = judge(s, s.ratio_49, 1.0, "int e1^2 / bound", "sim-49-integral", mc.accurate)
+    status, finding, per = judge(s, s.ratio_49, 1.0, "int e1^2 / bound", "sim-49-integral", mc.accurate,
+                                 printed_reading_comparable(ctx), accuracy_line(ctx, mc))
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
@@ -126,7 +135,8 @@ def derivative_41(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
     rel = s.excess_41 / np.maximum(s.scale_41, 1e-300)
-    status, finding, per = judge(s, rel, REL_TOL_41, "(dV/dt - rhs) / scale", "sim-41-derivative", mc.accurate)
+    status, finding, per = judge(s, rel, REL_TOL_41, "(dV/dt - rhs) / scale", "sim-41-derivative", mc.accurate,
+                                 printed_reading_comparable(ctx), accuracy_line(ctx, mc))
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
@@ -150,7 +160,8 @@ def derivative_41(ctx):
 def lyapunov_46(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
-    status, finding, per = judge(s, s.ratio_46, 1.0, "V / bound", "sim-46-lyapunov", mc.accurate)
+    status, finding, per = judge(s, s.ratio_46, 1.0, "V / bound", "sim-46-lyapunov", mc.accurate,
+                                 printed_reading_comparable(ctx), accuracy_line(ctx, mc))
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,

@@ -8,10 +8,28 @@ import numpy as np
 
 from analysis.simulation import core as S
 from analysis.simulation.scenarios import MC_PARTS
-from claims import Status, Verdict, claim
+from analysis.simulation.measures import STATE_TOL
+from claims import Inapplicable, Status, Verdict, claim
+from claims._audit import design, require, resting_on, suite_choices
 from claims.dynamic._sim_common import (ROA_DEPTHS, ROA_PITCHES,
-                                SWEEP_SIGMAS, depth_limits, fig5, montecarlo, readings, roa,
-                                sweep, worst)
+                                SWEEP_SIGMAS, accuracy_line, depth_limits, fig5, fig5_plain,
+                                montecarlo, readings, roa, sweep, worst)
+
+
+def _montecarlo_or_none(ctx):
+    """The Monte Carlo, or None where Theorem 4 does not apply (its bounds, which the Monte
+    Carlo evaluates, are undefined); the simulations that need no bound still run."""
+    try:
+        return montecarlo(ctx)
+    except Inapplicable:
+        return None
+
+
+def _applies_note(ctx) -> str:
+    failing = design(ctx).failing()
+    return ("" if not failing else "Theorem 4 does not apply (" + "; ".join(
+        f"{h.label} fails: {h.detail}" for h in failing) + "), so this reports what the "
+        "simulation shows: ")
 
 
 def _counterexample(ctx, e1):
@@ -35,23 +53,28 @@ def attractor(ctx):
     s = mc.summary
     r = s.radius[:, 0]
     done = s.completed
-    tail, k = worst(s.tail_ebar / r, done)
+    origin = bool(r[0] == 0)   # no disturbance: N1 = 0, B_r is the origin
+    # with r = 0 the tail is judged in absolute terms, against the integrator's accuracy
+    tail, k = worst(s.tail_ebar / (STATE_TOL if origin else r), done)
     lo, hi, step = _limits(ctx)
     ex = _counterexample(ctx, hi + step)
     ebar0 = float(np.hypot(hi + step, ctx.params.controller.sigma * ctx.params.reference.amplitude
                            * ctx.params.reference.frequency))
     inside = bool(ebar0 <= r[0])
     refuted = bool(ex.reason != "completed" or tail > 1.0)
+    ball = ("at the origin (r = 0: no disturbance; worst tail ||e_bar|| / integrator tolerance "
+            f"{STATE_TOL:g} = " if origin else "deep inside B_r (worst tail ||e_bar||/r = ")
     return Verdict(
         Status.REFUTED if refuted else Status.HOLDS,
-        recomputed={"r": float(r[0]), "worst_tail_ebar_over_r_completed": tail,
+        recomputed={"r": float(r[0]), ("worst_tail_ebar_over_state_tol_completed" if origin else
+                                       "worst_tail_ebar_over_r_completed"): tail,
                     "exited_fraction": float(1 - done.mean())},
-        finding=(f"trajectories that stay in the domain end deep inside B_r (worst tail ||e_bar||/r = "
+        finding=(f"trajectories that stay in the domain end {ball}"
                  f"{tail:.3g}), but {int((~done).sum())} of {len(done)} leave the domain first; "
                  f"from x0 = ({hi + step:.5g}, 0, 0), ||e_bar(0)|| = {ebar0:.3g} "
                  f"{'<' if inside else '>'} r = {r[0]:.3g}, the loop reaches "
                  f"{ex.reason} at t = {ex.time:.3g} s") if refuted else
-                f"every trajectory ends in B_r (worst tail ||e_bar||/r = {tail:.3g})",
+                f"every trajectory ends {ball}{tail:.3g})",
         evidence={"counterexample": {"x0": [hi + step, 0.0, 0.0], "exit": ex.reason,
                                      "t_exit": ex.time, "state_at_exit": list(ex.state),
                                      "ebar0_norm": ebar0, "starts_inside_B_r": inside,
@@ -68,32 +91,53 @@ def attractor(ctx):
                  "the convergence rate toward B_r is alpha*/2.",
        printed={"alpha_star": "(23d) with r = sqrt(N1/N2)"})
 def rate_55(ctx):
-    from analysis.simulation.measures import STATE_TOL
     mc = montecarlo(ctx)
     s = mc.summary
     outside = (s.ebar0 > s.radius[:, 0]) & s.completed
-    alpha = float(readings(ctx, np.array([ctx.params.controller.sigma]))[0].alpha_star[0])
+    k0 = readings(ctx, np.array([ctx.params.controller.sigma]))[0]
+    alpha = float(k0.alpha_star[0])
+    # alpha* of (23d) is identically 0 when r = sqrt(N1/N2) > 0 (claim rate-23d): exact
+    # test on N1, not on the float alpha (which rounds to ~1e-16)
+    vacuous = bool(k0.N1[0] > 0)
     value, k = worst(s.ratio_55[:, 0], outside)
     ok = value <= 1.0
-    status = Status.INCONCLUSIVE if not mc.accurate else Status.HOLDS if ok else Status.REFUTED
+    left = int((~s.completed).sum())
+    if not mc.accurate:
+        status = Status.INCONCLUSIVE
+    elif not outside.any():
+        status = Status.INCONCLUSIVE
+    elif not ok:
+        status = Status.REFUTED
+    else:   # a bound that promises no decay, or one seen only on trajectories in the domain
+        status = Status.CONDITIONAL if (vacuous or left) else Status.HOLDS
+    seen = (f"on the {int(outside.sum())} completed trajectories starting outside B_r (worst "
+            f"||e_bar|| / bound = {value:.3g})")
+    finding = (f"no completed Monte-Carlo trajectory starts outside B_r (r = {float(k0.r[0]):.3g} m): "
+               "nothing to check" if not outside.any() else
+               f"vacuous: (55) holds {seen}, but alpha* = 0: with r = sqrt(N1/N2), (23d) is "
+               "identically 0, so (55) promises no decay at all" if ok and vacuous else
+               f"(55) holds {seen} with alpha* = {alpha:.3g}/s" if ok else
+               f"worst ||e_bar|| / bound = {value:.3g} with alpha* = {alpha:.3g} on "
+               f"{int(outside.sum())} completed starts outside B_r")
+    if not mc.accurate:
+        finding = f"{accuracy_line(ctx, mc)}: {finding}"
+    evidence = {"worst_trajectory": k, "x0": [float(v) for v in s.x0[k]] if k >= 0 else None,
+                "alpha_star_note": "N2/omega2 - N1/(omega2 r^2) = 0 at r^2 = N1/N2; (52) also "
+                                   "divides N1 by omega2 ||y||^2 where V <= omega2 ||y||^2 "
+                                   "needs omega1, so its direction is unsupported",
+                "checked_while": "||e_bar|| > r, from t = 0 to the first entry into B_r",
+                "hypothesis": "tests/property/test_sim_global.py::test_55_holds_while_outside_B_r",
+                "tolerance": f"bound + {STATE_TOL}", "integrator_accuracy": mc.accuracy,
+                "left_domain": left, "rerun": "reproduce claim sim-55-rate"}
+    if vacuous:
+        evidence["vacuous"] = ("alpha* = 0 identically: (55) reduces to ||e_bar(t)|| <= "
+                               "sqrt(omega2/omega1) ||e_bar(0)||, a bound without decay; "
+                               "conditional rather than holds because it promises no rate")
     return Verdict(
         status,
         recomputed={"alpha_star": alpha, "worst_ratio": value,
                     "completed_trajectories_starting_outside_B_r": int(outside.sum())},
-        finding=(f"holds on the {int(outside.sum())} completed trajectories starting outside B_r "
-                 f"(worst ||e_bar|| / bound = {value:.3g}), but alpha* = {alpha:.3g}: with r = "
-                 f"sqrt(N1/N2), (23d) is identically 0, so (55) promises no decay at all")
-                if ok and abs(alpha) < 1e-12 else
-                (f"worst ||e_bar|| / bound = {value:.3g} with alpha* = {alpha:.3g} on "
-                 f"{int(outside.sum())} completed starts outside B_r"),
-        evidence={"worst_trajectory": k, "x0": [float(v) for v in s.x0[k]] if k >= 0 else None,
-                  "alpha_star_note": "N2/omega2 - N1/(omega2 r^2) = 0 at r^2 = N1/N2; (52) also "
-                                     "divides N1 by omega2 ||y||^2 where V <= omega2 ||y||^2 "
-                                     "needs omega1, so its direction is unsupported",
-                  "checked_while": "||e_bar|| > r, from t = 0 to the first entry into B_r",
-                  "hypothesis": "tests/property/test_sim_global.py::test_55_holds_while_outside_B_r",
-                  "tolerance": f"bound + {STATE_TOL}", "integrator_accuracy": mc.accuracy,
-                  "rerun": "reproduce claim sim-55-rate"})
+        finding=finding, evidence=evidence)
 
 
 @claim(id="sim-global-solvable", equations=["21", "47", "49"],
@@ -101,12 +145,17 @@ def rate_55(ctx):
                  "(every initial state, every bounded disturbance).",
        printed="globally solvable", expect="refuted")
 def global_solvable(ctx):
-    s = montecarlo(ctx).summary
+    mc = _montecarlo_or_none(ctx)
+    s = mc.summary if mc is not None else None
     lo, hi, step = _limits(ctx)
     ex = _counterexample(ctx, hi + step)
-    reasons = {S.REASONS[i]: int((s.reason == i).sum()) for i in range(len(S.REASONS))}
-    refuted = ex.reason != "completed" or not s.completed.all()
+    reasons = ({S.REASONS[i]: int((s.reason == i).sum()) for i in range(len(S.REASONS))}
+               if s is not None else None)
+    refuted = ex.reason != "completed" or (s is not None and not s.completed.all())
     linear = _linear_threshold(ctx)
+    mc_part = (f"; {reasons.get('pitch_singular', 0)} of {len(s.reason)} Monte-Carlo "
+               f"trajectories hit |cos x2| < {ctx.params.simulation.cos_min}" if s is not None else
+               " (no Monte Carlo: its bounds are undefined here)")
     return Verdict(
         Status.REFUTED if refuted else Status.HOLDS,
         recomputed={"depth_error_limits_m": [lo, hi], "outcomes": reasons,
@@ -118,11 +167,9 @@ def global_solvable(ctx):
                                                   "pitch_deg": [float(np.degrees(ROA_PITCHES[0])),
                                                                 float(np.degrees(ROA_PITCHES[-1]))],
                                                   "shape": [len(ROA_DEPTHS), len(ROA_PITCHES)]}},
-        finding=(f"from a level start the loop tracks only for initial depth errors in "
-                 f"[{lo:.3g}, {hi:.3g}] m (sigma = {ctx.params.controller.sigma}); x0 = "
-                 f"({hi + step:.5g}, 0, 0) reaches {ex.reason} at t = {ex.time:.3g} s; "
-                 f"{reasons.get('pitch_singular', 0)} of {len(s.reason)} Monte-Carlo "
-                 f"trajectories hit |cos x2| < {ctx.params.simulation.cos_min}")
+        finding=(f"{_applies_note(ctx)}from a level start the loop tracks only for initial depth "
+                 f"errors in [{lo + 0.0:.3g}, {hi + 0.0:.3g}] m (sigma = {ctx.params.controller.sigma}); x0 = "
+                 f"({hi + step:.5g}, 0, 0) reaches {ex.reason} at t = {ex.time:.3g} s{mc_part}")
                 if refuted else "every simulated trajectory completes",
         evidence={"counterexample": {"x0": [hi + step, 0.0, 0.0], "exit": ex.reason,
                                      "t_exit": ex.time, "state_at_exit": list(ex.state),
@@ -154,20 +201,28 @@ def _linear_threshold(ctx):
        statement="The controller tracks without restricting the pitch angle.",
        printed="without restricting constraint on the small pitch angle")
 def pitch(ctx):
-    s = montecarlo(ctx).summary
+    mc = _montecarlo_or_none(ctx)
     maps = roa(ctx)
     ok, _ = maps[ctx.params.controller.sigma]
     zero = int(np.argmin(np.abs(ROA_DEPTHS)))
     level_ok = ok[zero]
     max_pitch_deg = float(np.degrees(np.abs(ROA_PITCHES[level_ok])).max()) if level_ok.any() else 0.0
-    crossed = int((s.reason == S.REASONS.index("pitch_singular")).sum())
+    if mc is not None:
+        s = mc.summary
+        crossed = int((s.reason == S.REASONS.index("pitch_singular")).sum())
+        where = f"{crossed} of {len(s.reason)} Monte-Carlo runs stop there"
+    else:
+        stopped = ~ok
+        crossed = None
+        where = f"{int(stopped.sum())} of {ok.size} starts of the region-of-attraction grid stop there"
     return Verdict(
-        Status.CONDITIONAL,
+        Status.CONDITIONAL if max_pitch_deg > 0 else Status.REFUTED,
         recomputed={"max_initial_pitch_tracked_deg": max_pitch_deg,
                     "trajectories_reaching_cos_x2_0": crossed},
-        finding=(f"large pitch is fine inside |x2| < 90 deg (from zero depth error, initial pitch up to "
-                 f"{max_pitch_deg:.0f} deg is tracked) but no trajectory can pass +-90 deg: "
-                 f"{crossed} of {len(s.reason)} Monte-Carlo runs stop there"),
+        finding=(f"{_applies_note(ctx)}large pitch is fine inside |x2| < 90 deg (from zero depth "
+                 f"error, initial pitch up to {max_pitch_deg:.0f} deg is tracked) but no trajectory "
+                 f"can pass +-90 deg: {where}" if max_pitch_deg > 0 else
+                 f"{_applies_note(ctx)}no initial pitch is tracked even from zero depth error: {where}"),
         evidence={"condition": "|x2(t)| < pi/2 for all t (u_d = -23.889 cos x2 of (64b) vanishes at "
                                "+-pi/2)", "map": "sim_roa figure (depth error x pitch)",
                   "hypothesis": "tests/property/test_sim_global.py::"
@@ -203,6 +258,14 @@ def judge_attenuation(sw: dict) -> dict:
                  "by adjusting N2.",
        printed="arbitrarily attenuated by adjusting N2")
 def attenuation(ctx, sw=None):
+    if sw is None:
+        require(ctx, "hurwitz", "lyapunov_pd")
+        if ctx.params.disturbance.bound == 0:
+            raise Inapplicable("sup|theta| = 0: there is no disturbance to attenuate (the "
+                               "bound's disturbance term is 0 and the measured tail is the "
+                               "integrator's floor)",
+                               hypotheses=[{"name": "disturbance", "hypothesis": "sup|theta| > 0",
+                                            "margin": 0.0, "detail": "sup|theta_d + theta_u| = 0"}])
     sw = sweep(ctx) if sw is None else sw
     f = judge_attenuation(sw)
     lo, hi = f["fixed_delta_bound_range"]
@@ -234,25 +297,32 @@ def attenuation(ctx, sw=None):
        printed={"claim_of_paper": False})
 def actuator(ctx):
     limit = ctx.params.simulation.actuator_limit_deg
-    tr, _ = fig5(ctx)
-    s = montecarlo(ctx).summary
+    tr = fig5_plain(ctx)
+    mc = _montecarlo_or_none(ctx)
     peak = float(np.degrees(tr.monitor("max_abs_u")[0]))
-    done = s.completed
-    deg = np.degrees(s.max_u)
-    within = int((deg[done] <= limit).sum())
-    late = np.degrees(np.abs(tr.u[0][tr.times >= 10.0])).max()
+    late_u = np.abs(tr.u[0][tr.times >= 10.0])
+    late = float(np.degrees(late_u).max()) if late_u.size else None
     gain = ctx.params.controller.gains[0] / ctx.params.controller.sigma**3
     e_lim = float(np.radians(limit) * abs(ctx.params.model.depth_coef
                                                         * ctx.params.model.input_gain) / gain)
+    if mc is not None:
+        done = mc.summary.completed
+        deg = np.degrees(mc.summary.max_u)
+        within = int((deg[done] <= limit).sum())
+        mc_figures = {"mc_completed_within_limit": within, "mc_completed": int(done.sum()),
+                      "mc_median_peak_deg": float(np.median(deg[done])) if done.any() else None}
+        mc_part = f"only {within} of {int(done.sum())} completed Monte-Carlo runs stay within +-{limit:g} deg"
+    else:
+        mc_figures = {}
+        mc_part = f"no Monte Carlo (Theorem 4's bounds are undefined here); limit +-{limit:g} deg"
+    after = (f"{late:.2g} deg after 10 s" if tr.completed[0] else
+             f"the run leaves the domain ({tr.exit(0).reason}) at t = {tr.exit(0).time:.3g} s")
     return Verdict(
         Status.CONDITIONAL,
-        recomputed={"fig5_peak_deg": peak, "fig5_peak_after_10s_deg": float(late),
-                    "mc_completed_within_limit": within, "mc_completed": int(done.sum()),
-                    "mc_median_peak_deg": float(np.median(deg[done]))},
-        finding=(f"the Fig. 5 run commands {peak:.0f} deg at t = 0 ({late:.2g} deg after 10 s); only "
-                 f"{within} of {int(done.sum())} completed Monte-Carlo runs stay within "
-                 f"+-{limit:g} deg: the limit holds only for depth errors below about "
-                 f"{e_lim:.2g} m (n1/sigma^3 e1 alone saturates it)"),
+        recomputed={"fig5_peak_deg": peak, "fig5_peak_after_10s_deg": late, **mc_figures},
+        finding=(f"the Fig. 5 run commands {peak:.0f} deg at t = 0 ({after}); {mc_part}: the "
+                 f"limit holds only for depth errors below about {e_lim:.2g} m "
+                 "(n1/sigma^3 e1 alone saturates it)"),
         evidence={"condition": f"|e1(0)| <~ {e_lim:.2g} m, level start", "not_a_claim_of_the_paper": True,
                   "limit_deg": limit,
                   "u_units": "u of (61c) is the stern-plane command delta_q in rad; shown in degrees",
@@ -264,40 +334,74 @@ def actuator(ctx):
        statement="Figure 5: under u the depth x1 tracks y_t = sin 0.1t with d_q = 0.5 sin t.",
        printed={"figure": 5, "y_t": "sin 0.1t", "d_q": "0.5 sin t", "initial_state": None})
 def fig5_tracking(ctx):
+    from analysis.simulation.measures import initial_v
     from claims.dynamic._sim_common import FIG5_DEPTHS, fig5_family
-    tr, rd = fig5(ctx)
     fam = fig5_family(ctx)
-    late = tr.times >= 0.5 * tr.batch.t_final
-    tail = float(np.abs(tr.errors()[0, late, 0]).max()) if tr.completed[0] else None
-    suite = rd[0]
-    sdl = suite.sigma * suite.delta * suite.lam_min
-    ultimate = float((np.sqrt(suite.omega2 / (2 * suite.N2 * sdl)) * ctx.params.disturbance.bound)[0])
     fam_late = fam.times >= 0.5 * fam.batch.t_final
     family = {f"{d:g}": ({"tail_max_abs_e1": float(np.abs(fam.errors()[i, fam_late, 0]).max())}
                          if fam.completed[i] else {"exit": fam.exit(i).reason,
                                                    "t_exit": fam.exit(i).time})
               for i, d in enumerate(FIG5_DEPTHS)}
-    ok = tail is not None and tail <= ultimate
-    x0 = [float(v) for v in tr.batch.x0[0]]
     tails = [v["tail_max_abs_e1"] for v in family.values() if "tail_max_abs_e1" in v]
     spread = max(tails) / min(tails) - 1 if tails and min(tails) > 0 else 0.0
     exits = [d for d, v in family.items() if "exit" in v]
+    chosen = suite_choices(ctx, "simulation.initial_state")
+    evidence = {"initial_state_choice": "the paper gives none; params.simulation.initial_state "
+                                        "= (0.1 m, 0, 0): a small level depth offset, inside the "
+                                        "region of attraction, that shows the transient; "
+                                        "overridable with --params",
+                "tolerance": f"tail compared with (47) at the start of the tail (suite constants) "
+                             f"+ {STATE_TOL} (integrator accuracy)",
+                "rerun": "reproduce claim sim-fig5-tracking"}
+    if chosen:
+        evidence["conditional_on"] = resting_on(chosen)
+    figures = ("sim_fig5_tracking", "sim_fig5_panels")
+    if not design(ctx).applies:   # no bound: report what the simulation shows
+        tr = fig5_plain(ctx)
+        x0 = [float(v) for v in tr.batch.x0[0]]
+        late = tr.times >= 0.5 * tr.batch.t_final
+        if tr.completed[0]:
+            tail = float(np.abs(tr.errors()[0, late, 0]).max())
+            raise Inapplicable(f"{_applies_note(ctx)}from x0 = {tuple(x0)} the run completes with a "
+                               f"tail |e1| of {tail:.2g} m (t >= {0.5 * tr.batch.t_final:g} s), with "
+                               "no bound of (47) to compare it with",
+                               hypotheses=[{"name": h.name, "hypothesis": h.label, "margin": h.margin,
+                                            "detail": h.detail} for h in design(ctx).failing()])
+        e = tr.exit(0)
+        return Verdict(
+            Status.REFUTED, recomputed={"x0": x0, "exit": e.reason, "t_exit": e.time,
+                                        "dependence_on_initial_depth_error": family},
+            finding=(f"{_applies_note(ctx)}from x0 = {tuple(x0)} the run does not track: it leaves "
+                     f"the domain ({e.reason}) at t = {e.time:.3g} s"),
+            evidence={**evidence, "state_at_exit": list(e.state)}, figures=figures)
+    tr, rd = fig5(ctx)
+    late = tr.times >= 0.5 * tr.batch.t_final
+    tail = float(np.abs(tr.errors()[0, late, 0]).max()) if tr.completed[0] else None
+    suite = rd[0]
+    sdl = suite.sigma * suite.delta * suite.lam_min
+    ultimate = float((np.sqrt(suite.omega2 / (2 * suite.N2 * sdl)) * ctx.params.disturbance.bound)[0])
+    transient = float((np.sqrt(initial_v(tr.batch, suite) / sdl)
+                       * np.exp(-(suite.N2 / (2 * suite.omega2)) * 0.5 * tr.batch.t_final))[0])
+    bound_tail = transient + ultimate + STATE_TOL
+    ok = tail is not None and tail <= bound_tail
+    x0 = [float(v) for v in tr.batch.x0[0]]
+    status = (Status.CONDITIONAL if chosen else Status.HOLDS) if ok else Status.REFUTED
     return Verdict(
-        Status.HOLDS if ok else Status.REFUTED,
+        status,
         recomputed={"x0": x0, "tail_max_abs_e1_m": tail, "ultimate_bound_47_m": ultimate,
+                    "bound_47_at_tail_start_m": bound_tail,
                     "dependence_on_initial_depth_error": family},
         finding=(f"from x0 = {tuple(x0)} the error settles to {tail:.2g} m (t >= 50 s), inside (47)'s "
-                 f"ultimate bound {ultimate:.2g} m; level starts e1(0) in {{{', '.join(family)}}} m: "
+                 + (f"ultimate bound {ultimate:.2g} m" if ultimate > 0 else
+                    f"bound {bound_tail:.2g} m at t = 50 s (no disturbance: the ultimate bound is 0)")
+                 + f"; level starts e1(0) in {{{', '.join(family)}}} m: "
                  f"tails within {spread:.1%} of each other where the run stays in the domain, "
-                 f"domain exits from {exits or 'none'}") if ok else
-                f"the Figure 5 run does not track: {tr.exit(0)}",
-        evidence={"initial_state_choice": "the paper gives none; params.simulation.initial_state "
-                                          "= (0.1 m, 0, 0): a small level depth offset, inside the "
-                                          "region of attraction, that shows the transient; "
-                                          "overridable with --params",
-                  "tolerance": "tail compared with the disturbance term of (47) (suite constants)",
-                  "rerun": "reproduce claim sim-fig5-tracking"},
-        figures=("sim_fig5_tracking", "sim_fig5_panels"))
+                 f"domain exits from {exits or 'none'}"
+                 + ("; x0 is the suite's choice (the paper gives none)" if chosen else "")) if ok else
+                (f"the Figure 5 run does not track: {tr.exit(0)}" if tail is None else
+                 f"the Figure 5 run's tail |e1| = {tail:.3g} m exceeds (47)'s bound {bound_tail:.3g} m "
+                 f"at t = {0.5 * tr.batch.t_final:g} s"),
+        evidence=evidence, figures=figures)
 
 
 @claim(id="finding-tightness", equations=["41", "46", "47", "49", "51", "55"], kind="finding",
@@ -309,11 +413,15 @@ def tightness(ctx):
     s = mc.summary
     done = s.completed
     outside = (s.ebar0 > s.radius[:, 0]) & done
+    r = s.radius[:, 0]
     ratios = {"(47) |e1| / bound": worst(s.ratio_47[:, 0], done)[0],
               "(49) int e1^2 / bound": worst(s.ratio_49[:, 0], done)[0],
               "(46) V / bound (= 1 at t = 0)": worst(s.ratio_46[:, 0], done)[0],
-              "(55) ||e_bar|| / bound outside B_r": worst(s.ratio_55[:, 0], outside)[0],
-              "(51) tail ||e_bar|| / r": worst(s.tail_ebar / s.radius[:, 0], done)[0]}
+              "(55) ||e_bar|| / bound outside B_r": worst(s.ratio_55[:, 0], outside)[0]}
+    if r[0] > 0:
+        ratios["(51) tail ||e_bar|| / r"] = worst(s.tail_ebar / r, done)[0]
+    else:   # no disturbance: B_r is the origin; the tail is judged against the integrator accuracy
+        ratios["(51) tail ||e_bar|| / integrator tolerance (r = 0)"] = worst(s.tail_ebar / STATE_TOL, done)[0]
     tr, rd = fig5(ctx)
     k = rd[0]
     sdl = k.sigma * k.delta * k.lam_min
@@ -321,13 +429,19 @@ def tightness(ctx):
     late = tr.times >= 0.5 * tr.batch.t_final
     tail = float(np.abs(tr.errors()[0, late, 0]).max())
     valid = all(v <= 1.0 for v in ratios.values())
+    left = int((~done).sum())
+    factor = f" ({term / tail:.0f}x)" if tail > 0 and term > 0 else ""
     return Verdict(
-        Status.HOLDS if valid else Status.REFUTED,
+        (Status.CONDITIONAL if left else Status.HOLDS) if valid else Status.REFUTED,
         recomputed={**ratios, "fig5_tail_abs_e1_m": tail, "fig5_disturbance_term_47_m": term},
         finding=("; ".join(f"{name} {v:.2g}" for name, v in ratios.items())
                  + f"; on Fig. 5 the disturbance term of (47) is {term:.2g} m against a measured "
-                   f"tail |e1| of {tail:.2g} m ({term / tail:.0f}x)"),
+                   f"tail |e1| of {tail:.2g} m{factor}"
+                 + (f"; over the {int(done.sum())} of {len(done)} Monte-Carlo trajectories that "
+                    "stay in the domain" if left else "")),
         evidence={"not_a_claim_of_the_paper": True,
+                  **({"conditional_on": f"the {left} Monte-Carlo trajectories that leave the "
+                                        "domain are not measured"} if left else {}),
                   "note": "(46)'s ratio is 1 at t = 0 by construction (V(0) on both sides)",
                   "monte_carlo_completed": int(done.sum()),
                   "rerun": "reproduce claim finding-tightness"})

@@ -2,10 +2,12 @@
 import numpy as np
 
 from analysis.fuzzy import composite as C
-from analysis.fuzzy.sweep import SweepSpec, depth_starts, run_sweep
+from analysis.fuzzy.sweep import SweepSpec, comparison_states, depth_starts, run_sweep, scaled_fuzzy
+from analysis.params import paper
 from analysis.symbolic.constants import vehicle_constants
 from analysis.fuzzy.inference import FuzzyParams, fuzzy_params
-from claims import Status, Verdict, claim
+from claims import Inapplicable, Status, Verdict, claim
+from claims._audit import paper_inputs, require
 
 RERUN = "reproduce claim {}"
 _D = FuzzyParams()
@@ -13,7 +15,8 @@ CHOICES = (f"fuzzy scalings are not in the paper (Figure 2 is lost): FuzzyParams
            f"e_range {_D.e_range} m (about r), edot_range {_D.edot_range} m/s (e_range / sigma), "
            f"u_range {_D.u_range}, sign {_D.sign:+d} (as printed in (56)); the sweep multiplies "
            "them (SweepSpec); initial states: params.simulation.initial_state and "
-           "composite_sweep.EXTRA_STATES")
+           "analysis.fuzzy.sweep.EXTRA_STATES; under other sigma or r both the default universes "
+           "and EXTRA_STATES are rescaled (analysis.fuzzy.sweep.scaled_fuzzy, comparison_states)")
 
 
 def radius(ctx) -> float:
@@ -24,12 +27,49 @@ def table(ctx) -> C.NormalisedMap:
     return ctx.memo("fuzzy.table", C.tabulate)
 
 
+def _reference_radius(ctx) -> float:
+    return ctx.memo("fuzzy.reference_radius", lambda: vehicle_constants(paper()).r)
+
+
+def base_fuzzy(ctx) -> FuzzyParams:
+    """The fuzzy universes: the user's [fuzzy] section as given, else the defaults rescaled
+    for these parameters' sigma and r (identical on the paper's parameters)."""
+    fp = fuzzy_params(ctx.params)
+    if not paper_inputs(ctx.params, ("fuzzy",)):
+        return fp
+    return scaled_fuzzy(fp, ctx.params.controller.sigma, radius(ctx), _reference_radius(ctx))
+
+
+def states(ctx):
+    return comparison_states(ctx.params, radius(ctx), _reference_radius(ctx))
+
+
+def _applicable(ctx):
+    require(ctx)
+    if radius(ctx) == 0:
+        raise Inapplicable("no disturbance: r = 0, B_r is the origin, which the error does not "
+                           "touch in finite time, so (56)'s fuzzy term never switches on",
+                           hypotheses=[{"name": "disturbance", "hypothesis": "sup|theta| > 0",
+                                        "margin": 0.0, "detail": "r = sqrt(N1/N2) = 0"}])
+
+
 def sweep(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = None):
+    _applicable(ctx)
     if spec is not None or base is not None:
-        return run_sweep(ctx.params, radius(ctx), spec, base or fuzzy_params(ctx.params),
-                         table(ctx))
+        return run_sweep(ctx.params, radius(ctx), spec, base or base_fuzzy(ctx),
+                         table(ctx), states=states(ctx))
     return ctx.memo("fuzzy.sweep", lambda: run_sweep(
-        ctx.params, radius(ctx), SweepSpec(), fuzzy_params(ctx.params), table(ctx)))
+        ctx.params, radius(ctx), SweepSpec(), base_fuzzy(ctx), table(ctx), states=states(ctx)))
+
+
+def _incomparable(ctx, res) -> str:
+    """Why the comparison says nothing here: (21) alone leaves the domain from a chosen state."""
+    left = res.states[~(res.baseline.completed & res.baseline_still.completed)]
+    if not len(left):
+        return ""
+    return (f"not comparable: (21) alone leaves the controller's domain from {len(left)} of "
+            f"{len(res.states)} comparison states ({left.round(4).tolist()}), which were chosen "
+            f"for the paper's sigma and rescaled for sigma = {ctx.params.controller.sigma}")
 
 
 def _config(fp: FuzzyParams) -> dict:
@@ -50,7 +90,7 @@ def default_index(res, base: FuzzyParams) -> int | None:
 def ball(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = None):
     res = sweep(ctx, spec, base)
     r = radius(ctx)
-    base = base or fuzzy_params(ctx.params)
+    base = base or base_fuzzy(ctx)
     i = default_index(res, base)
     exits, done = res.exits(), res.completed()
     fail = [k for k in range(len(res.configs)) if exits[k] or not done[k]]
@@ -65,7 +105,9 @@ def ball(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = None):
                                                     & res.still[k].completed)].tolist()}
                 for k in fail[:12]]
     default_ok = i is not None and not fail.count(i)
-    if not base_done or base_exits:
+    if not base_done:
+        status = Status.INCONCLUSIVE
+    elif base_exits:
         status = Status.REFUTED
     elif default_ok:
         status = Status.CONDITIONAL if fail else Status.HOLDS
@@ -77,6 +119,8 @@ def ball(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = None):
                f"(56) with the default scaling {'keeps' if default_ok else 'does not keep'} it "
                f"in B_r; of {n} swept scalings {int((exits > 0).sum())} leave B_r after t1 and "
                f"{int((~done).sum())} leave the controller's domain")
+    if not base_done:
+        finding = f"{_incomparable(ctx, res)}; {finding}"
     return Verdict(
         status,
         recomputed={"t1": res.baseline.t1.tolist(), "baseline_exits": base_exits,
@@ -101,7 +145,7 @@ def ball(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = None):
                          "convergence rate of tracking error dynamics"})
 def convergence(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = None):
     res = sweep(ctx, spec, base)
-    base = base or fuzzy_params(ctx.params)
+    base = base or base_fuzzy(ctx)
     i = default_index(res, base)
     better = res.improves()
     rate, ise, settle = res.rate_ratio(), res.ise_ratio(), res.settle_ratio()
@@ -116,7 +160,8 @@ def convergence(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = N
     # the fitted rate of (21) alone must match its linear theory; the window holds the
     # lightly damped oscillation ~14 periods, so the regression is good to ~2 %
     theory_gap = abs(fitted / res.baseline_linear - 1)
-    if theory_gap > 0.05:
+    incomparable = _incomparable(ctx, res)
+    if theory_gap > 0.05 or incomparable:
         status = Status.INCONCLUSIVE
     elif better.any():
         status = Status.CONDITIONAL
@@ -129,6 +174,11 @@ def convergence(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = N
                f"{n_plus} with (56)'s printed sign, {n_minus} with u_fuzzy subtracted; "
                f"default scaling {'improves' if default and default['improves'] else 'does not'}"
                + (f" (rate x{default['min_rate_ratio']:.3f})" if default else ""))
+    if incomparable:
+        finding = f"{incomparable}; {finding}"
+    elif theory_gap > 0.05:
+        finding = (f"not decided: the fitted decay rate of (21) alone is {theory_gap:.0%} off its "
+                   f"linear theory (tolerance 5 %); {finding}")
     return Verdict(
         status,
         recomputed={"improving_printed_sign": n_plus, "improving_flipped_sign": n_minus,

@@ -5,6 +5,7 @@ from analysis.symbolic.lyapunov import companion, eigen_bounds, hurwitz_minors, 
 from analysis.symbolic.model import exact
 from analysis.symbolic.printed import agrees
 from claims import Status, Verdict, claim
+from claims._audit import GAINS, comparable, design, not_comparable, printed_comparison
 
 P_PRINTED = [[3.5, 2.5, 0.25], [2.5, 4.75, 1.5], [0.25, 1.5, 1.0]]
 A_PRINTED = [[0, 1, 0], [0, 0, 1], [-1.5, -1.5, -1.5]]
@@ -28,16 +29,22 @@ def hurwitz(ctx, printed=A_PRINTED):
     stable = all(m > 0 for m in minors)
     matches = a == _matrix(printed)
     eig = [complex(v) for v in sp.Poly(a.charpoly().as_expr()).nroots(n=30)]
-    ok = stable and matches
+    against_print = comparable(ctx, GAINS)  # (62) is printed for n = (1.5, 1.5, 1.5)
+    ok = stable and (matches or not against_print)
+    abscissa = design(ctx).spectral_abscissa
     return Verdict(
         Status.HOLDS if ok else Status.REFUTED,
         recomputed={"A_pvc": [[str(v) for v in a.row(i)] for i in range(a.rows)],
-                    "hurwitz_minors": [str(m) for m in minors]},
+                    "hurwitz_minors": [str(m) for m in minors], "spectral_abscissa": abscissa},
         finding=(f"Hurwitz minors {[str(m) for m in minors]} are all > 0 (exact Routh-Hurwitz)"
-                 if stable else f"not Hurwitz: Hurwitz minors {[str(m) for m in minors]}")
-                + ("" if matches else "; A_pvc differs from the printed (62)"),
+                 if stable else f"not Hurwitz: Hurwitz minors {[str(m) for m in minors]}, "
+                                f"spectral abscissa {abscissa:.4g} >= 0")
+                + ("" if matches else "; A_pvc differs from the printed (62)" if against_print
+                   else f"; the printed (62) is for the paper's gains (parameters differ from the "
+                        f"paper's; printed value not comparable)"),
         evidence={"exact": True, "eigenvalues_re_im": [[v.real, v.imag] for v in eig],
-                  "matches_printed_62": matches})
+                  "matches_printed_62": matches,
+                  "printed_comparison": printed_comparison(ctx, GAINS, matches)})
 
 
 @claim(id="lyapunov-63", equations=["63", "16"],
@@ -45,6 +52,13 @@ def hurwitz(ctx, printed=A_PRINTED):
        printed=P_PRINTED, expect="corrected")
 def lyapunov(ctx, printed=P_PRINTED):
     a = a_pvc(ctx)
+    if not comparable(ctx, GAINS):  # (63) is printed for the paper's gains
+        solved = lyapunov_exact(a)
+        return not_comparable(
+            [[str(v) for v in solved.row(i)] for i in range(3)],
+            f"for these gains (16) is solved exactly by P = {solved.tolist()}; "
+            f"positive definite: {is_positive_definite(solved)} (claim lambda-16)",
+            printed_comparison(ctx, GAINS, None), exact=True)
     printed = _matrix(printed)
     residual = a.T * printed + printed * a + sp.eye(3)
     ok = residual == sp.zeros(3, 3)
@@ -65,7 +79,8 @@ def lyapunov(ctx, printed=P_PRINTED):
                   "corrected_residual": [[str(v) for v in check.row(i)] for i in range(3)],
                   "corrected_positive_definite": is_positive_definite(solved),
                   "printed_positive_definite": is_positive_definite(printed),
-                  "gains_for_which_printed_P_solves_16": [{str(k): str(v) for k, v in s.items()} for s in any_gains]})
+                  "gains_for_which_printed_P_solves_16": [{str(k): str(v) for k, v in s.items()} for s in any_gains],
+                  "printed_comparison": printed_comparison(ctx, GAINS, ok)})
 
 
 @claim(id="lambda-16", equations=["16"],
@@ -76,12 +91,16 @@ def eigenvalues(ctx):
     eig = eigen_bounds(solved)
     printed = eigen_bounds(_matrix(P_PRINTED))
     pd = is_positive_definite(solved)
+    d = design(ctx)
     return Verdict(
         Status.HOLDS if pd else Status.REFUTED,
         recomputed={"lambda_min": eig.mid(0), "lambda_max": eig.mid(-1)},
         finding=(f"the solution of (16) is positive definite (Sylvester, exact): lambda_min = {eig.mid(0):.12g}, "
-                 f"lambda_max = {eig.mid(-1):.12g}; the paper prints neither"),
+                 f"lambda_max = {eig.mid(-1):.12g}; the paper prints neither" if pd else
+                 f"the solution of (16) is not positive definite: lambda_min = {eig.mid(0):.6g} <= 0 "
+                 f"(A_pvc is not Hurwitz: spectral abscissa {d.spectral_abscissa:.4g}), so V of (37) "
+                 "is no Lyapunov function and Theorem 4 does not apply"),
         evidence={"exact": True, "enclosures": [[str(lo), str(hi)] for lo, hi in eig.intervals],
                   "enclosure_width": "1e-15 (rational root isolation of the characteristic polynomial)",
                   "printed_P_eigenvalues": [printed.mid(k) for k in range(3)],
-                  "condition_number": eig.mid(-1) / eig.mid(0)})
+                  "condition_number": eig.mid(-1) / eig.mid(0) if pd else None})

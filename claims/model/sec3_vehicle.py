@@ -43,7 +43,7 @@ def conditions(ctx):
         finding=(f"fails {', '.join(failed)}; counterexample: from X0 = ({z0}, 0, 0) the closed loop "
                  f"(34b) demands a depth rate |xi2| = |z'| of {exit_.peak_xi2:.3g} m/s > u0 = "
                  f"{abs(ctx.params.model.depth_coef)} at t = {exit_.peak_time:.3g} s (first reaches u0 at "
-                 f"t = {exit_.time} s), so x2 reaches +-pi/2 and u is undefined before then"
+                 f"t = {exit_.time:.3g} s), so x2 reaches +-pi/2 and u is undefined before then"
                  if counter else f"fails {', '.join(failed)}") if status is Status.REFUTED else
                 "all conditions hold",
         evidence={"counterexample": {"X0": [z0, 0.0, 0.0], "t0": 0.0, "theta": 0.0,

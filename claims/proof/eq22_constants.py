@@ -7,6 +7,9 @@ from analysis.symbolic.constants import vehicle_constants
 from analysis.symbolic.model import exact, vehicle
 from analysis.symbolic.printed import agrees, half_unit
 from claims import Status, Verdict, claim
+from claims._audit import NOT_COMPARABLE as NOT_COMPARABLE_NOTE
+from claims._audit import (DISTURBANCE, THEOREM_CONSTANTS, comparable, not_comparable,
+                           printed_comparison, require, resting_on, suite_choices)
 from claims.model.eq3_normal_form import _rd, closed_loop
 from claims.model.eq62_lyapunov import P_PRINTED, _matrix
 
@@ -61,8 +64,13 @@ def phi_eta(ctx):
 @claim(id="m11-22b", equations=["22b"], statement="m11 = delta - (2 delta ||Phi_xi|| ||P_pd||)^2 - 0.25 = 1.75.",
        printed=M11_PRINTED)
 def m11(ctx, printed=M11_PRINTED):
+    require(ctx, "hurwitz", "lyapunov_pd")  # (22b) needs ||P_pd|| of a positive definite P
     k = constants(ctx)
     ok = agrees(printed, k.m11)
+    if not comparable(ctx, THEOREM_CONSTANTS):
+        return not_comparable(k.m11, f"m11 = {k.m11:.6g} at {_delta_note(k)}",
+                              printed_comparison(ctx, THEOREM_CONSTANTS, None),
+                              p_norm=k.p_norm, phi_xi_sup=float(k.phi_xi_sup))
     phi_sup, p_norm = k.phi_xi_sup, sp.Rational(k.p_norm)
     window = [bounds.delta_for_m11(sp.Rational(repr(printed)) + s * sp.Rational(repr(half_unit(printed))), phi_sup, p_norm)
               for s in (-1, 1)]
@@ -74,40 +82,69 @@ def m11(ctx, printed=M11_PRINTED):
                  f"m11 = {k.m11:.6g} at {_delta_note(k)}, not the printed {printed}"),
         evidence={"delta_window_for_printed": [float(w) for w in window if w is not None],
                   "with_printed_P": printed_p.m11, "p_norm": k.p_norm, "phi_xi_sup": float(phi_sup),
-                  "tolerance": f"{half_unit(printed)}: half a unit of the last printed digit"})
+                  "tolerance": f"{half_unit(printed)}: half a unit of the last printed digit",
+                  "printed_comparison": printed_comparison(ctx, THEOREM_CONSTANTS, ok)})
 
 
 @claim(id="n2-22a", equations=["22a"], statement="N2 = min{m11, m22} = 1.75 > 0.", printed=N2_PRINTED)
 def n2(ctx, printed=N2_PRINTED):
+    d = require(ctx, "hurwitz", "lyapunov_pd")  # N2 of (22a) is defined for a positive definite P
     k = constants(ctx)
     positive = k.N2 > 0
-    ok = positive and agrees(printed, k.N2)
+    agree = agrees(printed, k.N2)
+    against_print = comparable(ctx, THEOREM_CONSTANTS)
+    ok = positive and (agree or not against_print)
+    chosen = suite_choices(ctx, "proof.delta")
     best = vehicle_constants(ctx.params.replace({"proof": {"delta": "maximise_N2"}}))
+    lo_hi = d.delta_interval
+    window = (f"; N2 > 0 for delta in ({lo_hi[0]:.4g}, {lo_hi[1]:.4g}) at sigma = {d.sigma:g}"
+              if lo_hi else f"; no delta gives N2 > 0 at sigma = {d.sigma:g}")
     return Verdict(
-        Status.CONDITIONAL if ok else Status.REFUTED, recomputed=k.N2,
+        (Status.CONDITIONAL if chosen else Status.HOLDS) if ok else Status.REFUTED, recomputed=k.N2,
         finding=(f"m22 is vacuous (n = r), so N2 = m11 = {k.N2:.6g} > 0 at {_delta_note(k)}"
+                 + ("" if against_print else f"{window} (printed 1.75: {NOT_COMPARABLE_NOTE})")
                  if ok else f"N2 = {k.N2:.6g} at {_delta_note(k)}: "
-                 + (f"not the printed {printed}" if positive else "N2 <= 0, Theorem 4 does not apply")),
+                 + (f"not the printed {printed}" if positive else
+                    f"N2 <= 0 (margin {k.N2:.4g}), Theorem 4 does not apply{window}")),
         evidence={"N2_max_over_delta": best.N2, "delta_maximising_N2": best.delta,
-                  "note": "N2 is bounded by 1/(16 ||Phi_xi||^2 ||P||^2) - 1/4 for fixed sigma"})
+                  "delta_interval_N2_positive": list(lo_hi) if lo_hi else None,
+                  "note": "N2 is bounded by 1/(16 ||Phi_xi||^2 ||P||^2) - 1/4 for fixed sigma",
+                  **({"conditional_on": resting_on(chosen)} if chosen else {}),
+                  "printed_comparison": printed_comparison(ctx, THEOREM_CONSTANTS, agree)})
 
 
 @claim(id="n1-23e", equations=["23e"], statement="N1 = (1/2)(sup ||theta_d + theta_u||)^2 = 0.125.", printed=N1_PRINTED)
 def n1(ctx, printed=N1_PRINTED):
     value = bounds.n1(exact(ctx.params.disturbance.bound))
     ok = value == sp.Rational(repr(printed))
+    zero = (": no disturbance, so r = 0 and the attractor of (50) is the origin"
+            if value == 0 else "")
+    if not comparable(ctx, DISTURBANCE):
+        return not_comparable(float(value), f"N1 = {value} exactly for sup|d| = "
+                                            f"{ctx.params.disturbance.bound}{zero}",
+                              printed_comparison(ctx, DISTURBANCE, None), exact=True)
     return Verdict(Status.HOLDS if ok else Status.REFUTED, recomputed=float(value),
                    finding=f"N1 = {value} exactly for sup|d| = {ctx.params.disturbance.bound}"
                            + ("" if ok else f", not the printed {printed}"),
-                   evidence={"exact": True, "disturbance": "d = 0.5 sin t, theta_u = 0 (no model uncertainty stated)"})
+                   evidence={"exact": True, "disturbance": "d = 0.5 sin t, theta_u = 0 (no model uncertainty stated)",
+                             "printed_comparison": printed_comparison(ctx, DISTURBANCE, ok)})
 
 
 @claim(id="rate-23d", equations=["23d", "52"],
        statement="The tracking error converges to B_r, r = sqrt(N1/N2), at the rate alpha*/2 of (23d).",
        printed={"r": "sqrt(N1/N2)", "alpha*": "N2/omega2 - N1/(omega2 r^2)"}, expect="corrected")
 def rate(ctx):
+    require(ctx)
     k = constants(ctx)
     n1_, n2_, w2 = (sp.Rational(v) for v in (k.N1, k.N2, k.omega2))
+    if n1_ == 0:
+        return Verdict(
+            Status.CORRECTED, recomputed={"r": 0.0, "alpha_star": None},
+            finding=(f"no disturbance (N1 = 0): r = 0 and (23d)'s N1/(omega2 r^2) is 0/0, "
+                     f"undefined; corrected: V' <= -N2 ||y||^2 <= -(N2/omega2) V, so V decays at "
+                     f"alpha* = N2/omega2 = {float(n2_ / w2):.4g}/s toward the origin"),
+            evidence={"exact": True, "corrected": "alpha* = N2/omega2 when N1 = 0",
+                      "alpha_star_corrected": float(n2_ / w2)})
     alpha_r = sp.simplify(bounds.alpha_star(*sp.symbols("N1 N2 omega2", positive=True),
                                             bounds.radius(*sp.symbols("N1 N2", positive=True))))
     ball = 2 * sp.sqrt(n1_ / n2_)
@@ -130,6 +167,7 @@ def rate(ctx):
        expect="corrected")
 def omegas(ctx):
     from analysis.symbolic.proof import omega_44
+    require(ctx, "hurwitz", "lyapunov_pd")  # omega1 = sigma delta lambda_min > 0 needs P > 0
     k = constants(ctx)
     # the counterexample needs only mu m2 < sigma delta lam_max; 6-digit rationals keep it readable
     derived, printed = omega_44(*(sp.Rational(str(round(v, 6))) for v in (k.lam_min, k.lam_max)))

@@ -3,39 +3,35 @@ the tracking error can be arbitrarily attenuated by adjusting N2" (the algebra; 
 simulated sweep is in the dynamic claims)."""
 import sympy as sp
 
-from analysis.symbolic import bounds
 from analysis.symbolic.constants import vehicle_constants
-from claims import Status, Verdict, claim
+from claims import Inapplicable, Status, Verdict, claim
+from claims._audit import require
 from claims.proof.eq22_constants import constants
 
 SIGMA_PRINTED = 0.1
-
-
-def _sigma_limits(ctx):
-    """sigma above which N2 <= 0 for the chosen delta, and for the best delta (exact)."""
-    k = constants(ctx)
-    s = sp.Symbol("s", positive=True)
-    c = k.phi_xi_sup / sp.Rational(repr(ctx.params.controller.sigma)) ** 3  # ||Phi_xi|| = c s^3
-    p = sp.Rational(k.p_norm)
-    delta = sp.Rational(k.delta)
-    chosen = sp.solve(sp.Eq(bounds.m11(delta, c * s**3, p), 0), s)
-    best = sp.solve(sp.Eq(2 * c * s**3 * p, 1), s)  # max_delta m11 > 0  <=>  2 ||Phi_xi|| ||P|| < 1
-    return [float(v) for v in chosen], [float(v) for v in best]
 
 
 @claim(id="sigma-example", equations=["11", "22b", "64a"],
        statement="sigma = 0.1 (or the audited sigma) is an admissible choice: Theorem 4's N2 > 0 holds with it.",
        printed=SIGMA_PRINTED)
 def sigma(ctx, printed=SIGMA_PRINTED):
+    d = require(ctx, "hurwitz", "lyapunov_pd")  # N2 is defined for a positive definite P
     k = constants(ctx)
-    chosen, best = _sigma_limits(ctx)
-    ok = k.N2 > 0
+    at, best = d.sigma_max_at_delta, d.sigma_max_best_delta
+    s = ctx.params.controller.sigma
+    admissible = s < best        # some delta gives N2 > 0 (Theorem 4 lets delta be chosen)
+    status = (Status.HOLDS if k.N2 > 0 else Status.CONDITIONAL) if admissible else Status.REFUTED
+    limits = (f"N2 > 0 needs sigma < {at if at is not None else 0.0:.4g} at delta = {k.delta:.4g} "
+              f"and sigma < {best:.4g} for the best delta")
     return Verdict(
-        Status.HOLDS if ok else Status.REFUTED, recomputed={"N2": k.N2, "sigma": ctx.params.controller.sigma},
-        finding=(f"sigma = {ctx.params.controller.sigma} gives N2 = {k.N2:.4g} > 0; N2 > 0 needs "
-                 f"sigma < {min(chosen, default=0.0):.4g} at delta = {k.delta:.4g} and "
-                 f"sigma < {min(best):.4g} for the best delta"),
-        evidence={"sigma_limit_chosen_delta": chosen, "sigma_limit_best_delta": best, "exact": True,
+        status, recomputed={"N2": k.N2, "sigma": s},
+        finding=(f"sigma = {s} gives N2 = {k.N2:.4g} > 0; {limits}" if k.N2 > 0 else
+                 f"sigma = {s} gives N2 = {k.N2:.4g} <= 0 at delta = {k.delta:.4g}, but another "
+                 f"delta makes it positive: {limits}" if admissible else
+                 f"sigma = {s} is too large: no delta gives N2 > 0 ({limits})"),
+        evidence={"sigma_limit_chosen_delta": [at] if at is not None else [],
+                  "sigma_limit_best_delta": [best], "exact": True,
+                  "admissible_for_some_delta": admissible,
                   "note": "sigma is a design choice the paper makes; it is not derived"})
 
 
@@ -43,6 +39,7 @@ def sigma(ctx, printed=SIGMA_PRINTED):
        statement="(41) with ([29], Theorem 5.2) gives input-to-state stability of the closed loop.",
        printed="input-to-state stability")
 def iss(ctx):
+    require(ctx)
     k = constants(ctx)
     ok = k.N2 > 0 and k.omega1 > 0
     gain = (k.omega2 / (2 * k.N2 * k.omega1)) ** 0.5 if ok else None
@@ -59,6 +56,7 @@ def iss(ctx):
        statement="The influence of disturbances on the tracking error can be arbitrarily attenuated by adjusting N2.",
        printed="arbitrarily attenuated by adjusting N2")
 def attenuation(ctx):
+    require(ctx, "hurwitz", "lyapunov_pd")
     k = constants(ctx)
     kappa = k.lam_max / k.lam_min
     s = sp.Symbol("sigma", positive=True)
@@ -66,12 +64,17 @@ def attenuation(ctx):
     n2_best = 1 / (16 * (c * s**3 * sp.Rational(k.p_norm)) ** 2) - sp.Rational(1, 4)
     limit = sp.limit(n2_best, s, 0, "+")
     fixed = vehicle_constants(ctx.params.replace({"proof": {"delta": "maximise_N2"}}))
-    if k.lam_min <= 0 or fixed.N2 <= 0:
-        return Verdict(Status.REFUTED, recomputed={"kappa_P": kappa, "N2_best_at_sigma": fixed.N2},
-                       finding=("P_pd is not positive definite (A_pvc not Hurwitz)" if k.lam_min <= 0 else
-                                f"N2 <= 0 for every delta at sigma = {ctx.params.controller.sigma}")
-                       + ": (47) gives no bound to attenuate", evidence={"exact": False})
+    if fixed.N2 <= 0:
+        raise Inapplicable(f"N2 <= 0 for every delta at sigma = {ctx.params.controller.sigma} "
+                           f"(best N2 = {fixed.N2:.4g}): (47) gives no bound to attenuate",
+                           hypotheses=[{"name": "n2_positive", "margin": fixed.N2,
+                                        "detail": "(22a) N2 > 0 for some delta"}])
     floor = (kappa / (2 * fixed.N2)) ** 0.5 * ctx.params.disturbance.bound
+    if ctx.params.disturbance.bound == 0:
+        raise Inapplicable("sup|theta| = 0: there is no disturbance to attenuate, and (47)'s "
+                           "disturbance term is 0 for every N2",
+                           hypotheses=[{"name": "disturbance", "margin": 0.0,
+                                        "detail": "sup|theta_d + theta_u| > 0"}])
     ok = limit == sp.oo
     return Verdict(
         Status.CONDITIONAL if ok else Status.REFUTED,

@@ -5,6 +5,7 @@ from analysis.symbolic import proof
 from analysis.symbolic.lyapunov import lyapunov_exact
 from analysis.symbolic.model import exact
 from claims import Status, Verdict, claim
+from claims._audit import require
 from claims.proof.eq22_constants import constants
 from claims.model.eq62_lyapunov import P_PRINTED, _matrix, a_pvc
 
@@ -74,8 +75,17 @@ def p49(ctx):
        statement="V' <= -N2 ||y||^2 + N1 < 0 outside B_r, hence B_r is a global final attractor.",
        printed="(50)-(51)", expect="corrected")
 def p50(ctx):
+    require(ctx)
     k = constants(ctx)
     a = a_pvc(ctx)
+    if k.N1 == 0:  # r = 0: B_r is the origin, an equilibrium of (34b) without disturbance
+        return Verdict(
+            Status.HOLDS, recomputed={"r": 0.0, "rate": k.N2 / k.omega2},
+            finding=(f"no disturbance (N1 = 0): r = 0, B_r is the origin, an equilibrium of (34b); "
+                     f"V' <= -N2 ||y||^2 <= -(N2/omega2) V makes it attract at the rate "
+                     f"N2/omega2 = {k.N2 / k.omega2:.4g}/s (within the domain |x2| < pi/2)"),
+            evidence={"exact": True, "note": "with theta = 0 the closed loop (34b) is linear and "
+                      "Hurwitz; the invariance gap of B_r for r > 0 does not arise"})
     found = proof.attractor_51(a, exact(ctx.params.controller.sigma), sp.Rational(k.r) ** 2,
                                sp.Rational(k.omega1), sp.Rational(k.omega2))
     status = Status.CORRECTED if found["leaves_B_r"] else Status.HOLDS

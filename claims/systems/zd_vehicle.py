@@ -59,4 +59,7 @@ def vacuous(ctx):
     return replace(verdict, status=Status.HOLDS if same else Status.REFUTED,
                    recomputed={**verdict.recomputed, "m11": k.m11, "N2": k.N2},
                    evidence={**verdict.evidence, "N2_equals_m11": same,
+                             "vacuous": "satisfied vacuously (n = r: nothing to satisfy); kept "
+                                        "`holds` because a vacuous hypothesis costs the guarantee "
+                                        "nothing, unlike a vacuous conclusion (sim-55-rate)",
                              "constants": "analysis.symbolic.constants.vehicle_constants"})

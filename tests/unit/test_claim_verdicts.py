@@ -42,12 +42,12 @@ PARAMS = [  # (claim id, override, status after)
     ("coef-61c-disturbance", {"physical": {"m_q": 1.0}}, Status.HOLDS),
     ("coef-61c-x3", {"physical": {"theta1": 2.0}}, Status.REFUTED),
     ("hurwitz-62", {"controller": {"gains": [3.0, 1.0, 1.0]}}, Status.REFUTED),
-    ("m11-22b", {"proof": {"delta": 3.0}}, Status.REFUTED),
+    ("m11-22b", {"proof": {"delta": 3.0}}, Status.INCONCLUSIVE),   # printed 1.75 not comparable
     ("n2-22a", {"controller": {"sigma": 1.0}}, Status.REFUTED),
-    ("n1-23e", {"disturbance": {"amplitude": 1.0}}, Status.REFUTED),
-    ("lie-64b", {"model": {"input_gain": 4.41749}}, Status.REFUTED),
+    ("n1-23e", {"disturbance": {"amplitude": 1.0}}, Status.INCONCLUSIVE),  # not comparable
+    ("lie-64b", {"model": {"input_gain": 4.41749}}, Status.INCONCLUSIVE),  # not comparable
     ("sigma-example", {"controller": {"sigma": 0.5}}, Status.REFUTED),
-    ("iss-41", {"controller": {"sigma": 0.5}}, Status.REFUTED),
+    ("iss-41", {"controller": {"sigma": 0.5}}, Status.INCONCLUSIVE),   # N2 <= 0: not applicable
 ]
 
 
@@ -68,7 +68,15 @@ def test_inapplicable_theorem_is_a_verdict_not_an_error():
     assert statuses["hurwitz-62"] is Status.REFUTED and statuses["lambda-16"] is Status.REFUTED
 
 
-@pytest.mark.parametrize("claim_id", ["sim-47-pointwise", "sim-fig5-tracking", "sim-attenuation-N2"])
+@pytest.mark.parametrize("claim_id", ["sim-47-pointwise", "sim-attenuation-N2", "iss-41"])
 def test_bounds_of_an_inapplicable_theorem_are_not_applicable(claim_id):
     record = run(get(claim_id), _with({"controller": {"gains": [3.0, 1.0, 1.0]}}))
-    assert (record.status, record.finding.startswith("not applicable")) == (Status.INCONCLUSIVE, True)
+    failing = [h["name"] for h in record.evidence["not_applicable"]["failing_hypotheses"]]
+    assert (record.status, record.finding.startswith("not applicable"), failing) == \
+        (Status.INCONCLUSIVE, True, ["hurwitz", "lyapunov_pd"])
+
+
+def test_a_simulation_reports_what_it_shows_where_the_theorem_does_not_apply():
+    record = run(get("sim-fig5-tracking"), _with({"controller": {"gains": [3.0, 1.0, 1.0]}}))
+    assert (record.status, record.finding.startswith("Theorem 4 does not apply"),
+            "does not track" in record.finding) == (Status.REFUTED, True, True)

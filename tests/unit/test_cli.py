@@ -60,7 +60,8 @@ def test_claims_json_has_the_documented_shape():
     doc = json.loads(_json(Context(paper())))
     keys = {tuple(sorted(c)) for c in doc["claims"]}
     assert (keys, sorted(doc)) == (
-        {("equations", "evidence", "id", "kind", "printed", "recomputed", "statement", "status")},
+        {("equations", "evidence", "id", "kind", "printed", "recomputed", "statement", "status",
+          "where")},
         ["claims", "parameters", "provenance"])
 
 
