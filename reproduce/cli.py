@@ -24,6 +24,18 @@ def _parser() -> argparse.ArgumentParser:
     system = sub.add_parser("system", help="check Theorem 4's zero-dynamics hypotheses on your system file")
     system.add_argument("file", help="TOML system file (layout: analysis/systems/files.py, examples: analysis/systems/*.toml)")
     system.add_argument("--params", metavar="FILE", help="for the reference of the tracking check")
+    audit = sub.add_parser("audit", help="what Theorem 4 guarantees for a parameter file, on one "
+                                         "screen (exit 0: applies, 1: does not, 2: bad input)")
+    audit.add_argument("file", help="TOML parameter file, or - / paper for the paper's")
+    audit.add_argument("--simulate", action="store_true",
+                       help="also run the simulations (Monte Carlo: simulated region, actuator demand)")
+    audit.add_argument("--json", action="store_true", help="print the summary as JSON")
+    comp = sub.add_parser("compare", help="records whose status or headline numbers differ "
+                                          "between two parameter files (- or paper: the paper's)")
+    comp.add_argument("a")
+    comp.add_argument("b")
+    comp.add_argument("--full", action="store_true",
+                      help="every claim, including the Monte Carlo, the fuzzy sweep and the systems")
     listing = sub.add_parser("list", help="list the claims (id, equations, module)")
     listing.add_argument("--equation", metavar="EQ",
                          help="only the claims that check this equation, e.g. 47 or 64b "
@@ -40,11 +52,9 @@ def main(argv: list[str] | None = None) -> int:
             result = build_all(args.params, out)
             if args.params is None and args.out is None:
                 update_readme(result.records)
-            from reproduce.writers import summary
-            counts = {k: v for k, v in summary(result.records).items() if v}
-            print(f"wrote {result.layout.out}: {len(result.records)} claims "
-                  f"({', '.join(f'{k} {v}' for k, v in sorted(counts.items()))}), "
-                  f"{len(result.figures)} figures")
+            from claims._registry import count_by_kind, counts_line
+            print(f"wrote {result.layout.out}: {len(result.records)} records "
+                  f"({counts_line(count_by_kind(result.records))}), {len(result.figures)} figures")
         elif args.command == "claim":
             from reproduce.build import one_claim
             record = one_claim(args.id, args.params)
@@ -52,6 +62,17 @@ def main(argv: list[str] | None = None) -> int:
             print(record.finding)
             print(json.dumps({"printed": record.printed, "recomputed": record.recomputed,
                               "evidence": record.evidence}, indent=2))
+        elif args.command == "audit":
+            from reproduce._progress import progress
+            from reproduce.summary import audit
+            path = None if args.file in ("-", "paper") else args.file
+            text, code = audit(path, args.simulate, args.json, progress=progress)
+            print(text)
+            return code
+        elif args.command == "compare":
+            from reproduce._progress import progress
+            from reproduce.compare import compare
+            print(compare(args.a, args.b, args.full, progress=progress))
         elif args.command == "system":
             from reproduce.build import system_report
             print(system_report(args.file, args.params))
