@@ -151,7 +151,9 @@ def count_by_kind(rows) -> dict[str, dict[str, int]]:
         if vacuous:
             counts["of which vacuous"] = counts.get("of which vacuous", 0) + 1
     order = [k.value for k in Kind]
-    return {k: out[k] for k in sorted(out, key=lambda k: order.index(k) if k in order else 99)}
+    statuses = [s.value for s in Status] + ["not applicable", "of which vacuous"]
+    return {k: {s: out[k][s] for s in sorted(out[k], key=statuses.index)}
+            for k in sorted(out, key=lambda k: order.index(k) if k in order else len(order))}
 
 
 def counts_line(counts: dict[str, dict[str, int]]) -> str:

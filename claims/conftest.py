@@ -4,7 +4,10 @@ On the paper's defaults a claim whose declared finding is `refuted` or
 `corrected` is reported as xfail with the computed one-line finding; if it
 starts holding, or its status drifts, the item fails. With `--params FILE`
 a claim passes where it holds (or holds on its stated domain) and fails with
-its evidence where it does not. `inconclusive` is a skip with its reason.
+its evidence where its condition fails for FILE's parameters; a claim that fails
+as it does on the paper's parameters (an error of the paper, e.g. (23d)'s rate)
+stays an xfail. `inconclusive` (not applicable, not comparable, not decided) is a
+skip with its reason. The terminal summary counts the claims by kind and status.
 """
 from __future__ import annotations
 
@@ -47,10 +50,10 @@ class ClaimItem(pytest.Item):
         self.user_properties += [("status", record.status.value), ("kind", record.kind.value),
                                  ("not_applicable", record.not_applicable),
                                  ("vacuous", record.vacuous)]
-        expect = self.claim.expect if ctx.is_default else None
-        if expect is not None:
-            if record.status == expect:
-                pytest.xfail(f"{record.status.value}: {record.finding}")
+        expect = self.claim.expect
+        if expect is not None and record.status == expect:
+            pytest.xfail(f"{record.status.value}: {record.finding}")
+        if expect is not None and ctx.is_default:
             raise ClaimFailed(
                 f"on the paper's defaults this claim was found {expect.value}, now "
                 f"{record.status.value}: {record.finding}\n{_dump(record)}")

@@ -64,8 +64,7 @@ def compare(a: str, b: str, full: bool = False, progress=None) -> str:
         if x.status == y.status and not nums:
             continue
         changed += 1
-        sx = x.status.value + (" (n/a)" if x.not_applicable else "")
-        sy = y.status.value + (" (n/a)" if y.not_applicable else "")
+        sx, sy = _status(x), _status(y)
         lines.append(f"{cid:28s} {sx:>24s}  {sy:<24s}" + ("" if x.status != y.status else "  (same status)"))
         for k in nums[:4]:
             lines.append(f"  {k:26s} {_fmt(hx.get(k)):>24s}  {_fmt(hy.get(k)):<24s}")
@@ -75,6 +74,14 @@ def compare(a: str, b: str, full: bool = False, progress=None) -> str:
     lines.append(f"{changed} of {len(ra)} records differ ({scope}; headline numbers: the "
                  f"numeric scalars of `recomputed`, relative tolerance {REL_TOL:g})")
     return "\n".join(lines)
+
+
+def _status(record) -> str:
+    """The status, with "(n/a)" for not applicable and "(n/c)" for a printed value not comparable."""
+    comparison = record.evidence.get("printed_comparison") or {}
+    tag = (" (n/a)" if record.not_applicable else
+           " (n/c)" if record.status.value == "inconclusive" and comparison.get("applies") is False else "")
+    return record.status.value + tag
 
 
 def _fmt(v: float | None) -> str:

@@ -170,7 +170,7 @@ def _lines(params, d: Design, k, b, certified, simulated, practical, verdict, by
                f"{_num(k['alpha_star_at_2r_per_s'], '1/s')} at R = 2r" if d.N1 > 0 else
                f"  r = 0 m (no disturbance): alpha* = N2/omega2 = {_num(k['alpha_star_at_2r_per_s'], '1/s')}")
     out += ["", "Guaranteed bounds (inside the domain)"]
-    out.append(f"  (47) |e1(t)| <= sqrt(V(0)/(sigma delta lambda_min)) exp(-{_num(d.decay_47, '1/s')} t) "
+    out.append(f"  (47) |e1(t)| <= sqrt(V(0)/(sigma delta lambda_min)) exp(-{_num(d.decay_47)}/s * t) "
                f"+ {_num(d.ultimate_e1_47, 'm')} (reference amplitude "
                f"{params.reference.amplitude:g} m)")
     out.append(f"  (49) mean of e1^2 over [0, t] -> at most {_num(d.mean_square_49, 'm^2')} "

@@ -1,0 +1,125 @@
+"""Theorem 4 for a parameter set (analysis.symbolic.design), the design summary and the
+audit / compare commands."""
+import json
+
+import pytest
+import sympy as sp
+
+from analysis.params import paper
+from analysis.symbolic import bounds
+from analysis.symbolic.design import theorem4_design
+from claims import Kind, Record, Status
+from claims._audit import paper_inputs
+from claims._registry import count_by_kind
+from reproduce.cli import main
+from reproduce.compare import headline
+from reproduce.summary import design_summary
+
+from tests.unit.test_audits import AUDITS
+
+PAPER = theorem4_design(paper())
+
+
+def _design(overrides):
+    return theorem4_design(paper().replace(overrides))
+
+
+def test_hurwitz_margin_is_minus_the_spectral_abscissa():
+    h = {x.name: x for x in PAPER.hypotheses()}["hurwitz"]
+    assert (h.holds, round(h.margin, 4)) == (True, 0.1218)
+
+
+def test_not_hurwitz_gains_fail_with_negative_margins():
+    d = _design({"controller": {"gains": [2.0, 0.5, 1.0]}})
+    assert [(h.name, h.margin < 0) for h in d.failing()] == [("hurwitz", True), ("lyapunov_pd", True)]
+
+
+def test_delta_interval_ends_where_m11_vanishes():
+    lo, hi = PAPER.delta_interval
+    phi, p = 1.54 * 0.1**3, PAPER.lam_max
+    assert [abs(float(bounds.m11(d, phi, p))) < 1e-9 for d in (lo, hi)] == [True, True]
+
+
+def test_sigma_limit_is_where_n2_vanishes():
+    just_below = _design({"controller": {"sigma": PAPER.sigma_max_at_delta * (1 - 1e-6)}})
+    just_above = _design({"controller": {"sigma": PAPER.sigma_max_at_delta * (1 + 1e-6)}})
+    assert (just_below.n2_positive, just_above.n2_positive) == (True, False)
+
+
+def test_no_disturbance_gives_the_origin_and_a_positive_rate():
+    d = _design({"disturbance": {"amplitude": 0.0}})
+    assert (d.r, d.ultimate_e1_47, d.alpha_star(1.0) == pytest.approx(d.N2 / d.omega2)) == (0.0, 0.0, True)
+
+
+def test_paper_inputs_see_a_changed_key():
+    assert (paper_inputs(paper(), ["controller"]),
+            paper_inputs(paper().replace({"controller": {"sigma": 0.2}}), ["controller.gains"]),
+            paper_inputs(paper().replace({"controller": {"sigma": 0.2}}), ["controller"])) == (True, True, False)
+
+
+def _region_record(**evidence):
+    return Record(id="region-certified", equations=("34b",), statement="s", printed=None,
+                  recomputed=None, status=Status.HOLDS, kind=Kind.FINDING,
+                  evidence={"finding": "f", **evidence})
+
+
+def test_summary_shows_the_certified_region_when_the_record_is_there():
+    rec = _region_record(depth_interval_m=[-0.05, 0.07], pitch_extent_deg=12.5,
+                         simulated_depth_interval_m=[-0.19, 0.231], certified_over_simulated=0.29,
+                         certificate="verified", per_sigma=[{"sigma": 0.2, "depth_interval_m": [-0.1, 0.1]}])
+    text = design_summary([rec], paper()).to_text()
+    assert ("[-0.05, 0.07] m" in text, "verified" in text, "not computed" in text) == (True, True, False)
+
+
+def test_summary_says_when_the_certified_region_is_absent():
+    assert "certified region: not computed in this build" in design_summary([], paper()).to_text()
+
+
+def test_summary_of_an_inapplicable_design_is_strict_json_and_says_why():
+    params = paper().replace({"controller": {"gains": [2.0, 0.5, 1.0]}})
+    s = design_summary([], params)
+    json.dumps(s.to_json(), allow_nan=False)
+    assert (s.applies, "(14) A_pvc Hurwitz fails" in s.verdict) == (False, True)
+
+
+def test_summary_fits_one_screen():
+    assert len(design_summary([], paper()).to_text().splitlines()) <= 40
+
+
+def test_counts_keep_kinds_apart():
+    rec = _region_record()
+    counts = count_by_kind([rec, ("paper", "holds", False, False), ("paper", "inconclusive", True, False)])
+    assert counts == {"paper": {"holds": 1, "not applicable": 1}, "finding": {"holds": 1}}
+
+
+def test_headline_numbers_are_the_numeric_scalars_of_recomputed():
+    assert headline({"a": 1, "b": {"c": 2.5, "d": [1, 2]}, "e": True, "f": "x"}) == {"a": 1.0, "b.c": 2.5}
+
+
+@pytest.mark.parametrize("argv, code", [(["audit", "paper"], 0),
+                                        (["audit", str(AUDITS / "not_hurwitz.toml")], 1)])
+def test_audit_exit_code_says_whether_the_guarantee_applies(capsys, argv, code):
+    assert main(argv) == code
+    assert capsys.readouterr().out.rstrip().splitlines()[-1].startswith("Verdict: the guarantee")
+
+
+BAD = [("audit", "[controller]\nsigma = 0\n"), ("compare", "[proof]\ndelta = 'big'\n"),
+       ("audit", "[controller\n"), ("compare", "[nope]\nx = 1\n")]
+
+
+@pytest.mark.parametrize("command, text", BAD)
+def test_bad_files_one_line_exit_2_nothing_written(tmp_path, capsys, command, text):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text)
+    argv = [command, str(bad)] if command == "audit" else [command, "paper", str(bad)]
+    code = main(argv)
+    out = capsys.readouterr()
+    assert (code, len(out.err.strip().splitlines()), out.out, sorted(p.name for p in tmp_path.iterdir())) == \
+        (2, 1, "", ["bad.toml"])
+
+
+def test_compare_lists_what_differs(capsys):
+    assert main(["compare", "-", str(AUDITS / "hurwitz_gains.toml")]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    changed = {line.split()[0] for line in lines[1:-1] if not line.startswith(" ")}
+    assert ({"m11-22b", "lyapunov-63", "lambda-16"} <= changed, "n1-23e" in changed) == (True, False)
