@@ -6,6 +6,7 @@ audited parameters "holds" (holds or conditional); "fails" is refuted or correct
 Only the claims that need no Monte Carlo are tabled, plus the one-trajectory Fig. 5 run.
 """
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -87,7 +88,8 @@ def _pytest(*args) -> subprocess.CompletedProcess:
 def test_pytest_params_passes_a_good_design():
     done = _pytest("--params", str(AUDITS / "hurwitz_gains.toml"), "claims/model/eq62_lyapunov.py",
                    "claims/proof/eq22_constants.py", "claims/proof/eq41_iss.py")
-    assert (done.returncode, "failed" in done.stdout.splitlines()[-1]) == (0, False), done.stdout[-2000:]
+    assert (done.returncode, re.search(r"\b\d+ failed", done.stdout.splitlines()[-1])) == (0, None), \
+        done.stdout[-2000:]
 
 
 def test_pytest_params_fails_only_where_the_condition_fails():
