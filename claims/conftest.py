@@ -4,7 +4,10 @@ On the paper's defaults a claim whose declared finding is `refuted` or
 `corrected` is reported as xfail with the computed one-line finding; if it
 starts holding, or its status drifts, the item fails. With `--params FILE`
 a claim passes where it holds (or holds on its stated domain) and fails with
-its evidence where it does not. `inconclusive` is a skip with its reason.
+its evidence where its condition fails for FILE's parameters; a claim that fails
+as it does on the paper's parameters (an error of the paper, e.g. (23d)'s rate)
+stays an xfail. `inconclusive` (not applicable, not comparable, not decided) is a
+skip with its reason. The terminal summary counts the claims by kind and status.
 """
 from __future__ import annotations
 
@@ -15,6 +18,7 @@ import pytest
 
 from analysis.params import ParameterError
 from claims import Context, Status, all_claims, run, shared_context
+from claims._registry import count_by_kind, counts_line
 
 
 def _context(config) -> Context:
@@ -43,11 +47,13 @@ class ClaimItem(pytest.Item):
     def runtest(self):
         ctx = _context(self.config)
         record = run(self.claim, ctx)
-        self.user_properties.append(("status", record.status.value))
-        expect = self.claim.expect if ctx.is_default else None
-        if expect is not None:
-            if record.status == expect:
-                pytest.xfail(f"{record.status.value}: {record.finding}")
+        self.user_properties += [("status", record.status.value), ("kind", record.kind.value),
+                                 ("not_applicable", record.not_applicable),
+                                 ("vacuous", record.vacuous)]
+        expect = self.claim.expect
+        if expect is not None and record.status == expect:
+            pytest.xfail(f"{record.status.value}: {record.finding}")
+        if expect is not None and ctx.is_default:
             raise ClaimFailed(
                 f"on the paper's defaults this claim was found {expect.value}, now "
                 f"{record.status.value}: {record.finding}\n{_dump(record)}")
@@ -80,3 +86,17 @@ def pytest_collect_file(parent, file_path):
     if (file_path.suffix == ".py" and "claims" in file_path.parent.parts
             and not file_path.name.startswith(("_", "conftest"))):
         return ClaimFile.from_parent(parent, path=file_path)
+
+
+def pytest_terminal_summary(terminalreporter):
+    rows = []
+    for reports in terminalreporter.stats.values():
+        for rep in reports:
+            props = dict(getattr(rep, "user_properties", ()) or ())
+            if getattr(rep, "when", None) == "call" and "kind" in props:
+                rows.append((props["kind"], props["status"], props["not_applicable"], props["vacuous"]))
+    if not rows:
+        return
+    terminalreporter.section("claims by kind")
+    for line in counts_line(count_by_kind(rows)).split("; "):
+        terminalreporter.write_line(line)

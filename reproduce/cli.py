@@ -1,6 +1,7 @@
 """`reproduce`: a thin command line over reproduce.build.
 
-Exit codes: 0 done, 2 bad input (one line on stderr: parameters, files, --out, a run
+Exit codes: 0 done (`audit`: the guarantee applies), 1 (`audit` only) the guarantee does not
+apply, 2 bad input (one line on stderr: parameters, files, --out, a run
 too large without --force), 130 interrupted (SIGINT), 143 terminated (SIGTERM).
 """
 from __future__ import annotations
@@ -42,6 +43,18 @@ def _parser() -> argparse.ArgumentParser:
     system = sub.add_parser("system", help="check Theorem 4's zero-dynamics hypotheses on your system file")
     system.add_argument("file", help="TOML system file (layout: analysis/systems/files.py, examples: analysis/systems/*.toml)")
     system.add_argument("--params", metavar="FILE", help="for the reference of the tracking check")
+    audit = sub.add_parser("audit", help="what Theorem 4 guarantees for a parameter file, on one "
+                                         "screen (exit 0: applies, 1: does not, 2: bad input)")
+    audit.add_argument("file", help="TOML parameter file, or - / paper for the paper's")
+    audit.add_argument("--simulate", action="store_true",
+                       help="also run the simulations (Monte Carlo: simulated region, actuator demand)")
+    audit.add_argument("--json", action="store_true", help="print the summary as JSON")
+    comp = sub.add_parser("compare", help="records whose status or headline numbers differ "
+                                          "between two parameter files (- or paper: the paper's)")
+    comp.add_argument("a")
+    comp.add_argument("b")
+    comp.add_argument("--full", action="store_true",
+                      help="every claim, including the Monte Carlo, the fuzzy sweep and the systems")
     listing = sub.add_parser("list", help="list the claims (id, equations, module)")
     listing.add_argument("--equation", metavar="EQ",
                          help="only the claims that check this equation, e.g. 47 or 64b "
@@ -54,7 +67,7 @@ def _all(args) -> None:
     from reproduce import budget, outdir
     from reproduce.build import build_all, update_readme
     from reproduce.paths import ROOT
-    from reproduce.writers import summary
+    from claims._registry import count_by_kind, counts_line
     out = outdir.check(args.out or default_out(args.params), ROOT)
     params = load(args.params)
     why = None if args.force else budget.refusal(params)
@@ -63,10 +76,8 @@ def _all(args) -> None:
     result = build_all(args.params, out)
     if args.params is None and args.out is None and SOURCE_TREE:
         update_readme(result.records)
-    counts = {k: v for k, v in summary(result.records).items() if v}
-    print(f"wrote {result.layout.out}: {len(result.records)} claims "
-          f"({', '.join(f'{k} {v}' for k, v in sorted(counts.items()))}), "
-          f"{len(result.figures)} figures")
+    print(f"wrote {result.layout.out}: {len(result.records)} records "
+          f"({counts_line(count_by_kind(result.records))}), {len(result.figures)} figures")
 
 
 def _claim(args) -> None:
@@ -83,6 +94,22 @@ def _system(args) -> None:
     print(system_report(args.file, args.params))
 
 
+def _audit(args) -> int:
+    """Exit 0 when Theorem 4's guarantee applies to the file's parameters, 1 when not."""
+    from reproduce._progress import progress
+    from reproduce.summary import audit
+    path = None if args.file in ("-", "paper") else args.file
+    text, code = audit(path, args.simulate, args.json, progress=progress)
+    print(text)
+    return code
+
+
+def _compare(args) -> None:
+    from reproduce._progress import progress
+    from reproduce.compare import compare
+    print(compare(args.a, args.b, args.full, progress=progress))
+
+
 def _list(args) -> None:
     from claims import all_claims, by_equation
     claims = all_claims() if args.equation is None else by_equation(args.equation)
@@ -92,7 +119,8 @@ def _list(args) -> None:
         print(f"{c.id:28s} {', '.join(c.equations):24s} {c.module}")
 
 
-COMMANDS = {"all": _all, "claim": _claim, "system": _system, "list": _list}
+COMMANDS = {"all": _all, "claim": _claim, "system": _system, "audit": _audit,
+            "compare": _compare, "list": _list}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -102,7 +130,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError:   # not the main thread: leave SIGTERM to the caller
         previous = None
     try:
-        COMMANDS[args.command](args)
+        code = COMMANDS[args.command](args)
     except (ParameterError, SystemFileError, OutDirError) as exc:
         print(f"reproduce: error: {exc}", file=sys.stderr)
         return 2
@@ -115,7 +143,7 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
-    return 0
+    return code or 0
 
 
 if __name__ == "__main__":
