@@ -166,12 +166,9 @@ def _summary_lists(records, ids) -> str:
 
 
 def _design_summary_section(records, params) -> str:
-    """The design summary of `reproduce.summary` (the verdicts for the user's parameters),
-    where that module exists; empty otherwise."""
-    try:
-        from reproduce.summary import design_summary
-    except ImportError:
-        return ""
+    """The design summary of `reproduce.summary`: what Theorem 4 guarantees for the
+    parameters of this build (the paper's, or the audited file's)."""
+    from reproduce.summary import design_summary
     return (f"<h3 id='design-summary'>Design summary for these parameters</h3>"
             f"<pre>{esc(design_summary(records, params).to_text())}</pre>")
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 
 from claims import Status
+from reproduce.summary import design_summary
 from reproduce import evidence as E
 from reproduce import outline
 from reproduce.notation import unicode
@@ -154,7 +155,9 @@ def markdown(records, figures, params, provenance, title: str) -> str:
              "Every verdict below is computed by `reproduce all`; for each claim the paper's "
              "statement and printed value are shown beside what the suite recomputed, with the "
              "evidence and the command that reruns it.", "", "## Summary", "",
-             summary_md(records), "", "## Claims by section of the paper", ""]
+             summary_md(records), "", "### Design summary for these parameters", "",
+             "```text", design_summary(records, params).to_text(), "```", "",
+             "## Claims by section of the paper", ""]
     for section in outline.sections(records):
         parts += [f'<a id="{section.anchor}"></a>', "", f"### {unicode(section.title)}", ""]
         for r in section.records:
