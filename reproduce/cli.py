@@ -24,6 +24,11 @@ def _parser() -> argparse.ArgumentParser:
     system = sub.add_parser("system", help="check Theorem 4's zero-dynamics hypotheses on your system file")
     system.add_argument("file", help="TOML system file (layout: analysis/systems/files.py, examples: analysis/systems/*.toml)")
     system.add_argument("--params", metavar="FILE", help="for the reference of the tracking check")
+    sw = sub.add_parser("sweep", help="design charts: the claims over a grid of parameters (dask)")
+    sw.add_argument("spec", help="sweep spec TOML (layout: reproduce/sweep/spec.py, examples/)")
+    sw.add_argument("--out", metavar="DIR", help="output folder (default sweep-out/<spec stem>/)")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="an existing dask scheduler")
+    sw.add_argument("--workers", metavar="N", type=int, help="local workers (default: one per core)")
     listing = sub.add_parser("list", help="list the claims (id, equations, module)")
     listing.add_argument("--equation", metavar="EQ",
                          help="only the claims that check this equation, e.g. 47 or 64b "
@@ -52,6 +57,11 @@ def main(argv: list[str] | None = None) -> int:
             print(record.finding)
             print(json.dumps({"printed": record.printed, "recomputed": record.recomputed,
                               "evidence": record.evidence}, indent=2))
+        elif args.command == "sweep":
+            from reproduce.sweep import sweep
+            r = sweep(args.spec, args.out, scheduler=args.scheduler, workers=args.workers)
+            print(f"wrote {r.layout.out}: {len(r.rows)} points ({r.computed} computed, "
+                  f"{r.cached} cached, {r.errors} with errors), {len(r.figures)} figures")
         elif args.command == "system":
             from reproduce.build import system_report
             print(system_report(args.file, args.params))
