@@ -99,7 +99,8 @@ def coordinates(field: str, spec: Any) -> tuple[float, ...]:
         if log and (start <= 0 or stop <= 0):
             raise GridError(f"{field}: a log range needs start, stop > 0, got {start!r}, {stop!r}")
         values = np.geomspace(start, stop, num) if log else np.linspace(start, stop, num)
-        out = tuple(float(v) for v in values)
+        # 12 significant digits: 0.15, not linspace's 0.15000000000000002, in tables and keys
+        out = tuple(float(f"{v:.12g}") for v in values)
     elif isinstance(spec, Mapping) and "low" in spec:
         _only(field, spec, {"low", "high", "count", "seed"})
         for k in ("high", "count", "seed"):

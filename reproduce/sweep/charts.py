@@ -27,6 +27,7 @@ STATUS_COLOURS = {   # Okabe-Ito: distinguishable under the common colour-vision
     "refuted": "#D55E00", "inconclusive": "#999999", "error": "#000000"}
 MAX_SLICES = 12
 MISSING = "#FFFFFF"
+BLANK = "blank: not applicable here"
 
 
 class Grid:
@@ -134,6 +135,7 @@ def _sequential(grid: Grid, panels, title: str) -> Figure | None:
     for ax, (t, v) in zip(axes, maps):
         im = ax.imshow(v, origin="lower", aspect="auto", cmap="cividis", interpolation="nearest")
         fig.colorbar(im, ax=ax, shrink=0.9)
+        ax.text(0.01, 0.01, BLANK, transform=ax.transAxes, fontsize=7)
         grid.frame(ax, t)
     fig.suptitle(title, fontsize=9)
     return fig
@@ -150,39 +152,44 @@ def _ratio(grid: Grid, read, title: str) -> Figure | None:
     im = ax.imshow(v, origin="lower", aspect="auto", cmap="PuOr_r", interpolation="nearest",
                    norm=LogNorm(10 ** -span, 10 ** span))
     fig.colorbar(im, ax=ax, label="ratio (1 = at the bound / limit)")
-    ax.text(0.01, 0.01, "blank: not applicable here", transform=ax.transAxes, fontsize=7)
+    ax.text(0.01, 0.01, BLANK, transform=ax.transAxes, fontsize=7)
     grid.frame(ax, title)
     return fig
 
 
+def _combine(a: str, b: str, op):
+    """read(row) -> op(row[a], row[b]) where both are numbers, else None."""
+    first, second = _number(a), _number(b)
+
+    def read(row):
+        x, y = first(row), second(row)
+        return None if x is None or y is None else op(x, y)
+    return read
+
+
+LIMITS = "sim-global-solvable.depth_error_limits_m"
+
+
 def region(grid: Grid) -> Figure | None:
-    def width(row):
-        lo, hi = row.get("sim-global-solvable.depth_error_limits_m[0]"), row.get(
-            "sim-global-solvable.depth_error_limits_m[1]")
-        return hi - lo if isinstance(lo, float) and isinstance(hi, float) else None
     return _sequential(grid, [
-        ("simulated: width of the tracked depth-error interval [m]", width),
-        ("simulated: largest tracked depth error [m]",
-         _number("sim-global-solvable.depth_error_limits_m[1]")),
+        ("simulated: width of the tracked depth-error interval [m]",
+         _combine(f"{LIMITS}[1]", f"{LIMITS}[0]", lambda hi, lo: hi - lo)),
+        ("simulated: largest tracked depth error [m]", _number(f"{LIMITS}[1]")),
         ("exact linear loop (34b), theta = 0: depth threshold [m]",
          _number("no-small-pitch.depth_offset_threshold_m"))],
         "region: level starts x0 = (e1, 0, 0) that the loop tracks")
 
 
 def tail_vs_bound(grid: Grid) -> Figure | None:
-    def ratio(row):
-        tail, bound = row.get("sim-fig5-tracking.tail_max_abs_e1_m"), row.get(
-            "sim-fig5-tracking.ultimate_bound_47_m")
-        return tail / bound if isinstance(tail, float) and isinstance(bound, float) else None
-    return _ratio(grid, ratio, "Fig. 5 run: tail |e1| (t >= t_final/2) / ultimate bound of (47)")
+    return _ratio(grid, _combine("sim-fig5-tracking.tail_max_abs_e1_m",
+                                 "sim-fig5-tracking.ultimate_bound_47_m", lambda a, b: a / b),
+                  "Fig. 5 run: tail |e1| (t >= t_final/2) / ultimate bound of (47)")
 
 
 def peak_command(grid: Grid) -> Figure | None:
-    def ratio(row):
-        peak, limit = row.get("finding-actuator-limit.fig5_peak_deg"), row.get(
-            "simulation.actuator_limit_deg")
-        return peak / limit if isinstance(peak, float) and isinstance(limit, float) else None
-    return _ratio(grid, ratio, "Fig. 5 run: peak |stern-plane command| / actuator limit")
+    return _ratio(grid, _combine("finding-actuator-limit.fig5_peak_deg",
+                                 "simulation.actuator_limit_deg", lambda a, b: a / b),
+                  "Fig. 5 run: peak |stern-plane command| / actuator limit")
 
 
 def draw_all(rows, spec) -> dict[str, Figure]:

@@ -116,7 +116,7 @@ def compute(spec: Spec, cache: Cache, *, scheduler=None, workers=None, measure=e
         from distributed import as_completed
         with client_for(scheduler, workers) as client:
             futures = {client.submit(run_point, measure, spec.params[idx[0]], spec.claims,
-                                     key=f"uuv-sweep-{key}", pure=False): key
+                                     key=f"uuv-sweep-{key}"): key
                        for key, idx in todo.items()}
             label = f"sweep ({len(rows) - sum(map(len, todo.values()))} cached)"
             for fut in progress(as_completed(futures), label, total=len(futures)):

@@ -160,3 +160,21 @@ def test_charts_draw_from_rows_and_leave_out_what_was_not_computed(tmp_path):
     rows = [{**p.coords, "hurwitz-62.status": "holds", "lambda-16.status": "refuted",
              "lambda-16.lambda_min": 1.0, "error": None} for p in spec.points]
     assert sorted(draw_all(rows, spec)) == ["verdicts"]
+
+
+def test_further_swept_axes_give_one_set_of_charts_per_slice(tmp_path):
+    spec = _spec(tmp_path, SMALL + "[vary.proof]\nmu = [1.0, 2.0]\n")
+    rows = [{**p.coords, "hurwitz-62.status": "holds", "lambda-16.status": "holds", "error": None}
+            for p in spec.points]
+    assert sorted(draw_all(rows, spec)) == ["verdicts_proof.mu=1", "verdicts_proof.mu=2"]
+
+
+def test_the_progress_bar_counts_points_and_estimates_the_time_left():
+    import io
+
+    from reproduce._progress import progress
+    stream = io.StringIO()
+    list(progress(range(4), "sweep", stream=stream, force=True))
+    frames = stream.getvalue().split("\r")[1:]
+    assert (["eta" in f for f in frames], frames[-1].split("]")[1].split()[0]) == (
+        [True, True, True, False], "4/4")
