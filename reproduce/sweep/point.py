@@ -5,7 +5,8 @@ Columns of a row: every parameter (`controller.sigma`, `controller.gains[0]`, ..
 each claim `<id>.status` and the scalar entries of its `recomputed` (nested keys joined
 by dots: `sim-global-solvable.depth_error_limits_m[1]`; a scalar `recomputed` is
 `<id>.value`), and `error` (None, or why the point could not be evaluated at all).
-A new measure is one more entry in the row (one more function called here).
+A new measure is one more entry in the row: a function of `records` and `params` (an
+audit's design summary, say) whose JSON goes through `headline` under its own prefix.
 """
 from __future__ import annotations
 
@@ -67,8 +68,8 @@ def evaluate_point(params: Params, claim_ids: tuple[str, ...] | list[str]) -> di
     from claims import Context, get, run
     row = parameter_columns(params)
     ctx = Context(params)
-    for cid in claim_ids:
-        record = run(get(cid), ctx, contain=True)
+    records = [run(get(cid), ctx, contain=True) for cid in claim_ids]
+    for cid, record in zip(claim_ids, records):
         row[f"{cid}.status"] = record.status.value
         rec = record.recomputed
         if rec is not None:   # None: inconclusive, nothing recomputed

@@ -44,6 +44,12 @@ class WarmUp(WorkerPlugin):
         await asyncio.to_thread(warm_up)
 
 
+def _why(exc: BaseException) -> str:
+    """`Type: first line of the message`, for the row's error column."""
+    first = str(exc).splitlines()[0] if str(exc) else ""
+    return f"{type(exc).__name__}: {first}"
+
+
 def run_point(measure: Callable, params, claim_ids) -> dict[str, Any]:
     """The task of one point: `measure(params, claim_ids)`; an exception becomes the row's
     `error` instead of failing the task. One numba thread per task: the cluster runs one
@@ -54,8 +60,7 @@ def run_point(measure: Callable, params, claim_ids) -> dict[str, Any]:
     try:
         row = measure(params, claim_ids)
     except Exception as exc:
-        first = str(exc).splitlines()[0] if str(exc) else ""
-        row = {**parameter_columns(params), "error": f"{type(exc).__name__}: {first}"}
+        row = {**parameter_columns(params), "error": _why(exc)}
     row["seconds"] = time.perf_counter() - start
     return row
 
@@ -97,8 +102,7 @@ class SweepResult:
 
 
 def _failed(params, exc: BaseException) -> dict[str, Any]:
-    return {**parameter_columns(params), "error": f"task failed: {type(exc).__name__}: {exc}",
-            "seconds": None}
+    return {**parameter_columns(params), "error": f"task failed: {_why(exc)}", "seconds": None}
 
 
 def compute(spec: Spec, cache: Cache, *, scheduler=None, workers=None, measure=evaluate_point,
