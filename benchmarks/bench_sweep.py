@@ -63,8 +63,8 @@ def main() -> None:
         print(f"1 worker : {one:6.3f} points/s   {t1:5.2f} s per point in its task")
         print(f"2 workers: {two:6.3f} points/s   {t2:5.2f} s per point in its task   "
               f"ratio {two / one:.2f}x")
-        print("(a task taking longer with 2 workers than with 1 means the cores were busy "
-              "with other work: the ratio is then not the sweep's)")
+        print("(per-point task times that differ between the two runs mean other work on the "
+              "cores changed between them: the ratio is then not the sweep's)")
         example = ROOT / "examples" / "sigma_gain_small.toml"
         for label in ("cold cache", "rerun (cached)"):
             start = time.perf_counter()

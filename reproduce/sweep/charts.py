@@ -1,8 +1,9 @@
 """Design charts of a sweep: heat maps over the two chart axes (spec `chart`).
 
 - `verdicts`: each claim's status, one panel per claim (Okabe-Ito colours);
-- `region`: the simulated depth-error interval a level start tracks from
-  (sim-global-solvable) and the exact linear loop's threshold (no-small-pitch);
+- `region`: the certified level-start interval (region-certified, where the spec selects
+  it), the simulated depth-error interval a level start tracks from (sim-global-solvable)
+  and the exact linear loop's threshold (no-small-pitch);
 - `tail_vs_bound`: Fig. 5's measured tail |e1| over (47)'s ultimate bound;
 - `peak_command`: Fig. 5's peak stern-plane command over the actuator limit.
 Ratios use a diverging map centred on 1 on a log scale. The paper's own point is
@@ -168,10 +169,13 @@ def _combine(a: str, b: str, op):
 
 
 LIMITS = "sim-global-solvable.depth_error_limits_m"
+CERTIFIED = "region-certified.depth_interval_m"   # the certified-region claim, where selected
 
 
 def region(grid: Grid) -> Figure | None:
     return _sequential(grid, [
+        ("certified (region-certified): width of the level-start interval [m]",
+         _combine(f"{CERTIFIED}[1]", f"{CERTIFIED}[0]", lambda hi, lo: hi - lo)),
         ("simulated: width of the tracked depth-error interval [m]",
          _combine(f"{LIMITS}[1]", f"{LIMITS}[0]", lambda hi, lo: hi - lo)),
         ("simulated: largest tracked depth error [m]", _number(f"{LIMITS}[1]")),

@@ -178,3 +178,14 @@ def test_the_progress_bar_counts_points_and_estimates_the_time_left():
     frames = stream.getvalue().split("\r")[1:]
     assert (["eta" in f for f in frames], frames[-1].split("]")[1].split()[0]) == (
         [True, True, True, False], "4/4")
+
+
+def test_the_region_chart_shows_only_the_region_sizes_the_sweep_computed(tmp_path):
+    spec = _spec(tmp_path)
+    rows = [{**p.coords, "sim-global-solvable.depth_error_limits_m[0]": -0.2,
+             "sim-global-solvable.depth_error_limits_m[1]": p.coords["controller.sigma"],
+             "error": None} for p in spec.points]
+    fig = draw_all(rows, spec)["region"]
+    assert [ax.get_title() for ax in fig.axes if ax.get_title()] == [
+        "simulated: width of the tracked depth-error interval [m]",
+        "simulated: largest tracked depth error [m]"]
