@@ -55,6 +55,11 @@ def _parser() -> argparse.ArgumentParser:
     comp.add_argument("b")
     comp.add_argument("--full", action="store_true",
                       help="every claim, including the Monte Carlo, the fuzzy sweep and the systems")
+    sw = sub.add_parser("sweep", help="design charts: the claims over a grid of parameters (dask)")
+    sw.add_argument("spec", help="sweep spec TOML (layout: reproduce/sweep/spec.py, examples/)")
+    sw.add_argument("--out", metavar="DIR", help="output folder (default sweep-out/<spec stem>/)")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="an existing dask scheduler")
+    sw.add_argument("--workers", metavar="N", type=int, help="local workers (default: one per core)")
     listing = sub.add_parser("list", help="list the claims (id, equations, module)")
     listing.add_argument("--equation", metavar="EQ",
                          help="only the claims that check this equation, e.g. 47 or 64b "
@@ -110,6 +115,13 @@ def _compare(args) -> None:
     print(compare(args.a, args.b, args.full, progress=progress))
 
 
+def _sweep(args) -> None:
+    from reproduce.sweep import sweep
+    r = sweep(args.spec, args.out, scheduler=args.scheduler, workers=args.workers)
+    print(f"wrote {r.layout.out}: {len(r.rows)} points ({r.computed} computed, "
+          f"{r.cached} cached, {r.errors} with errors), {len(r.figures)} figures")
+
+
 def _list(args) -> None:
     from claims import all_claims, by_equation
     claims = all_claims() if args.equation is None else by_equation(args.equation)
@@ -120,7 +132,7 @@ def _list(args) -> None:
 
 
 COMMANDS = {"all": _all, "claim": _claim, "system": _system, "audit": _audit,
-            "compare": _compare, "list": _list}
+            "compare": _compare, "sweep": _sweep, "list": _list}
 
 
 def main(argv: list[str] | None = None) -> int:
