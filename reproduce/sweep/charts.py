@@ -91,17 +91,14 @@ def _panels(n: int, width: float = 3.4):
     return fig, [fig.add_subplot(rows, cols, k + 1) for k in range(n)]
 
 
-APPLIES = "Theorem 4 applies (P > 0, N2 > 0)"
+APPLIES = "Theorem 4 applies (design summary)"
 
 
 def _applies(row) -> str | None:
-    """'holds' where the constants of Theorem 4 exist, read off the two claims' numbers
-    (their statuses also compare with the paper's printed values, which a design chart
-    must not)."""
-    lam, n2 = row.get("lambda-16.lambda_min"), row.get("n2-22a.value")
-    if not isinstance(lam, float) or not isinstance(n2, float):
-        return None
-    return "holds" if lam > 0 and n2 > 0 else "refuted"
+    """'holds' where the design summary finds every hypothesis of Theorem 4 met for the
+    point's parameters (A_pvc Hurwitz, P > 0, N2 > 0), 'refuted' where one fails."""
+    applies = row.get("summary.applies")
+    return None if applies is None else "holds" if applies else "refuted"
 
 
 def verdicts(grid: Grid, claim_ids) -> Figure | None:
@@ -109,8 +106,7 @@ def verdicts(grid: Grid, claim_ids) -> Figure | None:
     cmap = ListedColormap(list(STATUS_COLOURS.values())).with_extremes(bad=MISSING)
     norm = BoundaryNorm(np.arange(len(names) + 1) - 0.5, len(names))
     panels = list(claim_ids)
-    if {"lambda-16", "n2-22a"} <= set(claim_ids):
-        panels.insert(0, APPLIES)
+    panels.insert(0, APPLIES)
     fig, axes = _panels(len(panels))
     for ax, cid in zip(axes, panels):
         def read(row, cid=cid):

@@ -5,33 +5,24 @@ Columns of a row: every parameter (`controller.sigma`, `controller.gains[0]`, ..
 each claim `<id>.status` and the scalar entries of its `recomputed` (nested keys joined
 by dots: `sim-global-solvable.depth_error_limits_m[1]`; a scalar `recomputed` is
 `<id>.value`), and `error` (None, or why the point could not be evaluated at all).
-A new measure is one more entry in the row: a function of `records` and `params` (an
-audit's design summary, say) whose JSON goes through `headline` under its own prefix.
+and the design summary of those records (`summary.applies`, `summary.constants.N2`, ...:
+reproduce.summary, whatever claims ran; its parts whose claims did not run are empty).
 """
 from __future__ import annotations
 
 from typing import Any, Iterator, Mapping
 
 from analysis.params import Params
+from reproduce.summary import AUDIT_CLAIMS, SIMULATED_CLAIMS, design_summary
 
-# Cheap, design-relevant claims: Theorem 4's hypotheses and constants (exact algebra,
-# under a second a point together) and three simulated ones: Fig. 5's tail against
-# (47)'s bound, the depth-error region and the stern-plane command. The simulated ones
-# run params.simulation.mc_size Monte-Carlo trajectories: set it small in the spec
-# (the examples use 100; the paper's 10^4 costs tens of seconds a point).
-DEFAULT_CLAIMS = (
-    "hurwitz-62",              # A_pvc Hurwitz (14), exact Routh-Hurwitz minors
-    "lambda-16",               # P of (16) positive definite, lambda_min/max
-    "n2-22a",                  # N2 > 0: Theorem 4 applies
-    "sigma-example",           # the sigma bound for N2 > 0
-    "attenuation-47-algebra",  # the disturbance term of (47)
-    "iss-41",                  # the ISS gain of (41)
-    "rate-23d",                # r = sqrt(N1/N2) and alpha*
-    "no-small-pitch",          # the exact linear loop's depth threshold (theta = 0)
-    "sim-fig5-tracking",       # Fig. 5's tail |e1| against (47)'s ultimate bound
-    "sim-global-solvable",     # the simulated depth-error limits (level starts)
-    "finding-actuator-limit",  # the peak stern-plane command
-)
+# The design summary's claims (reproduce.summary: Theorem 4's hypotheses with their
+# margins, the constants, the certified region) and its simulated ones (Fig. 5's tail
+# against (47), the depth-error region, the stern-plane command), plus the ISS gain and
+# the attenuation term. The simulated ones run params.simulation.mc_size Monte-Carlo
+# trajectories: set it small in the spec (the examples use 100; the paper's 10^4 costs
+# tens of seconds a point); region-certified solves a few SDPs per sigma (seconds).
+DEFAULT_CLAIMS = tuple(dict.fromkeys(AUDIT_CLAIMS + SIMULATED_CLAIMS
+                                     + ("attenuation-47-algebra", "iss-41")))
 
 MAX_LIST = 4  # longer lists in `recomputed` (grids, matrices) are evidence, not headline numbers
 
@@ -74,5 +65,6 @@ def evaluate_point(params: Params, claim_ids: tuple[str, ...] | list[str]) -> di
         rec = record.recomputed
         if rec is not None:   # None: inconclusive, nothing recomputed
             row.update(headline(rec, cid if isinstance(rec, (Mapping, list, tuple)) else f"{cid}.value"))
+    row.update(headline(design_summary(records, params).to_json(), "summary"))
     row["error"] = None
     return row

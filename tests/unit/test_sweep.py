@@ -189,3 +189,10 @@ def test_the_region_chart_shows_only_the_region_sizes_the_sweep_computed(tmp_pat
     assert [ax.get_title() for ax in fig.axes if ax.get_title()] == [
         "simulated: width of the tracked depth-error interval [m]",
         "simulated: largest tracked depth error [m]"]
+
+
+def test_a_point_row_carries_the_design_summary_and_its_verdict_follows_the_parameters():
+    good = evaluate_point(paper(), ["hurwitz-62"])
+    bad = evaluate_point(paper().replace({"controller": {"gains": [2.0, 0.5, 1.0]}}), ["hurwitz-62"])
+    assert (good["summary.applies"], bad["summary.applies"], good["summary.constants.N2"] > 0) == \
+        (True, False, True)

@@ -52,7 +52,7 @@ def test_a_small_sweep_writes_one_row_per_point_in_parquet_and_csv(tmp_path, spe
     csv_lines = result.layout.csv.read_text().splitlines()
     assert (sorted(r["point"] for r in table), len(csv_lines), result.errors,
             [r["hurwitz-62.status"] for r in table][:3]) == (
-        list(range(6)), 7, 0, ["refuted", "holds", "refuted"])
+        list(range(6)), 7, 0, ["refuted", "holds", "holds"])   # scales 0.5 (n2 n3 < n1), 1, 2
 
 
 def test_a_rerun_recomputes_only_missing_points(tmp_path, spec, scheduler):
