@@ -55,6 +55,12 @@ def _vector(length: int, element=_finite):
     return check
 
 
+def _positive_list(key: str, value: Any) -> tuple[float, ...]:
+    if not isinstance(value, (list, tuple)) or len(value) < 2:
+        raise ParameterError(f"{key} must be a list of at least 2 numbers > 0, got {value!r}")
+    return tuple(_positive(f"{key}[{i}]", v) for i, v in enumerate(value))
+
+
 def _delta(key: str, value: Any) -> float | str:
     if isinstance(value, str):
         if value not in DELTA_RULES:
@@ -168,6 +174,14 @@ class Fuzzy:
     sign: int
 
 
+@dataclass(frozen=True)
+class Practice:
+    """Constants of the practical checks (baseline LQR weights, the sigma grid); all chosen."""
+    lqr_q: tuple[float, ...]
+    lqr_r: float
+    sigma_grid: tuple[float, ...]
+
+
 _SCHEMA: dict[str, tuple[type, dict[str, Any]]] = {
     "physical": (Physical, dict(m_q=_positive, F_q=_finite, u0=_positive,
                                 theta1=_finite, theta7=_finite)),
@@ -183,6 +197,8 @@ _SCHEMA: dict[str, tuple[type, dict[str, Any]]] = {
                                     cos_min=_positive, u_max=_positive,
                                     mc_size=_count, mc_seed=_seed, actuator_limit_deg=_positive)),
     "fuzzy": (Fuzzy, dict(e_range=_positive, edot_range=_positive, u_range=_positive, sign=_sign)),
+    "practice": (Practice, dict(lqr_q=_vector(3, _positive), lqr_r=_positive,
+                                sigma_grid=_positive_list)),
 }
 
 
@@ -198,6 +214,7 @@ class Params:
     domain: Domain
     simulation: Simulation
     fuzzy: Fuzzy
+    practice: Practice
 
     def to_dict(self) -> dict[str, dict[str, Any]]:
         out = {}

@@ -1,0 +1,186 @@
+"""The small-angle linearisation of the closed loop (61) + (21), in exact arithmetic.
+
+The plant (61) at the level equilibrium x = 0 is x' = A x + B u with
+A = [[0, -c, 0], [0, 0, 1], [0, 1/b, 1/a]], B = [0, 0, k]^T. The controller (21)
+linearised at x = 0 with y_t = 0 is the state feedback u = -K x; it is exactly the
+"same gains applied to the small-angle model" (sin x2 -> x2, cos x2 -> 1), so every
+linear quantity here belongs to both controllers. With the plant's coefficients
+different from the model's (the controller keeps the model's), the closed loop is
+A_plant - B_plant K_model: its characteristic polynomial, Hurwitz minors (Routh-Hurwitz)
+and the set of input-gain ratios k = k_true / k_model that keep it Hurwitz are exact.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from analysis.params import Params
+from analysis.symbolic.lie import controller
+from analysis.symbolic.model import X1, X2, X3, System, exact
+
+S = sp.Symbol("s")
+RATIO = sp.Symbol("k", positive=True)
+OMEGA = sp.Symbol("omega", positive=True)
+
+
+@dataclass(frozen=True)
+class Coefficients:
+    """(c, a, b, k) of (61): x1' = -c sin x2, x3' = x3/a + sin(x2)/b + k u (exact)."""
+    c: sp.Expr
+    a: sp.Expr
+    b: sp.Expr
+    k: sp.Expr
+
+    def scaled(self, *, c=1, a=1, b=1, k=1) -> "Coefficients":
+        """Each coefficient times a factor (a plant that differs from the model)."""
+        return Coefficients(self.c * c, self.a * a, self.b * b, self.k * k)
+
+
+def model_coefficients(params: Params) -> Coefficients:
+    """(61) as printed (params.model), the coefficients the controller (21) uses."""
+    m = params.model
+    return Coefficients(*(exact(v) for v in (m.depth_coef, m.x3_divisor, m.sin_divisor,
+                                             m.input_gain)))
+
+
+def physics_coefficients(params: Params) -> Coefficients:
+    """The plant (60)'s physical values imply: c = u0, a = m_q/theta1, b = m_q/theta7,
+    k = F_q u0^2/m_q (the restoring regressor read as sin theta, as (61c) does)."""
+    p = params.physical
+    mq, fq, u0, t1, t7 = (exact(v) for v in (p.m_q, p.F_q, p.u0, p.theta1, p.theta7))
+    return Coefficients(u0, mq / t1, mq / t7, fq * u0**2 / mq)
+
+
+def plant(co: Coefficients) -> tuple[sp.Matrix, sp.Matrix]:
+    """(A, B) of (61) linearised at x = 0, shapes (3, 3) and (3, 1)."""
+    a = sp.Matrix([[0, -co.c, 0], [0, 0, 1], [0, 1 / co.b, 1 / co.a]])
+    return a, sp.Matrix([0, 0, co.k])
+
+
+def gain_21(model: Coefficients, gains, sigma) -> sp.Matrix:
+    """K (1, 3) with u = -K x: the Jacobian at x = 0, y_t = 0 of (21) built on `model`."""
+    y = sp.symbols("y0:4", real=True)
+    u = controller(vehicle_like(model), [exact(g) for g in gains], exact(sigma), y)
+    at = {X1: 0, X2: 0, X3: 0, **{v: 0 for v in y}}
+    return sp.Matrix([[-sp.nsimplify(sp.diff(u, x).subs(at)) for x in (X1, X2, X3)]])
+
+
+def vehicle_like(co: Coefficients) -> System:
+    """The symbolic vehicle (61) with the coefficients `co`."""
+    return System(name="vehicle (61)", states=(X1, X2, X3),
+                  f=sp.ImmutableMatrix([-co.c * sp.sin(X2), X3, X3 / co.a + sp.sin(X2) / co.b]),
+                  g=sp.ImmutableMatrix([0, 0, co.k]), h=X1, q=sp.ImmutableMatrix([0, 0, 1]))
+
+
+def closed_loop(plant_co: Coefficients, k_row: sp.Matrix) -> sp.Matrix:
+    """A_plant - B_plant K, shape (3, 3)."""
+    a, b = plant(plant_co)
+    return a - b * k_row
+
+
+def charpoly(m: sp.Matrix) -> list[sp.Expr]:
+    """Monic characteristic polynomial coefficients [1, p_{n-1}, ..., p_0] (exact)."""
+    return [sp.expand(c) for c in sp.Poly(m.charpoly(S).as_expr(), S).all_coeffs()]
+
+
+def hurwitz(coeffs) -> list[sp.Expr]:
+    """Leading principal minors of the Hurwitz matrix of a_0 s^n + a_1 s^{n-1} + ... + a_n
+    (a_0 > 0): the polynomial is Hurwitz iff every minor is > 0. Symbolic entries allowed."""
+    n = len(coeffs) - 1
+
+    def a(i):
+        return coeffs[i] if 0 <= i <= n else sp.Integer(0)
+
+    h = sp.Matrix(n, n, lambda i, j: a(2 * j - i + 1))
+    return [sp.factor(sp.expand(h[:m, :m].det())) for m in range(1, n + 1)]
+
+
+def is_hurwitz(m: sp.Matrix) -> bool:
+    """Exact Routh-Hurwitz test of a numeric matrix."""
+    return all(sp.nsimplify(v) > 0 for v in hurwitz(charpoly(m)))
+
+
+@dataclass(frozen=True)
+class GainMargin:
+    """The input-gain ratios k = k_true / k_model > 0 for which the linearised loop is Hurwitz.
+
+    minors : the Hurwitz minors as polynomials in k
+    stable : the exact set {k > 0 : every minor > 0} (a sympy Set)
+    lower, upper : its infimum and supremum (upper = oo when unbounded)
+    """
+    minors: tuple[sp.Expr, ...]
+    stable: sp.Set
+    lower: sp.Expr
+    upper: sp.Expr
+
+    def contains(self, ratio) -> bool:
+        return bool(self.stable.contains(sp.nsimplify(ratio)))
+
+
+def gain_margin(model: Coefficients, k_row: sp.Matrix) -> GainMargin:
+    """Routh-Hurwitz in the ratio k: the plant is `model` with its input gain times k."""
+    minors = tuple(hurwitz(charpoly(closed_loop(model.scaled(k=RATIO), k_row))))
+    stable = sp.Interval.open(0, sp.oo)
+    for m in minors:
+        stable = stable.intersect(sp.solveset(sp.expand(m) > 0, RATIO, sp.S.Reals))
+    return GainMargin(minors, stable, sp.simplify(stable.inf), stable.sup)
+
+
+@dataclass(frozen=True)
+class Character:
+    """Closed-loop poles, the damping ratio of the least damped pair and the -3 dB bandwidth
+    of the complementary sensitivity T(s) from a depth measurement to the depth.
+
+    poles : exact roots (sympy CRootOf or radicals); poles_float : complex values
+    damping : min over poles of -Re/|.|; natural : |.| of that pole [rad/s]
+    bandwidth : exact smallest omega > 0 with |T(j omega)|^2 = 1/2 |T(0)|^2 [rad/s]
+    """
+    charpoly: tuple[sp.Expr, ...]
+    poles: tuple[sp.Expr, ...]
+    poles_float: tuple[complex, ...]
+    damping: float
+    natural: float
+    bandwidth: sp.Expr
+    bandwidth_float: float
+
+
+def character(plant_co: Coefficients, k_row: sp.Matrix) -> Character:
+    """Poles, damping and bandwidth of A_plant - B_plant K (exact where sympy can)."""
+    acl = closed_loop(plant_co, k_row)
+    coeffs = charpoly(acl)
+    poly = sp.Poly(sum(c * S**(len(coeffs) - 1 - i) for i, c in enumerate(coeffs)), S)
+    poles = tuple(poly.all_roots())
+    values = tuple(complex(sp.N(p, 30)) for p in poles)
+    least = min(values, key=lambda z: -z.real / abs(z))
+    a, b = plant(plant_co)
+    # T(s) = C (sI - A_cl)^-1 B K e1: depth response to an offset in the depth measurement
+    t = sp.cancel(((sp.eye(3) * S - acl).inv() * b * k_row[0, 0])[0])
+    num, den = sp.fraction(t)
+    mag = lambda e: sp.expand(e.subs(S, sp.I * OMEGA) * e.subs(S, -sp.I * OMEGA))
+    dc = sp.Rational(1, 2) * (num.subs(S, 0) / den.subs(S, 0))**2
+    eq = sp.Poly(sp.expand(mag(num) - dc * mag(den)), OMEGA)
+    roots = [r for r in eq.real_roots() if r > 0]
+    bw = min(roots, key=lambda r: float(r)) if roots else sp.oo
+    return Character(tuple(coeffs), poles, values, -least.real / abs(least), abs(least),
+                     bw, float(bw))
+
+
+@dataclass(frozen=True)
+class NoiseGain:
+    """The controller's gain from measurement errors to the stern-plane command at x = 0.
+
+    u = -K x is a static state feedback, so these are also its gains at every frequency
+    above the loop's bandwidth (where white sensor noise passes the loop unattenuated).
+    depth_rad_per_m : exact -K[0] [rad/m]; depth_deg_per_cm : exact, with pi
+    pitch_deg_per_deg : -K[1] [-]; rate_deg_per_deg_s : -K[2] [s]
+    """
+    depth_rad_per_m: sp.Expr
+    depth_deg_per_cm: sp.Expr
+    pitch_deg_per_deg: sp.Expr
+    rate_deg_per_deg_s: sp.Expr
+
+
+def noise_gain(k_row: sp.Matrix) -> NoiseGain:
+    k0, k1, k2 = (-k_row[0, i] for i in range(3))
+    return NoiseGain(k0, k0 * 180 / sp.pi / 100, k1, k2)
