@@ -7,8 +7,8 @@ exits as outcomes), and `measures` reads Theorem 4's dynamic bounds (41), (46), 
 (49), (55) off the trajectories (`Summary`). Claims turn summaries into verdicts.
 """
 from analysis.simulation.core import (DEFAULT_DT, MONITORS, REASONS, Batch, Exit, LookupTable,
-                                      Trajectories, batch, closed_loop_rhs, reference_solution,
-                                      simulate)
+                                      Trajectories, batch, closed_loop_rhs, control_law,
+                                      measurement_noise, reference_solution, simulate)
 from analysis.simulation.disturbances import Disturbances, of_params, random_mix, sinusoids
 from analysis.simulation.measures import STATE_TOL, BoundConstants, Summary, summarise
 from analysis.simulation.scenarios import (MC_PARTS, accuracy, depth_limits, montecarlo_batches,
@@ -16,6 +16,7 @@ from analysis.simulation.scenarios import (MC_PARTS, accuracy, depth_limits, mon
 
 __all__ = ["DEFAULT_DT", "MC_PARTS", "MONITORS", "REASONS", "STATE_TOL", "Batch", "BoundConstants",
            "Disturbances", "Exit", "LookupTable", "Summary", "Trajectories", "accuracy", "batch",
-           "closed_loop_rhs", "depth_limits", "montecarlo_batches", "of_params", "random_mix",
+           "closed_loop_rhs", "control_law", "depth_limits", "measurement_noise",
+           "montecarlo_batches", "of_params", "random_mix",
            "reference_solution", "roa_map", "run_and_summarise", "simulate", "sinusoids",
            "summarise"]

@@ -26,6 +26,33 @@ switched on from the first step end t1 with ||e_bar(t1)|| <= switch_radius
 (per trajectory; negative = never), and stays on; `monitor("switch_time")` is t1
 (-1 if never). Build the table from the Mamdani rule base (Table 1) outside.
 
+Practical-implementation options (per trajectory, broadcast like the other inputs;
+each None = off, and off leaves every output bit for bit as without it):
+- `plant` (B, 4) or (4,): the true plant's (c, a, b, k) of (61), same layout as `model`.
+  The controller (21) always uses `model` (from params); the plant integrates `plant`.
+  e and e_bar keep the controller's coordinates (9) (model coefficients, true state).
+- `actuator_limit` [rad] (inf = none): the applied angle is clip(command, +-limit).
+- `actuator_rate` [rad/s] (inf = none): the applied angle delta follows the clipped
+  command with |d delta/dt| <= rate: one extra state, updated at the step ends as
+  delta_n = delta_{n-1} + clip(target_n - delta_{n-1}, +-rate dt) and ramped inside a
+  step (see `_kernel.integrate`); a limiter that never binds changes nothing.
+  `actuator_initial` [rad] is delta(t0); default None = the clipped initial command
+  (the actuator starts where the controller asks, so a rate limit acts on the transient,
+  not on an arbitrary jump at t0); 0 models a plane starting level.
+- `sample_period` Ts [s] (an integer multiple of dt): sampled-data zero-order hold,
+  the command is computed at t0 + k Ts from the measured state and held to (k+1) Ts.
+- `noise_std` (B, 3) or (3,): white Gaussian noise on (x1, x2, x3) added to the state the
+  controller sees, drawn once per control sample (once per integration step without
+  `sample_period`, held over the step's stages), from a counter-based generator of
+  (`noise_seed`, trajectory row, sample index) (`measurement_noise` returns the draws),
+  so results do not depend on thread scheduling. The switch rule of (56) reads the
+  measured e_bar; the monitors read the true state.
+`Trajectories.u_applied` is the applied angle beside the command `u`; monitors
+`max_abs_u_applied`, `rms_u` (RMS of the applied angle over the step ends t >= t_tail)
+and `max_abs_rate` (max |delta_n - delta_{n-1}| / dt over step ends: a zero-order-hold
+jump without a rate limit counts as jump / dt). The controller's singular set is where
+the *measured* |cos x2| < cos_min; the true x2 is checked as before.
+
 Domain exits are outcomes: a trajectory stops at the last accepted step t_n when,
 within the step to t_n + dt, |cos x2| < cos_min or cos x2 changes sign (the
 controller's singular set cos x2 = 0 of (64b)), |u| > u_max, or u or the state
@@ -47,7 +74,7 @@ from analysis.params import ParameterError, Params
 
 REASONS = ("completed", "pitch_singular", "control_bound", "nonfinite")
 MONITORS = ("sup_theta", "max_abs_e1", "tail_max_abs_e1", "tail_max_ebar", "max_abs_u",
-            "max_abs_x2", "switch_time")
+            "max_abs_x2", "switch_time", "max_abs_u_applied", "rms_u", "max_abs_rate")
 
 # RK4 step: 0.01 s keeps max |x1 - x1_DOP853| below 1e-6 on the paper's scenario
 # (tests/unit/test_simulation.py); the closed-loop poles are |eig(A_pvc)|/sigma ~ 12 1/s.
@@ -92,6 +119,8 @@ class LookupTable:
             raise ParameterError("lookup values must be finite")
 
 
+PRACTICE = ("plant", "actuator_limit", "actuator_rate", "actuator_initial", "sample_period",
+            "noise_std")  # the practical-implementation options of Batch (None = off)
 _NO_TABLE = LookupTable(np.array([-1.0, 1.0]), np.array([-1.0, 1.0]), np.zeros((2, 2)))
 
 
@@ -127,6 +156,13 @@ class Batch:
     switch_radius: np.ndarray | None = None
     method: str = "rk4"
     t0: float = 0.0
+    plant: np.ndarray | None = None
+    actuator_limit: np.ndarray | None = None
+    actuator_rate: np.ndarray | None = None
+    actuator_initial: np.ndarray | None = None
+    sample_period: np.ndarray | None = None
+    noise_std: np.ndarray | None = None
+    noise_seed: int = 0
 
     def __post_init__(self):
         if self.method not in METHODS:
@@ -154,6 +190,33 @@ class Batch:
         if env.size and (env.ndim != 3 or env.shape[0] != b or env.shape[2] != 4
                          or not np.all(np.isfinite(env))):
             raise ParameterError(f"envelopes must be finite with shape ({b}, J, 4), got {env.shape}")
+        self._check_practice(b, steps)
+
+    def _check_practice(self, b, steps):
+        """The practical-implementation options (all None = off)."""
+        def check(name, shape, ok, expected):
+            value = getattr(self, name)
+            if value is None:
+                return
+            if np.shape(value) != shape or not np.all(ok(np.asarray(value, float))):
+                raise ParameterError(f"{name} must be {expected} with shape {shape}, got "
+                                     f"{np.asarray(value).tolist() if np.size(value) < 7 else np.shape(value)}")
+        check("plant", (b, 4), lambda v: np.isfinite(v) & (v != 0) | (np.arange(4) % 3 == 0)
+              & np.isfinite(v), "finite, with a and b (the divisors) nonzero")
+        check("actuator_limit", (b,), lambda v: v > 0, "> 0 (inf: none)")
+        check("actuator_rate", (b,), lambda v: v > 0, "> 0 rad/s (inf: none)")
+        check("actuator_initial", (b,), np.isfinite, "finite")
+        check("noise_std", (b, 3), lambda v: np.isfinite(v) & (v >= 0), "finite and >= 0")
+        if self.sample_period is not None:
+            ts = np.asarray(self.sample_period, float)
+            ratio = ts / self.dt
+            if (np.shape(ts) != (b,) or not np.all(np.isfinite(ts) & (ts > 0))
+                    or np.any(np.abs(ratio - np.round(ratio)) > 1e-9 * ratio) or np.any(ratio < 0.5)):
+                raise ParameterError(f"sample_period must be a positive integer multiple of dt = "
+                                     f"{self.dt!r} with shape ({b},), got "
+                                     f"{ts.tolist() if ts.size < 7 else np.shape(ts)}")
+        if not (isinstance(self.noise_seed, (int, np.integer)) and 0 <= self.noise_seed < 2**63):
+            raise ParameterError(f"noise_seed must be an int in [0, 2^63), got {self.noise_seed!r}")
 
     @property
     def size(self) -> int:
@@ -165,8 +228,9 @@ class Batch:
         rows = {f: getattr(self, f)[index] for f in ("x0", "model", "ctrl", "ref")}
         if self.envelopes.size:
             rows["envelopes"] = self.envelopes[index]
-        if self.switch_radius is not None:
-            rows["switch_radius"] = self.switch_radius[index]
+        for name in ("switch_radius",) + PRACTICE:
+            if getattr(self, name) is not None:
+                rows[name] = getattr(self, name)[index]
         return dataclasses.replace(self, disturbance=self.disturbance.take(index),
                                    **{**rows, **changes})
 
@@ -175,26 +239,48 @@ class Batch:
         return self.ctrl[:, 3]
 
     @property
+    def true_plant(self) -> np.ndarray:
+        """(B, 4) the coefficients the plant is integrated with (the model if plant is None)."""
+        return self.model if self.plant is None else self.plant
+
+    @property
+    def sample_steps(self) -> np.ndarray:
+        """(B,) integration steps per control sample (0: continuous control)."""
+        if self.sample_period is None:
+            return np.zeros(self.size, dtype=np.int64)
+        return np.round(np.asarray(self.sample_period, float) / self.dt).astype(np.int64)
+
+    @property
     def nsteps(self) -> int:
         return int(round(self.t_final / self.dt))
 
 
 def batch(params: Params, *, x0=None, sigma=None, gains=None, disturbance=None,
           t_final=None, dt=DEFAULT_DT, save_every=1, t_tail=0.0, envelopes=None,
-          lookup=None, switch_radius=None, method="rk4") -> Batch:
+          lookup=None, switch_radius=None, method="rk4", plant=None, actuator_limit=None,
+          actuator_rate=None, actuator_initial=None, sample_period=None, noise_std=None,
+          noise_seed=0) -> Batch:
     """A batch from the parameters, broadcasting per-trajectory overrides.
 
     x0 : (B, 3) or (3,), default params.simulation.initial_state
     sigma : (B,) or scalar; gains : (B, 3) or (3,); disturbance : Disturbances of size
     B or 1, default the paper's d_q (of_params). B is the broadcast size of all.
+    plant : (B, 4) or (4,); actuator_limit, actuator_rate, actuator_initial,
+    sample_period : (B,) or scalar; noise_std : (B, 3) or (3,); each None = off (see
+    the module docstring). inf for a limit or a rate means none.
     """
     p = params
     x0 = np.atleast_2d(np.asarray(p.simulation.initial_state if x0 is None else x0, float))
     sigma = np.atleast_1d(np.asarray(p.controller.sigma if sigma is None else sigma, float))
     gains = np.atleast_2d(np.asarray(p.controller.gains if gains is None else gains, float))
     dist = of_params(p) if disturbance is None else disturbance
+    rows = {"plant": (plant, 2), "actuator_limit": (actuator_limit, 1),
+            "actuator_rate": (actuator_rate, 1), "actuator_initial": (actuator_initial, 1),
+            "sample_period": (sample_period, 1), "noise_std": (noise_std, 2)}
+    rows = {k: (np.atleast_2d if nd == 2 else np.atleast_1d)(np.asarray(v, float))
+            for k, (v, nd) in rows.items() if v is not None}
     b = max(len(x0), len(sigma), len(gains), dist.size,
-            1 if envelopes is None else np.shape(envelopes)[0])
+            1 if envelopes is None else np.shape(envelopes)[0], *(len(v) for v in rows.values()))
     x0 = np.broadcast_to(x0, (b, 3)).copy()
     ctrl = np.column_stack([np.broadcast_to(gains, (b, 3)), np.broadcast_to(sigma, (b,))])
     m = p.model
@@ -206,11 +292,15 @@ def batch(params: Params, *, x0=None, sigma=None, gains=None, disturbance=None,
         np.broadcast_to(np.asarray(envelopes, float), (b,) + np.shape(envelopes)[1:]).copy()
     radius = None if switch_radius is None else \
         np.broadcast_to(np.asarray(switch_radius, float), (b,)).copy()
+    try:
+        rows = {k: np.broadcast_to(v, (b,) + v.shape[1:]).copy() for k, v in rows.items()}
+    except ValueError as err:
+        raise ParameterError(f"practical options must broadcast to {b} trajectories: {err}") from None
     return Batch(x0=x0, model=model, ctrl=ctrl, ref=ref, disturbance=dist,
                  t_final=float(p.simulation.t_final if t_final is None else t_final), dt=dt,
                  save_every=save_every, cos_min=p.simulation.cos_min, u_max=p.simulation.u_max,
                  t_tail=t_tail, envelopes=env, lookup=lookup or _NO_TABLE, switch_radius=radius,
-                 method=method)
+                 method=method, noise_seed=noise_seed, **rows)
 
 
 @dataclass(frozen=True)
@@ -230,6 +320,7 @@ class Trajectories:
     valid : (B, S) True up to the exit time; reason : (B,) index into REASONS
     t_exit : (B,); x_exit : (B, 3); integrals : (B, 2) = (int e1^2, int theta^2) to t_exit
     monitors : (B, len(MONITORS)) evaluated at every step; envelope_ratio : (B, J)
+    u_applied : (B, S) the applied stern-plane angle (= u without actuator options)
     """
     batch: Batch
     times: np.ndarray
@@ -243,6 +334,7 @@ class Trajectories:
     integrals: np.ndarray
     monitors: np.ndarray
     envelope_ratio: np.ndarray
+    u_applied: np.ndarray
 
     @property
     def completed(self) -> np.ndarray:
@@ -282,16 +374,18 @@ class Trajectories:
         return self.errors() * np.concatenate([np.ones_like(s), s, s**2], axis=-1)
 
     def ebar_dot(self) -> np.ndarray:
-        """d e_bar / dt from the state derivative (61) with the saved u and theta, (B, S, 3)."""
+        """d e_bar / dt from the plant's state derivative (61) with the saved applied angle and
+        theta, (B, S, 3); e_bar's coordinates (9) are the controller's (model coefficients)."""
         return self._ebar_dot
 
     @cached_property
     def _ebar_dot(self) -> np.ndarray:
-        c, a, b, k = (self.batch.model[:, i:i + 1] for i in range(4))
+        c = self.batch.model[:, :1]
+        cp, a, b, k = (self.batch.true_plant[:, i:i + 1] for i in range(4))
         x1, x2, x3 = np.moveaxis(self.x, -1, 0)
         _, y1, y2, y3 = self._reference()
-        x3dot = x3 / a + np.sin(x2) / b + k * self.u + self.theta
-        e = np.stack([-c * np.sin(x2) - y1, -c * np.cos(x2) * x3 - y2,
+        x3dot = x3 / a + np.sin(x2) / b + k * self.u_applied + self.theta
+        e = np.stack([-cp * np.sin(x2) - y1, -c * np.cos(x2) * x3 - y2,
                       -c * np.cos(x2) * x3dot + c * x3**2 * np.sin(x2) - y3], axis=-1)
         s = self.batch.sigma[:, None, None]
         return e * np.concatenate([np.ones_like(s), s, s**2], axis=-1)
@@ -308,6 +402,25 @@ class Trajectories:
         return sd * np.sum(eb * pe, axis=-1), 2 * sd * np.sum(self.ebar_dot() * pe, axis=-1)
 
 
+def _actuator(b: Batch) -> np.ndarray:
+    """(B, 3) = (limit, rate, initial) for the kernel: inf = none, NaN = the clipped command."""
+    n = b.size
+    col = lambda v, fill: np.full(n, fill) if v is None else np.asarray(v, float)  # noqa: E731
+    return np.column_stack([col(b.actuator_limit, np.inf), col(b.actuator_rate, np.inf),
+                            col(b.actuator_initial, np.nan)])
+
+
+def _options(b: Batch):
+    """The kernel's `opts`: None when every practical option is off (the kernel's plain
+    specialisation), else (plant, actuator, steps per sample, noise std, noise seed)."""
+    if all(getattr(b, f) is None for f in PRACTICE):
+        return None
+    c = np.ascontiguousarray
+    noise = np.zeros((b.size, 3)) if b.noise_std is None else b.noise_std
+    return (c(b.true_plant, float), c(_actuator(b)), c(b.sample_steps), c(noise, float),
+            np.uint64(b.noise_seed))
+
+
 def simulate(b: Batch) -> Trajectories:
     """Integrate every trajectory of `b` (b.method, step b.dt); see the module docstring."""
     n, nsave = b.size, b.nsteps // b.save_every + 1
@@ -316,45 +429,81 @@ def simulate(b: Batch) -> Trajectories:
     radius = np.full(n, -1.0) if b.switch_radius is None else b.switch_radius
     lk = b.lookup
     xs, us, ds = np.empty((n, nsave, 3)), np.empty((n, nsave)), np.empty((n, nsave))
+    uas = np.empty((n, nsave))
     integ, reason = np.empty((n, 2)), np.empty(n, dtype=np.int64)
     t_exit, x_exit, n_valid = np.empty(n), np.empty((n, 3)), np.empty(n, dtype=np.int64)
     mon, ratio = np.empty((n, K.N_MON)), np.empty((n, env.shape[1]))
     c = np.ascontiguousarray
-    K.integrate(c(b.x0, float), c(b.model, float), c(b.ctrl, float), c(b.ref, float),
-                c(d.sin_amp, float), c(d.sin_freq, float), c(d.sin_phase, float),
-                c(d.pc_values, float), c(d.pc_width, float), c(lk.grid_e, float),
-                c(lk.grid_de, float), c(lk.values, float), c(radius, float), env,
-                *(c(a, float) for a in METHODS[b.method]), float(b.t0), float(b.dt), b.nsteps,
-                b.save_every, float(b.t_tail), float(b.cos_min),
-                float(b.u_max), xs, us, ds, integ, reason, t_exit, x_exit, n_valid, mon, ratio)
+    head = (c(b.x0, float), c(b.model, float), c(b.ctrl, float), c(b.ref, float),
+            c(d.sin_amp, float), c(d.sin_freq, float), c(d.sin_phase, float),
+            c(d.pc_values, float), c(d.pc_width, float), c(lk.grid_e, float),
+            c(lk.grid_de, float), c(lk.values, float), c(radius, float), env)
+    tail = (*(c(a, float) for a in METHODS[b.method]), float(b.t0), float(b.dt), b.nsteps,
+            b.save_every, float(b.t_tail), float(b.cos_min), float(b.u_max), xs, us)
+    outs = (ds, integ, reason, t_exit, x_exit, n_valid, mon, ratio)
+    opts = _options(b)
+    if opts is None:
+        K.integrate(*head, *tail, *outs)
+        uas[:] = us
+    else:
+        K.integrate_practice(*head, opts, *tail, uas, *outs)
     times = b.t0 + np.arange(nsave) * (b.dt * b.save_every)
     valid = np.arange(nsave)[None, :] < n_valid[:, None]
-    return Trajectories(b, times, xs, us, ds, valid, reason, t_exit, x_exit, integ, mon, ratio)
+    return Trajectories(b, times, xs, us, ds, valid, reason, t_exit, x_exit, integ, mon, ratio,
+                        uas)
+
+
+def measurement_noise(b: Batch, samples) -> np.ndarray:
+    """The noise the kernel adds to (x1, x2, x3) at control samples `samples` (ints),
+    shape (B, len(samples), 3): noise_std times the counter-based normals of
+    (noise_seed, trajectory row, sample index)."""
+    samples = np.asarray(samples, dtype=np.int64)
+    std = np.zeros((b.size, 3)) if b.noise_std is None else np.asarray(b.noise_std, float)
+    g = np.array([[K.gaussian3(np.uint64(b.noise_seed), i, int(k)) for k in samples]
+                  for i in range(b.size)]).reshape(b.size, len(samples), 3)
+    return g * std[:, None, :]
+
+
+def control_law(b: Batch, i: int):
+    """u(t, x) of (21) for trajectory i as the controller computes it from a (measured)
+    state x, scalar Python, before any actuator limit (no lookup term)."""
+    c, a, bb, k = (float(v) for v in b.model[i])
+    n1, n2, n3, sig = (float(v) for v in b.ctrl[i])
+    amp, w = (float(v) for v in b.ref[i])
+    g1, g2, g3, w3 = n1 / sig**3, n2 / sig**2, n3 / sig, w**3
+
+    def u(t, x):
+        s2, c2 = math.sin(x[1]), math.cos(x[1])
+        ys, yc = amp * math.sin(w * t), amp * math.cos(w * t)
+        e1, e2, e3 = x[0] - ys, -c * s2 - w * yc, -c * x[2] * c2 + w * w * ys
+        lf3 = c * x[2] ** 2 * s2 - c * c2 * (x[2] / a + s2 / bb)
+        return (-lf3 - w3 * yc - g1 * e1 - g2 * e2 - g3 * e3) / (-c * k * c2)
+    return u
 
 
 def closed_loop_rhs(b: Batch, i: int):
     """f(t, x) of (61) under (21) for trajectory i, scalar Python (no lookup term), for
-    solve_ivp: the reference of the accuracy tests and the benchmark's baseline."""
-    c, a, bb, k = (float(v) for v in b.model[i])
-    n1, n2, n3, sig = (float(v) for v in b.ctrl[i])
-    amp, w = (float(v) for v in b.ref[i])
+    solve_ivp: the reference of the accuracy tests and the benchmark's baseline. The
+    plant's coefficients and the actuator limit are honoured; the other options raise."""
+    if any(getattr(b, f) is not None for f in ("actuator_rate", "sample_period", "noise_std")):
+        raise ParameterError("closed_loop_rhs covers plant and actuator_limit only (a rate limit, "
+                             "sampled data and noise are not an ODE in x alone)")
+    cp, ap, bp, kp = (float(v) for v in b.true_plant[i])
+    lim = math.inf if b.actuator_limit is None else float(b.actuator_limit[i])
+    control = control_law(b, i)
     d = b.disturbance
     terms = [(float(A), float(f), float(p)) for A, f, p in
              zip(d.sin_amp[i], d.sin_freq[i], d.sin_phase[i]) if A != 0.0]
     width = float(d.pc_width[i])
     values = [float(v) for v in d.pc_values[i]]
-    g1, g2, g3, w3 = n1 / sig**3, n2 / sig**2, n3 / sig, w**3
 
     def rhs(t, x):
-        s2, c2 = math.sin(x[1]), math.cos(x[1])
-        ys, yc = amp * math.sin(w * t), amp * math.cos(w * t)
-        e1, e2, e3 = x[0] - ys, -c * s2 - w * yc, -c * x[2] * c2 + w * w * ys
-        lf3 = c * x[2] ** 2 * s2 - c * c2 * (x[2] / a + s2 / bb)
-        u = (-lf3 - w3 * yc - g1 * e1 - g2 * e2 - g3 * e3) / (-c * k * c2)
+        s2 = math.sin(x[1])
+        u = min(max(control(t, x), -lim), lim)
         theta = sum(A * math.sin(f * t + p) for A, f, p in terms)
         if width > 0:
             theta += values[min(int(t / width), len(values) - 1)]
-        return [-c * s2, x[2], x[2] / a + s2 / bb + k * u + theta]
+        return [-cp * s2, x[2], x[2] / ap + s2 / bp + kp * u + theta]
     return rhs
 
 
