@@ -61,6 +61,13 @@ def _positive_list(key: str, value: Any) -> tuple[float, ...]:
     return tuple(_positive(f"{key}[{i}]", v) for i, v in enumerate(value))
 
 
+def _fraction(key: str, value: Any) -> float:
+    value = _finite(key, value)
+    if not 0 <= value < 1:
+        raise ParameterError(f"{key} must be in [0, 1), got {value!r}")
+    return value
+
+
 def _delta(key: str, value: Any) -> float | str:
     if isinstance(value, str):
         if value not in DELTA_RULES:
@@ -176,10 +183,18 @@ class Fuzzy:
 
 @dataclass(frozen=True)
 class Practice:
-    """Constants of the practical checks (baseline LQR weights, the sigma grid); all chosen."""
+    """Constants of the practical checks (baseline weights, grids, limits, noise); all chosen."""
     lqr_q: tuple[float, ...]
     lqr_r: float
     sigma_grid: tuple[float, ...]
+    track_tol: float
+    rate_limit_deg_s: float
+    uncertainty: float
+    mc_plants: int
+    noise_std: tuple[float, ...]
+    noise_scales: tuple[float, ...]
+    sensor_period: float
+    sample_periods: tuple[float, ...]
 
 
 _SCHEMA: dict[str, tuple[type, dict[str, Any]]] = {
@@ -198,7 +213,11 @@ _SCHEMA: dict[str, tuple[type, dict[str, Any]]] = {
                                     mc_size=_count, mc_seed=_seed, actuator_limit_deg=_positive)),
     "fuzzy": (Fuzzy, dict(e_range=_positive, edot_range=_positive, u_range=_positive, sign=_sign)),
     "practice": (Practice, dict(lqr_q=_vector(3, _positive), lqr_r=_positive,
-                                sigma_grid=_positive_list)),
+                                sigma_grid=_positive_list, track_tol=_positive,
+                                rate_limit_deg_s=_positive, uncertainty=_fraction,
+                                mc_plants=_count, noise_std=_vector(3, _nonnegative),
+                                noise_scales=_positive_list, sensor_period=_positive,
+                                sample_periods=_positive_list)),
 }
 
 

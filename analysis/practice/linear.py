@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
 import sympy as sp
 
 from analysis.params import Params
@@ -59,11 +60,13 @@ def plant(co: Coefficients) -> tuple[sp.Matrix, sp.Matrix]:
 
 
 def gain_21(model: Coefficients, gains, sigma) -> sp.Matrix:
-    """K (1, 3) with u = -K x: the Jacobian at x = 0, y_t = 0 of (21) built on `model`."""
+    """K (1, 3) with u = -K x: the Jacobian at x = 0, y_t = 0 of (21) built on `model`
+    (sigma a number, or a sympy symbol for K as a function of sigma)."""
     y = sp.symbols("y0:4", real=True)
-    u = controller(vehicle_like(model), [exact(g) for g in gains], exact(sigma), y)
+    sigma = sigma if isinstance(sigma, sp.Basic) else exact(sigma)
+    u = controller(vehicle_like(model), [exact(g) for g in gains], sigma, y)
     at = {X1: 0, X2: 0, X3: 0, **{v: 0 for v in y}}
-    return sp.Matrix([[-sp.nsimplify(sp.diff(u, x).subs(at)) for x in (X1, X2, X3)]])
+    return sp.Matrix([[-sp.simplify(sp.diff(u, x).subs(at)) for x in (X1, X2, X3)]])
 
 
 def vehicle_like(co: Coefficients) -> System:
@@ -118,13 +121,35 @@ class GainMargin:
         return bool(self.stable.contains(sp.nsimplify(ratio)))
 
 
+def positive_set(poly: sp.Expr, var: sp.Symbol = RATIO) -> sp.Set:
+    """{v > 0 : poly(v) > 0} exactly: the real roots are isolated in rational intervals and the
+    sign is tested at a rational point between consecutive isolating intervals."""
+    p = sp.Poly(sp.expand(poly), var)
+    if p.degree() <= 0:
+        return sp.Interval.open(0, sp.oo) if p.as_expr() > 0 else sp.S.EmptySet
+    isolated = [(lo, hi) for (lo, hi), _ in p.intervals() if hi > 0]
+    roots = [r for r in p.real_roots() if r > 0]
+    roots = sorted(set(roots), key=lambda r: sp.N(r, 30))
+    cuts = [sp.Integer(0)] + roots + [sp.oo]
+    bounds = [(sp.Integer(0), sp.Integer(0))] + [(max(lo, 0), hi) for lo, hi in isolated]
+    pieces = []
+    for i in range(len(cuts) - 1):
+        left = bounds[i][1]
+        right = bounds[i + 1][0] if i + 1 < len(bounds) else left + 1
+        test = (left + right) / 2 if right > left else left + sp.Rational(1, 10**12)
+        if p.eval(test) > 0:
+            pieces.append(sp.Interval.open(cuts[i], cuts[i + 1]))
+    return sp.Union(*pieces) if pieces else sp.S.EmptySet
+
+
 def gain_margin(model: Coefficients, k_row: sp.Matrix) -> GainMargin:
     """Routh-Hurwitz in the ratio k: the plant is `model` with its input gain times k."""
     minors = tuple(hurwitz(charpoly(closed_loop(model.scaled(k=RATIO), k_row))))
     stable = sp.Interval.open(0, sp.oo)
     for m in minors:
-        stable = stable.intersect(sp.solveset(sp.expand(m) > 0, RATIO, sp.S.Reals))
-    return GainMargin(minors, stable, sp.simplify(stable.inf), stable.sup)
+        stable = stable.intersect(positive_set(m))
+    return GainMargin(minors, stable, sp.simplify(stable.inf) if stable != sp.S.EmptySet else sp.oo,
+                      stable.sup if stable != sp.S.EmptySet else sp.Integer(0))
 
 
 @dataclass(frozen=True)
@@ -134,7 +159,8 @@ class Character:
 
     poles : exact roots (sympy CRootOf or radicals); poles_float : complex values
     damping : min over poles of -Re/|.|; natural : |.| of that pole [rad/s]
-    bandwidth : exact smallest omega > 0 with |T(j omega)|^2 = 1/2 |T(0)|^2 [rad/s]
+    bandwidth : smallest omega > 0 with |T(j omega)|^2 = 1/2 |T(0)|^2 [rad/s], exact (a root of
+        a polynomial with rational coefficients) where sympy isolates it cheaply
     """
     charpoly: tuple[sp.Expr, ...]
     poles: tuple[sp.Expr, ...]
@@ -151,19 +177,26 @@ def character(plant_co: Coefficients, k_row: sp.Matrix) -> Character:
     coeffs = charpoly(acl)
     poly = sp.Poly(sum(c * S**(len(coeffs) - 1 - i) for i, c in enumerate(coeffs)), S)
     poles = tuple(poly.all_roots())
-    values = tuple(complex(sp.N(p, 30)) for p in poles)
+    # numeric values from the exact coefficients (np.roots: ~1e-14 relative, far below the
+    # digits reported); refining sympy's exact roots to many digits costs seconds
+    values = tuple(sorted((complex(z) for z in np.roots([float(c) for c in coeffs])),
+                          key=lambda z: (z.real, z.imag)))
     least = min(values, key=lambda z: -z.real / abs(z))
     a, b = plant(plant_co)
-    # T(s) = C (sI - A_cl)^-1 B K e1: depth response to an offset in the depth measurement
-    t = sp.cancel(((sp.eye(3) * S - acl).inv() * b * k_row[0, 0])[0])
-    num, den = sp.fraction(t)
-    mag = lambda e: sp.expand(e.subs(S, sp.I * OMEGA) * e.subs(S, -sp.I * OMEGA))
+    # T(s) = C (sI - A_cl)^-1 B K e1: depth response to an offset in the depth measurement;
+    # C adj(sI - A_cl) B is the numerator over the characteristic polynomial
+    num = sp.expand(((sp.eye(3) * S - acl).adjugate() * b)[0] * k_row[0, 0])
+    den = poly.as_expr()
+    mag = lambda e: sp.expand(e.subs(S, sp.I * OMEGA) * e.subs(S, -sp.I * OMEGA))  # noqa: E731
     dc = sp.Rational(1, 2) * (num.subs(S, 0) / den.subs(S, 0))**2
     eq = sp.Poly(sp.expand(mag(num) - dc * mag(den)), OMEGA)
-    roots = [r for r in eq.real_roots() if r > 0]
-    bw = min(roots, key=lambda r: float(r)) if roots else sp.oo
+    roots = [r for r in np.roots([float(c) for c in eq.all_coeffs()])
+             if abs(r.imag) < 1e-9 * abs(r) and r.real > 0]
+    bw_float = float(min(r.real for r in roots)) if roots else float("inf")
+    exact_bw = [r for r in eq.real_roots() if r > 0] if len(str(eq)) < 2000 else []
+    bw = exact_bw[0] if len(exact_bw) == 1 else sp.Float(bw_float)  # one positive root: it is exact
     return Character(tuple(coeffs), poles, values, -least.real / abs(least), abs(least),
-                     bw, float(bw))
+                     bw, bw_float)
 
 
 @dataclass(frozen=True)

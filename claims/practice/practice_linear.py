@@ -157,9 +157,11 @@ def critical(ctx, k_row, key):
 def ts_curve(ctx):
     """[(sigma, critical Ts)] over practice.sigma_grid for (21)'s linearisation."""
     def build():
+        sym = sp.Symbol("sigma", positive=True)
+        k_of = gain_21(model(ctx), ctx.params.controller.gains, sym)
         out = []
         for s in ctx.progress(ctx.params.practice.sigma_grid, "critical Ts across sigma"):
-            k = gain_21(model(ctx), ctx.params.controller.gains, s)
+            k = k_of.subs(sym, exact(s))
             out.append((s, critical_period(*floats(model(ctx), k), ts_max=TS_MAX)))
         return out
     return ctx.memo("practice.ts_curve", build)

@@ -144,3 +144,10 @@ def initial_states(name):
 
 phases = st.floats(0.0, 2 * np.pi)
 # ------------------------------------------------------------------------------------
+
+
+# --- practice (section owned by tests/property/test_practice_props.py) ---------------
+# LQR weights over six decades, log-uniform; input-gain ratios away from the threshold.
+lqr_weights = st.tuples(*[st.floats(-2.0, 3.0).map(lambda v: 10.0 ** v)] * 4)
+ratio_fractions = st.floats(0.0, 1.0, allow_nan=False)
+# ------------------------------------------------------------------------------------

@@ -1,0 +1,146 @@
+"""A baseline for (21) on the same task: the same gains on the small-angle model (a linear
+law) and an LQR designed on the linearisation; one table, and the introduction's claim that
+linear control cannot solve the problem decided by it."""
+import numpy as np
+import sympy as sp
+
+from analysis.practice import baseline_sim as BS
+from analysis.practice import character, gain_margin
+from analysis.practice import scenarios as P
+from analysis.practice.lqr import RICCATI_TOL
+from analysis.simulation import core as S
+from claims import Status, Verdict, claim
+from claims.practice._practice_common import NAMES, gains, k21, k_linear, lqr_design, model
+from claims.practice.practice_linear import critical
+
+LEVEL_DEPTHS = np.round(np.linspace(-3.0, 3.0, 25), 6)   # level starts of the table [m]
+
+
+@claim(id="practice-lqr-design", equations=["61"], kind="finding",
+       statement="Not a claim of the paper: an LQR on the small-angle linearisation of (61) with the "
+                 "weights practice.lqr_q, practice.lqr_r; python-control's solution re-checked.",
+       printed={"claim_of_paper": False})
+def lqr_design_claim(ctx):
+    d = lqr_design(ctx)
+    ch = character(model(ctx), d.k_row)
+    p = ctx.params.practice
+    return Verdict(
+        Status.HOLDS if d.certified else Status.INCONCLUSIVE,
+        recomputed={"K": list(d.k_float), "poles": [[z.real, z.imag] for z in ch.poles_float]},
+        finding=(f"Q = diag{tuple(p.lqr_q)}, R = {p.lqr_r:g}: K = [{', '.join(f'{v:.4g}' for v in d.k_float)}], "
+                 f"poles {', '.join(f'{z.real:.3g}{z.imag:+.3g}j' for z in ch.poles_float)} 1/s (damping "
+                 f"{ch.damping:.3g}, bandwidth {ch.bandwidth_float:.3g} rad/s); "
+                 + ("certificate re-checked" if d.certified else "the certificate did not survive re-checking")),
+        evidence={"riccati_relative_residual": d.residual, "tolerance": RICCATI_TOL,
+                  "S_eigenvalues": list(d.s_eigs), "closed_loop_hurwitz_exact": d.hurwitz_exact,
+                  "weights": "Bryson's rule, see analysis/paper.toml [practice]",
+                  "rerun": "reproduce claim practice-lqr-design"})
+
+
+def _level(tracks):
+    return P.level_range(LEVEL_DEPTHS, tracks[1:])
+
+
+def table(ctx):
+    """{controller: row} of the baseline table (see practice-baseline-table)."""
+    def build():
+        p = ctx.params
+        x0 = np.vstack([p.simulation.initial_state,
+                        np.column_stack([LEVEL_DEPTHS, np.zeros_like(LEVEL_DEPTHS), np.zeros_like(LEVEL_DEPTHS)])])
+        b = P.table_batch(p, x0, float(np.radians(p.simulation.actuator_limit_deg)), p.practice.noise_std,
+                          p.practice.sensor_period)
+        tol = p.practice.track_tol
+        noise = BS.noise_draws(b)
+        rows = {}
+        for name, k_row in ctx.progress(list(gains(ctx).items()), "baseline table"):
+            if name == "(21)":
+                tr = S.simulate(b)
+                ok, tail = P.tracked(tr, tol), tr.monitor("tail_max_abs_e1")
+                peak, rms, alive = tr.monitor("max_abs_u"), tr.monitor("rms_u"), tr.completed
+            else:
+                run = BS.simulate(b, BS.linear_law(np.array(k_row.evalf(), dtype=float), b.model),
+                                  noise=noise)
+                ok, tail, peak, rms = run.tracks(tol), run.tail_max_abs_e1, run.max_abs_u, run.rms_u
+                alive = ~run.diverged
+            cp = critical(ctx, k_row, name)
+            rows[name] = {"tracks_task": bool(ok[0]),
+                          "tail_error_m": float(tail[0]) if ok[0] else None,
+                          "peak_command_deg": float(np.degrees(min(peak[0], 1e6))),
+                          "rms_command_deg": float(np.degrees(rms[0])) if alive[0] else None,
+                          "level_region_m": list(_level(ok)),
+                          "critical_ts_s": cp.ts if cp.verified else None,
+                          "gain_ratio_lower": float(gain_margin(model(ctx), k_row).lower)}
+        return rows
+    return ctx.memo("practice.table", build)
+
+
+@claim(id="practice-baseline-table", equations=["21", "61"], kind="finding",
+       statement="Not a claim of the paper: on the same task (Figure 5's start and level starts, the paper's "
+                 "d_q, +-simulation.actuator_limit_deg, sensor noise practice.noise_std at practice.sensor_period) "
+                 "(21) does at least as well as the linear baselines in every column of the table.",
+       printed={"claim_of_paper": False}, expect="refuted")
+def baseline_table(ctx):
+    rows = table(ctx)
+    lin = k_linear(ctx)[0]
+    same = (lin - k21(ctx)) == sp.zeros(1, 3)
+    fl = rows["(21)"]
+    worse = []
+    for name in NAMES[1:]:
+        r = rows[name]
+        if r["tracks_task"] and not fl["tracks_task"]:
+            worse.append(f"{name} tracks the task, (21) does not")
+        if (r["level_region_m"][1] - r["level_region_m"][0]) > (fl["level_region_m"][1] - fl["level_region_m"][0]):
+            worse.append(f"{name} has the larger level region")
+        if r["gain_ratio_lower"] < fl["gain_ratio_lower"]:
+            worse.append(f"{name} tolerates a lower input gain")
+        if (r["critical_ts_s"] or 0) > (fl["critical_ts_s"] or 0):
+            worse.append(f"{name} tolerates a longer sample period")
+    line = "; ".join(f"{n}: {'tracks' if r['tracks_task'] else 'fails'}"
+                     + (f" (tail {r['tail_error_m']:.2g} m)" if r["tracks_task"] else "")
+                     + f", peak {r['peak_command_deg']:.3g} deg, RMS "
+                     + ("-" if r["rms_command_deg"] is None else f"{r['rms_command_deg']:.3g}")
+                     + f" deg, level "
+                     f"{r['level_region_m'][0]:g}..{r['level_region_m'][1]:g} m, Ts* {r['critical_ts_s']:.3g} s, "
+                     f"k > {r['gain_ratio_lower']:.3g}" for n, r in rows.items())
+    return Verdict(
+        Status.REFUTED if worse else Status.HOLDS, recomputed=rows,
+        finding=line,
+        evidence={"table": rows, "where_21_is_worse": worse,
+                  "linear_controller_gain_equals_linearised_21": same,
+                  "columns": {"tail_error_m": "max |e1| over t >= 20 s from Fig. 5's start (None: not tracked)",
+                              "peak/rms_command_deg": "command peak; applied-angle RMS over the tail",
+                              "level_region_m": f"level starts in {LEVEL_DEPTHS[0]:g}..{LEVEL_DEPTHS[-1]:g} m "
+                                                f"tracked contiguously from 0 (tolerance {ctx.params.practice.track_tol:g} m, "
+                                                "pitch inside +-90 deg)",
+                              "critical_ts_s": "linearised loop, exact ZOH (practice-critical-ts)",
+                              "gain_ratio_lower": "exact Routh-Hurwitz lower end of k = k_true / k_model"},
+                  "simulation": "(21) in the compiled kernel; the linear laws in analysis.practice.baseline_sim "
+                                "on the same batch (same noise draws, no rate limit)",
+                  "rerun": "reproduce claim practice-baseline-table"},
+        figures=("practice_baseline",))
+
+
+@claim(id="practice-intro-linear", equations=["Introduction", "61"],
+       statement="The traditional linear control approach cannot resolve the UUV appropriately after "
+                 "linearising the UUV model for small range operation.",
+       printed="the traditional linear control approach cannot resolve the UUV appropriately", expect="refuted")
+def intro_linear(ctx):
+    rows = table(ctx)
+    fl = rows["(21)"]
+    width = lambda r: r["level_region_m"][1] - r["level_region_m"][0]  # noqa: E731
+    solves = [n for n in NAMES[1:] if rows[n]["tracks_task"] and width(rows[n]) >= width(fl)
+              and rows[n]["gain_ratio_lower"] <= fl["gain_ratio_lower"]]
+    status = Status.REFUTED if solves else (Status.HOLDS if fl["tracks_task"] else Status.CONDITIONAL)
+    best = solves[0] if solves else None
+    return Verdict(
+        status, recomputed={"linear_designs_that_solve": solves},
+        finding=(f"the {best} design on the small-angle linearisation tracks the task with the actuator limit, "
+                 f"disturbance and noise (tail {rows[best]['tail_error_m']:.2g} m, level starts "
+                 f"{rows[best]['level_region_m'][0]:g}..{rows[best]['level_region_m'][1]:g} m, k > "
+                 f"{rows[best]['gain_ratio_lower']:.3g}) where (21) "
+                 + ("also tracks" if fl["tracks_task"] else "does not track")
+                 if solves else "no linear baseline matches (21) on the table"),
+        evidence={"decided_by": "practice-baseline-table",
+                  "criterion": "a linear design solves the problem if it tracks the task and its level region "
+                               "and tolerated input-gain range are at least those of (21)",
+                  "table": rows, "rerun": "reproduce claim practice-intro-linear"})

@@ -1,0 +1,185 @@
+"""Whether the controller can be built: region maps with and without saturation, the sigma
+trade-off, model error, sensor noise, sampling, and the baseline comparison."""
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+
+from claims.practice import practice_baseline as PB
+from claims.practice import practice_linear as PL
+from claims.practice import practice_nonlinear as PN
+from reproduce.figures import figure
+
+# Okabe-Ito: distinguishable under the common colour-vision deficiencies
+OKABE_ITO = {"orange": "#E69F00", "sky": "#56B4E9", "green": "#009E73", "yellow": "#F0E442",
+             "blue": "#0072B2", "vermillion": "#D55E00", "purple": "#CC79A7", "black": "#000000"}
+CONTROLLER_COLOURS = {"(21)": OKABE_ITO["vermillion"], "linear": OKABE_ITO["orange"],
+                      "LQR": OKABE_ITO["blue"]}
+
+
+@figure("practice_region_maps", caption="Starts from which (21) tracks (blue) or fails (grey) over 30 s: "
+        "depth error x pitch offset, pitch rate 0, the paper's disturbance and sigma. Left: unsaturated; "
+        "middle: stern plane clipped to +-simulation.actuator_limit_deg; right: also rate-limited at "
+        "practice.rate_limit_deg_s. 'Tracks': in the domain and tail |e1| <= practice.track_tol.")
+def region_maps(ctx) -> Figure:
+    maps = PN.maps(ctx)
+    fig = Figure(figsize=(11, 3.8))
+    cmap = ListedColormap(["#BBBBBB", OKABE_ITO["blue"]])
+    for i, (name, m) in enumerate(maps.items()):
+        ax = fig.add_subplot(1, len(maps), i + 1)
+        ax.pcolormesh(np.degrees(m.pitches), m.depths, m.tracked.astype(float), cmap=cmap, vmin=0, vmax=1,
+                      shading="nearest")
+        ax.set_title(f"{name}: {100 * m.fraction:.1f}% tracked", fontsize=9)
+        ax.set_xlabel("initial pitch x2(0) [deg]")
+        ax.set_ylabel("initial depth error e1(0) [m]")
+    fig.tight_layout()
+    return fig
+
+
+@figure("practice_sigma_tradeoff", caption="The sigma trade-off of (21) with the stern plane saturated: "
+        "tail error of the Fig. 5 task (missing: not tracked), the peak command the unsaturated task asks "
+        "for, and the range of level-start depth errors tracked saturated. Shaded: sigma where "
+        "Theorem 4's N2 <= 0 (delta = proof.delta).")
+def sigma_tradeoff(ctx) -> Figure:
+    rows = PN.tradeoff(ctx)
+    s = np.array([r.sigma for r in rows])
+    fig = Figure(figsize=(11, 3.4))
+    axes = [fig.add_subplot(1, 3, i + 1) for i in range(3)]
+    tail = np.array([r.tail_saturated if r.tracks_saturated else np.nan for r in rows])
+    axes[0].semilogy(s, tail, "o-", color=OKABE_ITO["blue"])
+    axes[0].set_ylabel("tail max |e1| [m]")
+    axes[0].set_title("tail error (saturated)")
+    axes[1].semilogy(s, np.degrees([r.peak_command for r in rows]), "s-", color=OKABE_ITO["vermillion"])
+    axes[1].axhline(ctx.params.simulation.actuator_limit_deg, ls="--", color=OKABE_ITO["black"], lw=0.8,
+                    label="actuator limit")
+    axes[1].set_ylabel("peak command [deg]")
+    axes[1].set_title("what (21) asks for (unsaturated)")
+    axes[1].legend(fontsize=7)
+    lo = np.array([r.level_range[0] for r in rows])
+    hi = np.array([r.level_range[1] for r in rows])
+    axes[2].fill_between(s, lo, hi, color=OKABE_ITO["green"], alpha=0.5, step="mid")
+    axes[2].set_ylabel("tracked level-start e1(0) [m]")
+    axes[2].set_title("region (saturated)")
+    bad = [r.sigma for r in rows if not r.n2_positive]
+    for ax in axes:
+        ax.set_xlabel("sigma [-]")
+        if bad:
+            ax.axvspan(min(bad), max(s), color=OKABE_ITO["yellow"], alpha=0.3, lw=0)
+    fig.tight_layout()
+    return fig
+
+
+@figure("practice_gain_ratio", caption="Model error in the input gain: tail error of the Fig. 5 task when "
+        "the plant's input gain is k times the model's (controller unchanged); crosses: not tracked. "
+        "Dashed: the exact Routh-Hurwitz threshold of the linearised loop; dotted: the ratio (60)'s "
+        "physical values imply.")
+def gain_ratio(ctx) -> Figure:
+    sweep, _ = PN.gain_runs(ctx)
+    from analysis.practice import physics_coefficients
+    from claims.practice._practice_common import model
+    fig = Figure(figsize=(6, 3.6))
+    ax = fig.add_subplot(1, 1, 1)
+    ok = sweep.tracked
+    ax.semilogy(sweep.values[ok], sweep.tail[ok], "o", color=OKABE_ITO["blue"], label="tracks")
+    fail = ~ok
+    ax.semilogy(sweep.values[fail], np.full(fail.sum(), ctx.params.practice.track_tol * 3), "x",
+                color=OKABE_ITO["vermillion"], ms=9, label="not tracked")
+    ax.axvline(float(PL.margin_21(ctx).lower), ls="--", color=OKABE_ITO["black"], label="linear threshold")
+    ax.axvline(float(physics_coefficients(ctx.params).k / model(ctx).k), ls=":", color=OKABE_ITO["purple"],
+               label="(60) physics")
+    ax.set_xscale("log")
+    ax.set_xlabel("k = k_true / k_model [-]")
+    ax.set_ylabel("tail max |e1| [m]")
+    ax.set_title("(21) under an input-gain error")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+@figure("practice_noise", caption="Sensor noise: RMS and peak stern-plane command and tail error of the "
+        "Fig. 5 task against the noise level (multiples of practice.noise_std, drawn once per sample at "
+        "practice.sensor_period, ZOH controller, 3 seeds: worst tail, largest peak, mean RMS).")
+def noise(ctx) -> Figure:
+    s = PN.noise_runs(ctx)
+    fig = Figure(figsize=(10, 3.6))
+    ax = fig.add_subplot(1, 2, 1)
+    ax.loglog(s.values, np.degrees(s.rms), "o-", color=OKABE_ITO["blue"], label="RMS applied")
+    ax.loglog(s.values, np.degrees(s.peak), "s-", color=OKABE_ITO["vermillion"], label="peak command")
+    ax.axhline(ctx.params.simulation.actuator_limit_deg, ls="--", color=OKABE_ITO["black"], lw=0.8,
+               label="actuator limit")
+    ax.set_xlabel("noise level [x noise_std]")
+    ax.set_ylabel("stern plane [deg]")
+    ax.set_title("command")
+    ax.legend(fontsize=7)
+    ax2 = fig.add_subplot(1, 2, 2)
+    ax2.loglog(s.values, s.tail, "o-", color=OKABE_ITO["green"])
+    ax2.axhline(ctx.params.practice.track_tol, ls="--", color=OKABE_ITO["black"], lw=0.8, label="track_tol")
+    ax2.set_xlabel("noise level [x noise_std]")
+    ax2.set_ylabel("tail max |e1| [m]")
+    ax2.set_title("tail error")
+    ax2.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+@figure("practice_ts", caption="Sampled-data implementation. Left: critical zero-order-hold period of the "
+        "linearised loop against sigma (exact discretisation, bisection). Right: the nonlinear Fig. 5 task "
+        "under ZOH at each practice.sample_periods (tracks: blue; fails: cross), with the linear critical "
+        "period at the parameters' sigma dashed.")
+def sampling(ctx) -> Figure:
+    curve = PL.ts_curve(ctx)
+    s = PN.period_runs(ctx)
+    fig = Figure(figsize=(10, 3.6))
+    ax = fig.add_subplot(1, 2, 1)
+    ax.plot([c for c, _ in curve], [r.ts if r.verified else np.nan for _, r in curve], "o-",
+            color=OKABE_ITO["blue"], label="critical Ts")
+    ax.plot([c for c, _ in curve], [c for c, _ in curve], ":", color=OKABE_ITO["black"], label="Ts = sigma")
+    ax.set_xlabel("sigma [-]")
+    ax.set_ylabel("critical Ts [s]")
+    ax.set_title("linearised loop")
+    ax.legend(fontsize=7)
+    ax2 = fig.add_subplot(1, 2, 2)
+    ok = s.tracked
+    ax2.semilogy(s.values[ok], s.tail[ok], "o", color=OKABE_ITO["blue"], label="tracks")
+    ax2.semilogy(s.values[~ok], np.full((~ok).sum(), ctx.params.practice.track_tol * 3), "x",
+                 color=OKABE_ITO["vermillion"], ms=9, label="fails")
+    ts = PL.critical(ctx, PL.k21(ctx), "21").ts
+    if ts is not None:
+        ax2.axvline(ts, ls="--", color=OKABE_ITO["black"], label="linear critical Ts")
+    ax2.set_xlabel("sample period Ts [s]")
+    ax2.set_ylabel("tail max |e1| [m]")
+    ax2.set_title("nonlinear task")
+    ax2.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+@figure("practice_baseline", caption="Baseline comparison on one task (Fig. 5's start and level starts, the "
+        "paper's disturbance, +-actuator limit, sensor noise, 50 Hz ZOH): (21), the same gains on the "
+        "small-angle model (linear) and an LQR on the linearisation. Bars missing: the run did not track "
+        "(tail) or did not complete (RMS).")
+def baseline(ctx) -> Figure:
+    rows = PB.table(ctx)
+    names = list(rows)
+    cols = [("tail_error_m", "tail max |e1| [m]", True), ("peak_command_deg", "peak command [deg]", True),
+            ("rms_command_deg", "RMS applied angle [deg]", False), ("level_region_m", "level region width [m]", False),
+            ("critical_ts_s", "critical Ts [s]", False), ("gain_ratio_lower", "lowest tolerated k [-]", False)]
+    fig = Figure(figsize=(11, 5.6))
+    for i, (key, label, log) in enumerate(cols):
+        ax = fig.add_subplot(2, 3, i + 1)
+        vals = []
+        for n in names:
+            v = rows[n][key]
+            vals.append(np.nan if v is None else (v[1] - v[0]) if key == "level_region_m" else v)
+        ax.bar(names, vals, color=[CONTROLLER_COLOURS[n] for n in names])
+        for j, v in enumerate(vals):
+            if np.isnan(v):
+                ax.text(j, 0, "fails", ha="center", va="bottom", fontsize=8)
+        if log:
+            ax.set_yscale("log")
+        ax.set_title(label, fontsize=9)
+        ax.set_xlabel("controller")
+        ax.set_ylabel(label.split(" [")[-1].rstrip("]") if "[" in label else "")
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,74 @@
+"""For every kind of practice claim: a wrong printed value, wrong parameters or a wrong system
+changes the verdict (each row: claim, how to perturb, status after; the status on the paper's
+input must differ)."""
+import dataclasses
+
+import pytest
+import sympy as sp
+
+from analysis.params import paper
+from analysis.symbolic.model import X2, X3, vehicle
+from claims import Context, Status, get, run
+from claims.practice import practice_nonlinear as PN
+from claims.practice import practice_paper_text as PT
+from claims.practice import practice_plausibility as PP
+from claims.practice import practice_linear as PL
+
+CTX = Context(paper())
+
+
+def _with(overrides):
+    return Context(paper().replace(overrides))
+
+
+_V = vehicle(paper())
+NO_SIN = dataclasses.replace(_V, f=sp.ImmutableMatrix([_V.f[0], _V.f[1], X3 / sp.Rational(699, 200)]))
+NOT_STRICT = dataclasses.replace(_V, f=sp.ImmutableMatrix([_V.f[0] + X3, _V.f[1], _V.f[2]]))
+
+CHECKS = [  # (check, keyword arguments of a wrong input, status with it)
+    (PP.assumptions, {"system": NO_SIN}, Status.HOLDS),
+    (PT.backstepping, {"system": NOT_STRICT}, Status.HOLDS),
+    (PT.def2_global, {"printed": {"k1": "oo", "k2": "oo"}}, Status.REFUTED),
+    (PT.def3_form, {"printed": {"20b_argument": "||x_e0||", "same_beta33": False}}, Status.HOLDS),
+    (PL.critical_ts, {"ts_max": 0.01}, Status.INCONCLUSIVE),
+]
+
+
+@pytest.mark.parametrize("check, wrong, status", CHECKS, ids=lambda v: getattr(v, "__name__", None))
+def test_wrong_input_changes_the_verdict(check, wrong, status):
+    assert (check(CTX).status != status, check(CTX, **wrong).status) == (True, status)
+
+
+def test_fuzzy_ball_as_printed_only_if_n1_includes_the_fuzzy_term():
+    n1 = PT.fuzzy_term(CTX).recomputed["N1"]
+    assert PT.fuzzy_term(CTX, printed={"N1": n1}).status is Status.HOLDS
+
+
+def test_47_without_its_disturbance_term_is_refuted():
+    assert (PN.uncertain_47(CTX).status, PN.uncertain_47(CTX, disturbance_gain=0.0).status) == (
+        Status.CONDITIONAL, Status.REFUTED)
+
+
+PARAMS = [  # (claim id, override, status after)
+    ("practice-poles", {"controller": {"gains": [3.0, 1.0, 1.0]}}, Status.REFUTED),
+    ("practice-gain-ratio", {"controller": {"gains": [3.0, 1.0, 1.0]}}, Status.REFUTED),
+    ("practice-60-physics-plant", {"model": {"input_gain": 4.41749}}, Status.HOLDS),
+    ("practice-model-errors", {"model": {"input_gain": 4.41749}}, Status.CONDITIONAL),
+    ("practice-noise-gain", {"controller": {"sigma": 0.5}}, Status.HOLDS),
+    ("practice-61-remus", {"model": {"x3_divisor": -3.495, "sin_divisor": -3.495}}, Status.HOLDS),
+    ("practice-saturation-fig5", {"simulation": {"actuator_limit_deg": 1e6},
+                                  "practice": {"rate_limit_deg_s": 1e9}}, Status.HOLDS),
+    ("practice-saturation-region", {"simulation": {"actuator_limit_deg": 1e6}}, Status.HOLDS),
+    ("practice-sigma-tradeoff", {"practice": {"sigma_grid": [0.05, 0.1]}}, Status.REFUTED),
+    ("practice-gain-nonlinear", {"practice": {"track_tol": 1e-9}}, Status.REFUTED),
+    ("practice-noise", {"practice": {"noise_std": [1e-6, 1e-7, 1e-7]}}, Status.HOLDS),
+    ("practice-sampled-nonlinear", {"practice": {"sample_periods": [0.02, 0.05]}}, Status.HOLDS),
+    ("practice-intro-linear", {"practice": {"lqr_r": 1e6}}, Status.CONDITIONAL),
+]
+
+
+@pytest.mark.parametrize("claim_id, override, status", PARAMS, ids=[p[0] for p in PARAMS])
+def test_wrong_parameters_change_the_verdict(claim_id, override, status):
+    before = run(get(claim_id), CTX).status
+    after = run(get(claim_id), _with(override)).status
+    assert (before != status, after) == (True, status)
