@@ -1,6 +1,7 @@
 """Nonlinear scenarios of the practical questions: (21) in the compiled kernel with its
 practical options (true plant, actuator limit and rate, zero-order hold, sensor noise), read
-into small value objects; the baselines through `baseline_sim` on the same batches.
+into small value objects; `table_batch` is the baseline table's scenario, run by the kernel
+for (21) and by `baseline_sim` for the linear laws.
 
 "Tracks" means: the run stays in the controller's domain to t_final and its tail error
 max |e1| over t >= t_tail is at most a tolerance (params.practice.track_tol).
@@ -12,7 +13,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from analysis.params import Params
-from analysis.practice import baseline_sim as BS
 from analysis.simulation import core as S
 from analysis.simulation import measures as C
 

@@ -1,7 +1,6 @@
 """The linearised loop (61) + (21): closed-loop character, the input-gain ratio it tolerates,
 the paper's controller on the paper's own physics, sensor-noise gain and sampling.
 None of these is claimed by the paper (kind = finding)."""
-import numpy as np
 import sympy as sp
 
 from analysis.practice import (character, critical_period, gain_21, gain_margin, noise_gain,

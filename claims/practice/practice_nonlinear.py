@@ -9,7 +9,7 @@ from analysis.practice import scenarios as P
 from analysis.simulation import core as S
 from analysis.simulation import disturbances as D
 from analysis.simulation import measures as C
-from claims import Inapplicable, Status, Verdict, claim
+from claims import Inapplicable, Status, Verdict, claim, get, run
 from claims.practice.practice_linear import critical, margin_21
 from claims.practice._practice_common import k21
 
@@ -75,7 +75,7 @@ def saturation_fig5(ctx):
         status, recomputed={k: {"tracks": ok[k], "exit": ex[k].reason, "t_exit": ex[k].time} for k in runs},
         finding=(f"from x0 = {x0}: unsaturated {'tracks' if ok['unsaturated'] else 'fails'}; saturated at "
                  f"+-{ctx.params.simulation.actuator_limit_deg:g} deg "
-                 + (f"it tracks" if ok["saturated"] else
+                 + ("it tracks" if ok["saturated"] else
                     f"the loop reaches {sat.reason} at t = {sat.time:.3g} s (pitch {np.degrees(sat.state[1]):.1f} deg)")
                  + f"; saturated and rate-limited ({ctx.params.practice.rate_limit_deg_s:g} deg/s) "
                  + ("it tracks" if ok["saturated and rate-limited"] else
@@ -139,6 +139,13 @@ def _phase_check(ctx, sat):
             "disturbance": f"{amp:g} sin({freq:g} t + {phase:g})"}
 
 
+def n2_end(ctx):
+    """The sigma where N2 > 0 ends at the chosen delta (claim sigma-example's exact limit)."""
+    limits = run(get("sigma-example"), ctx).evidence.get("sigma_limit_chosen_delta") or []
+    positive = [v for v in limits if v > 0]
+    return min(positive) if positive else None
+
+
 def tradeoff(ctx):
     return ctx.memo("practice.tradeoff", lambda: P.sigma_tradeoff(
         ctx.params, ctx.params.practice.sigma_grid, TRADEOFF_DEPTHS, _limit(ctx),
@@ -152,7 +159,7 @@ def tradeoff(ctx):
 def sigma_tradeoff(ctx):
     rows = tradeoff(ctx)
     usable = [r for r in rows if r.tracks_saturated and r.n2_positive]
-    n2_end = max((r.sigma for r in rows if r.n2_positive), default=None)
+    end = n2_end(ctx)
     table = [{"sigma": r.sigma, "tail_saturated_m": None if not r.tracks_saturated else r.tail_saturated,
               "peak_command_deg": float(np.degrees(r.peak_command)),
               "level_range_saturated_m": list(r.level_range), "N2_positive": r.n2_positive} for r in rows]
@@ -160,19 +167,19 @@ def sigma_tradeoff(ctx):
         return Verdict(Status.REFUTED, recomputed=table,
                        finding=f"no sigma of {list(ctx.params.practice.sigma_grid)} with N2 > 0 tracks the "
                                "saturated Figure 5 task",
-                       evidence={"table": table, "largest_sigma_with_N2_positive": n2_end},
+                       evidence={"table": table, "N2_positive_ends_at_sigma": end},
                        figures=("practice_sigma_tradeoff",))
     best = max(usable, key=lambda r: r.level_range[1] - r.level_range[0])
     return Verdict(
         Status.CONDITIONAL, recomputed=table,
         finding=(f"saturated, the task is tracked only for sigma in {[r.sigma for r in usable]} with N2 > 0 "
-                 f"(N2 > 0 ends after sigma = {n2_end:g} on this grid); best sigma = {best.sigma:g}: tail "
+                 f"(N2 > 0 ends at sigma = {end:.4g}); best sigma = {best.sigma:g}: tail "
                  f"{best.tail_saturated:.2g} m, peak command {np.degrees(best.peak_command):.3g} deg, level starts "
                  f"{best.level_range[0]:.3g}..{best.level_range[1]:.3g} m; the paper's sigma = "
                  f"{ctx.params.controller.sigma:g} does not track saturated"
                  if not any(r.sigma == ctx.params.controller.sigma for r in usable) else
                  f"saturated, sigma in {[r.sigma for r in usable]} track with N2 > 0; best {best.sigma:g}"),
-        evidence={"table": table, "largest_sigma_with_N2_positive_on_grid": n2_end,
+        evidence={"table": table, "N2_positive_ends_at_sigma": end,
                   "N2_limit": "see sigma-example (N2 > 0 needs sigma below its exact limit)",
                   "peak_command": "of the unsaturated task: what (21) asks for",
                   "rerun": "reproduce claim practice-sigma-tradeoff"},

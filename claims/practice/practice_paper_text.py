@@ -4,12 +4,11 @@ form, (56)'s fuzzy term outside Theorem 4's proof, and the conclusion on model e
 import numpy as np
 import sympy as sp
 
-from analysis.practice import fuzzy_as_uncertainty, physics_coefficients, strict_feedback
-from analysis.practice import zero_state_response
-from analysis.symbolic.linear_response import depth_threshold
+from analysis.practice import (fuzzy_as_uncertainty, gain_margin, physics_coefficients,
+                               strict_feedback, zero_state_response)
 from analysis.symbolic.lyapunov import companion
 from analysis.symbolic.model import X1, X2, X3, vehicle
-from claims import Inapplicable, Status, Verdict, claim
+from claims import Inapplicable, Status, Verdict, claim, get, run
 from claims.practice._practice_common import lqr_design, model
 from claims.practice.practice_linear import margin_21
 from claims.proof.eq22_constants import constants
@@ -32,8 +31,7 @@ def _a_pvc(ctx):
        printed=DEF2_PRINTED, expect="corrected")
 def def2_global(ctx, printed=DEF2_PRINTED):
     p = ctx.params
-    z0 = depth_threshold(_a_pvc(ctx), p.controller.sigma, p.reference.amplitude,
-                         p.reference.frequency, abs(p.model.depth_coef))
+    z0 = run(get("no-small-pitch"), ctx).recomputed["depth_offset_threshold_m"]  # the same linear test
     local = all(v != "oo" for v in printed.values())
     sigma = p.controller.sigma
     k1 = None if z0 is None else float(np.hypot(z0, sigma * p.reference.amplitude * p.reference.frequency))
@@ -164,7 +162,6 @@ def model_errors(ctx):
     co, phys = model(ctx), physics_coefficients(ctx.params)
     ratio = sp.nsimplify(phys.k / co.k)
     survives = g.contains(ratio)
-    from analysis.practice import gain_margin
     lqr_margin = gain_margin(co, lqr_design(ctx).k_row)
     return Verdict(
         Status.CONDITIONAL if survives else Status.REFUTED,

@@ -18,6 +18,14 @@ CONTROLLER_COLOURS = {"(21)": OKABE_ITO["vermillion"], "linear": OKABE_ITO["oran
                       "LQR": OKABE_ITO["blue"]}
 
 
+def _tracks_or_fails(ax, values, tracked, tail, tolerance):
+    """Tail error where a run tracks, a cross (drawn above the tolerance) where it fails."""
+    ax.semilogy(values[tracked], tail[tracked], "o", color=OKABE_ITO["blue"], label="tracks")
+    ax.semilogy(values[~tracked], np.full((~tracked).sum(), 3 * tolerance), "x",
+                color=OKABE_ITO["vermillion"], ms=9, label="fails")
+    ax.set_ylabel("tail max |e1| [m]")
+
+
 @figure("practice_region_maps", caption="Starts from which (21) tracks (blue) or fails (grey) over 30 s: "
         "depth error x pitch offset, pitch rate 0, the paper's disturbance and sigma. Left: unsaturated; "
         "middle: stern plane clipped to +-simulation.actuator_limit_deg; right: also rate-limited at "
@@ -61,11 +69,13 @@ def sigma_tradeoff(ctx) -> Figure:
     axes[2].fill_between(s, lo, hi, color=OKABE_ITO["green"], alpha=0.5, step="mid")
     axes[2].set_ylabel("tracked level-start e1(0) [m]")
     axes[2].set_title("region (saturated)")
-    bad = [r.sigma for r in rows if not r.n2_positive]
+    end = PN.n2_end(ctx)
     for ax in axes:
         ax.set_xlabel("sigma [-]")
-        if bad:
-            ax.axvspan(min(bad), max(s), color=OKABE_ITO["yellow"], alpha=0.3, lw=0)
+        if end is not None and end < s.max():
+            ax.axvspan(end, s.max(), color=OKABE_ITO["yellow"], alpha=0.4, lw=0, label="N2 <= 0")
+            ax.axvline(end, color=OKABE_ITO["black"], lw=0.6)
+    axes[2].legend(fontsize=7)
     fig.tight_layout()
     return fig
 
@@ -80,17 +90,12 @@ def gain_ratio(ctx) -> Figure:
     from claims.practice._practice_common import model
     fig = Figure(figsize=(6, 3.6))
     ax = fig.add_subplot(1, 1, 1)
-    ok = sweep.tracked
-    ax.semilogy(sweep.values[ok], sweep.tail[ok], "o", color=OKABE_ITO["blue"], label="tracks")
-    fail = ~ok
-    ax.semilogy(sweep.values[fail], np.full(fail.sum(), ctx.params.practice.track_tol * 3), "x",
-                color=OKABE_ITO["vermillion"], ms=9, label="not tracked")
+    _tracks_or_fails(ax, sweep.values, sweep.tracked, sweep.tail, ctx.params.practice.track_tol)
     ax.axvline(float(PL.margin_21(ctx).lower), ls="--", color=OKABE_ITO["black"], label="linear threshold")
     ax.axvline(float(physics_coefficients(ctx.params).k / model(ctx).k), ls=":", color=OKABE_ITO["purple"],
                label="(60) physics")
     ax.set_xscale("log")
     ax.set_xlabel("k = k_true / k_model [-]")
-    ax.set_ylabel("tail max |e1| [m]")
     ax.set_title("(21) under an input-gain error")
     ax.legend(fontsize=7)
     fig.tight_layout()
@@ -140,15 +145,11 @@ def sampling(ctx) -> Figure:
     ax.set_title("linearised loop")
     ax.legend(fontsize=7)
     ax2 = fig.add_subplot(1, 2, 2)
-    ok = s.tracked
-    ax2.semilogy(s.values[ok], s.tail[ok], "o", color=OKABE_ITO["blue"], label="tracks")
-    ax2.semilogy(s.values[~ok], np.full((~ok).sum(), ctx.params.practice.track_tol * 3), "x",
-                 color=OKABE_ITO["vermillion"], ms=9, label="fails")
+    _tracks_or_fails(ax2, s.values, s.tracked, s.tail, ctx.params.practice.track_tol)
     ts = PL.critical(ctx, PL.k21(ctx), "21").ts
     if ts is not None:
         ax2.axvline(ts, ls="--", color=OKABE_ITO["black"], label="linear critical Ts")
     ax2.set_xlabel("sample period Ts [s]")
-    ax2.set_ylabel("tail max |e1| [m]")
     ax2.set_title("nonlinear task")
     ax2.legend(fontsize=7)
     fig.tight_layout()
@@ -172,10 +173,14 @@ def baseline(ctx) -> Figure:
         for n in names:
             v = rows[n][key]
             vals.append(np.nan if v is None else (v[1] - v[0]) if key == "level_region_m" else v)
-        ax.bar(names, vals, color=[CONTROLLER_COLOURS[n] for n in names])
+        x = np.arange(len(names))
+        shown = [v if np.isfinite(v) else 0.0 for v in vals]
+        ax.bar(x, shown, color=[CONTROLLER_COLOURS[n] for n in names])
         for j, v in enumerate(vals):
-            if np.isnan(v):
-                ax.text(j, 0, "fails", ha="center", va="bottom", fontsize=8)
+            if not np.isfinite(v):
+                ax.text(j, 0.05, "fails" if key == "tail_error_m" else "n/a", ha="center", va="bottom",
+                        fontsize=8, transform=ax.get_xaxis_transform())
+        ax.set_xticks(x, names)
         if log:
             ax.set_yscale("log")
         ax.set_title(label, fontsize=9)

@@ -7,7 +7,7 @@ import pytest
 import sympy as sp
 
 from analysis.params import paper
-from analysis.symbolic.model import X2, X3, vehicle
+from analysis.symbolic.model import X3, vehicle
 from claims import Context, Status, get, run
 from claims.practice import practice_nonlinear as PN
 from claims.practice import practice_paper_text as PT
