@@ -61,6 +61,27 @@ def _positive_list(key: str, value: Any) -> tuple[float, ...]:
     return tuple(_positive(f"{key}[{i}]", v) for i, v in enumerate(value))
 
 
+# The RK4 steps of the practice scenarios (analysis/practice/scenarios.py): a zero-order-hold
+# period must be a whole number of steps.
+PRACTICE_STEP = 0.005
+PRACTICE_TABLE_STEP = 0.01
+
+
+def _multiple_of(step: float):
+    def check(key: str, value: Any) -> float:
+        value = _positive(key, value)
+        if abs(value / step - round(value / step)) > 1e-9 * (value / step):
+            raise ParameterError(f"{key} must be a whole multiple of {step:g} s (the step of the "
+                                 f"practice runs), got {value!r}")
+        return value
+    return check
+
+
+def _periods(key: str, value: Any) -> tuple[float, ...]:
+    values = _positive_list(key, value)
+    return tuple(_multiple_of(PRACTICE_STEP)(f"{key}[{i}]", v) for i, v in enumerate(values))
+
+
 def _fraction(key: str, value: Any) -> float:
     value = _finite(key, value)
     if not 0 <= value < 1:
@@ -216,8 +237,9 @@ _SCHEMA: dict[str, tuple[type, dict[str, Any]]] = {
                                 sigma_grid=_positive_list, track_tol=_positive,
                                 rate_limit_deg_s=_positive, uncertainty=_fraction,
                                 mc_plants=_count, noise_std=_vector(3, _nonnegative),
-                                noise_scales=_positive_list, sensor_period=_positive,
-                                sample_periods=_positive_list)),
+                                noise_scales=_positive_list,
+                                sensor_period=_multiple_of(PRACTICE_TABLE_STEP),
+                                sample_periods=_periods)),
 }
 
 

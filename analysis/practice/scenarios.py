@@ -12,14 +12,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analysis.params import Params
+from analysis.params import PRACTICE_STEP, PRACTICE_TABLE_STEP, Params
 from analysis.simulation import core as S
 from analysis.simulation import measures as C
 
 # RK4 step for every scenario here: 0.005 s resolves the fastest closed-loop pole of (21)
 # (|s| ~ 12.6 1/s at sigma = 0.1, dt |s| ~ 0.06) and of the LQR baseline (~11 1/s); the
 # kernel's default 0.01 s is its accuracy reference at 1e-6 on the paper's scenario.
-DT = 0.005
+DT = PRACTICE_STEP
 T_REGION = 30.0   # [s] region maps: by then the slowest mode (~1.2 1/s) has decayed e^-36
 T_TASK = 60.0     # [s] the Fig. 5 task; the tail is t >= T_TASK / 2
 
@@ -198,7 +198,7 @@ def ratio_47_with_uncertainty(tr: S.Trajectories, k: C.BoundConstants,
 
 
 T_TABLE = 40.0   # [s] the baseline table's runs; tail t >= 20 s (slowest LQR mode ~2 1/s)
-DT_TABLE = 0.01  # [s] RK4 step of the table: |s| dt <= 0.13 for every controller's fastest pole
+DT_TABLE = PRACTICE_TABLE_STEP  # [s] RK4 step of the table: |s| dt <= 0.13 for every fastest pole
 
 
 def table_batch(params: Params, x0, limit: float, noise_std, period: float) -> S.Batch:

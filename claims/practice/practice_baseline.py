@@ -13,7 +13,10 @@ from claims import Status, Verdict, claim
 from claims.practice._practice_common import NAMES, gains, k21, k_linear, lqr_design, model
 from claims.practice.practice_linear import critical
 
-LEVEL_DEPTHS = np.round(np.linspace(-3.0, 3.0, 25), 6)   # level starts of the table [m]
+# level starts of the table [m]: 0.25 m steps to +-3 m, 0.05 m steps near the reference,
+# where (21)'s regions lie
+LEVEL_DEPTHS = np.unique(np.round(np.concatenate([np.linspace(-3.0, 3.0, 25),
+                                                  np.linspace(-0.2, 0.2, 9)]), 6))
 
 
 @claim(id="practice-lqr-design", equations=["61"], kind="finding",
@@ -131,7 +134,7 @@ def intro_linear(ctx):
     solves = [n for n in NAMES[1:] if rows[n]["tracks_task"] and width(rows[n]) >= width(fl)
               and rows[n]["gain_ratio_lower"] <= fl["gain_ratio_lower"]]
     status = Status.REFUTED if solves else (Status.HOLDS if fl["tracks_task"] else Status.CONDITIONAL)
-    best = solves[0] if solves else None
+    best = max(solves, key=lambda n: width(rows[n])) if solves else None
     return Verdict(
         status, recomputed={"linear_designs_that_solve": solves},
         finding=(f"the {best} design on the small-angle linearisation tracks the task with the actuator limit, "

@@ -179,6 +179,8 @@ BAD = [
     ("[practice]\nrate_limit_deg_s = 0", "practice.rate_limit_deg_s must be > 0"),
     ("[practice]\nsample_periods = [0.02, 'a']", "practice.sample_periods[1] must be a number"),
     ("[practice]\ntrack_tol = nan", "practice.track_tol must be finite"),
+    ("[practice]\nsample_periods = [0.013, 0.02]", "practice.sample_periods[0] must be a whole multiple of 0.005 s"),
+    ("[practice]\nsensor_period = 0.025", "practice.sensor_period must be a whole multiple of 0.01 s"),
 ]
 
 
