@@ -105,6 +105,46 @@ def _vector(length: int, element=_finite):
     return check
 
 
+def _list_of(element, longest: int = 20):
+    """A list of 2..`longest` values, each checked by `element` (a grid of a sweep: its
+    length bounds the run time)."""
+    def check(key: str, value: Any) -> tuple[float, ...]:
+        if not isinstance(value, (list, tuple)) or not 2 <= len(value) <= longest:
+            raise ParameterError(f"{key} must be a list of 2 to {longest} numbers, got "
+                                 f"{value!r}"[:200])
+        return tuple(element(f"{key}[{i}]", v) for i, v in enumerate(value))
+    return check
+
+
+# The RK4 steps of the practice scenarios (analysis/practice/scenarios.py): a zero-order-hold
+# period must be a whole number of steps.
+PRACTICE_STEP = 0.005
+PRACTICE_TABLE_STEP = 0.01
+
+
+def _multiple_of(step: float):
+    def check(key: str, value: Any) -> float:
+        value = _positive(key, value)
+        if abs(value / step - round(value / step)) > 1e-9 * (value / step):
+            raise ParameterError(f"{key} must be a whole multiple of {step:g} s (the step of the "
+                                 f"practice runs), got {value!r}")
+        return value
+    return check
+
+
+def _period(step: float):
+    """A zero-order-hold period: a whole multiple of `step`, at most 10 s (beyond, the
+    loop's ~1 s modes are unsampled and the runs' horizons hold a handful of samples)."""
+    return _bounded(_multiple_of(step), step, 10.0, "whole steps, at most 10 s")
+
+
+def _fraction(key: str, value: Any) -> float:
+    value = _finite(key, value)
+    if not 0 <= value < 1:
+        raise ParameterError(f"{key} must be in [0, 1), got {value!r}")
+    return value
+
+
 def _delta(key: str, value: Any) -> float | str:
     if isinstance(value, str):
         if value not in DELTA_RULES:
@@ -265,6 +305,22 @@ class Fuzzy:
     sign: int
 
 
+@dataclass(frozen=True)
+class Practice:
+    """Constants of the practical checks (baseline weights, grids, limits, noise); all chosen."""
+    lqr_q: tuple[float, ...]
+    lqr_r: float
+    sigma_grid: tuple[float, ...]
+    track_tol: float
+    rate_limit_deg_s: float
+    uncertainty: float
+    mc_plants: int
+    noise_std: tuple[float, ...]
+    noise_scales: tuple[float, ...]
+    sensor_period: float
+    sample_periods: tuple[float, ...]
+
+
 _SCHEMA: dict[str, tuple[type, dict[str, Any]]] = {
     "physical": (Physical, dict(m_q=_size, F_q=_coef, u0=_size,
                                 theta1=_magnitude, theta7=_magnitude)),
@@ -280,6 +336,14 @@ _SCHEMA: dict[str, tuple[type, dict[str, Any]]] = {
                                     cos_min=_cos_min, u_max=_u_max, mc_size=_mc_size,
                                     mc_seed=_seed, actuator_limit_deg=_actuator)),
     "fuzzy": (Fuzzy, dict(e_range=_size, edot_range=_size, u_range=_size, sign=_sign)),
+    "practice": (Practice, dict(lqr_q=_vector(3, _size), lqr_r=_size,
+                                sigma_grid=_list_of(_sigma), track_tol=_size,
+                                rate_limit_deg_s=_bounded(_positive, 1e-3, 1e4, _SCALE),
+                                uncertainty=_fraction,
+                                mc_plants=_whole(10, 10_000, "each plant is a run; time grows with it"),
+                                noise_std=_vector(3, _level), noise_scales=_list_of(_size),
+                                sensor_period=_period(PRACTICE_TABLE_STEP),
+                                sample_periods=_list_of(_period(PRACTICE_STEP), 30))),
 }
 
 
@@ -312,6 +376,7 @@ class Params:
     domain: Domain
     simulation: Simulation
     fuzzy: Fuzzy
+    practice: Practice
 
     def to_dict(self) -> dict[str, dict[str, Any]]:
         out = {}

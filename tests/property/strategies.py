@@ -206,4 +206,10 @@ def unit_ball_points(draw, size):
 
 
 region_seeds = st.integers(0, 2**32 - 1)   # seeds of analysis.simulation.disturbances.random_mix
+
+
+# --- practice (section owned by tests/property/test_practice_props.py) ---------------
+# LQR weights over six decades, log-uniform; input-gain ratios away from the threshold.
+lqr_weights = st.tuples(*[st.floats(-2.0, 3.0).map(lambda v: 10.0 ** v)] * 4)
+ratio_fractions = st.floats(0.0, 1.0, allow_nan=False)
 # ------------------------------------------------------------------------------------
