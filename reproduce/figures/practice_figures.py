@@ -11,9 +11,11 @@ from claims.practice import practice_linear as PL
 from claims.practice import practice_nonlinear as PN
 from reproduce.figures import figure
 
-# Okabe-Ito: distinguishable under the common colour-vision deficiencies
-OKABE_ITO = {"orange": "#E69F00", "sky": "#56B4E9", "green": "#009E73", "yellow": "#F0E442",
-             "blue": "#0072B2", "vermillion": "#D55E00", "purple": "#CC79A7", "black": "#000000"}
+from reproduce.figures._style import OKABE_ITO as _PALETTE
+
+# Okabe-Ito by name (the house palette of reproduce.figures._style)
+OKABE_ITO = dict(zip(("blue", "vermillion", "green", "purple", "orange", "sky"), _PALETTE),
+                 yellow="#F0E442", black="#000000")
 CONTROLLER_COLOURS = {"(21)": OKABE_ITO["vermillion"], "linear": OKABE_ITO["orange"],
                       "LQR": OKABE_ITO["blue"]}
 
@@ -29,7 +31,9 @@ def _tracks_or_fails(ax, values, tracked, tail, tolerance):
 @figure("practice_region_maps", caption="Starts from which (21) tracks (blue) or fails (grey) over 30 s: "
         "depth error x pitch offset, pitch rate 0, the paper's disturbance and sigma. Left: unsaturated; "
         "middle: stern plane clipped to +-simulation.actuator_limit_deg; right: also rate-limited at "
-        "practice.rate_limit_deg_s. 'Tracks': in the domain and tail |e1| <= practice.track_tol.")
+        "practice.rate_limit_deg_s. 'Tracks': in the domain and tail |e1| <= practice.track_tol.",
+        alt='Three maps of initial depth error (metres, vertical) against initial pitch offset (degrees, horizontal): blue cells are starts the loop tracks, grey cells fail. The unsaturated map (a) has a band of tracked starts around zero depth error; with the stern plane saturated (b) almost no cell is tracked, and with the rate limit as well (c) none.',
+        claims=('practice-saturation-region', 'practice-saturation-fig5'))
 def region_maps(ctx) -> Figure:
     maps = PN.maps(ctx)
     fig = Figure(figsize=(11, 3.8))
@@ -38,7 +42,7 @@ def region_maps(ctx) -> Figure:
         ax = fig.add_subplot(1, len(maps), i + 1)
         ax.pcolormesh(np.degrees(m.pitches), m.depths, m.tracked.astype(float), cmap=cmap, vmin=0, vmax=1,
                       shading="nearest")
-        ax.set_title(f"{name}: {100 * m.fraction:.1f}% tracked", fontsize=9)
+        ax.set_title(f"({chr(97 + i)}) {name}: {100 * m.fraction:.1f}% tracked", fontsize=9)
         ax.set_xlabel("initial pitch x2(0) [deg]")
         ax.set_ylabel("initial depth error e1(0) [m]")
     fig.tight_layout()
@@ -48,7 +52,9 @@ def region_maps(ctx) -> Figure:
 @figure("practice_sigma_tradeoff", caption="The sigma trade-off of (21) with the stern plane saturated: "
         "tail error of the Fig. 5 task (missing: not tracked), the peak command the unsaturated task asks "
         "for, and the range of level-start depth errors tracked saturated. Shaded: sigma where "
-        "Theorem 4's N2 <= 0 (delta = proof.delta).")
+        "Theorem 4's N2 <= 0 (delta = proof.delta).",
+        alt='Three panels against sigma (seconds, horizontal): (a) the tail depth error of the saturated Figure 5 task in metres, log scale, present only where it tracks; (b) the peak stern-plane command the unsaturated task asks for in degrees, falling as sigma grows; (c) the range of level-start depth errors the saturated loop tracks, in metres. A shaded band marks the sigma where N2 <= 0.',
+        claims=('practice-sigma-tradeoff',))
 def sigma_tradeoff(ctx) -> Figure:
     rows = PN.tradeoff(ctx)
     s = np.array([r.sigma for r in rows])
@@ -57,18 +63,18 @@ def sigma_tradeoff(ctx) -> Figure:
     tail = np.array([r.tail_saturated if r.tracks_saturated else np.nan for r in rows])
     axes[0].semilogy(s, tail, "o-", color=OKABE_ITO["blue"])
     axes[0].set_ylabel("tail max |e1| [m]")
-    axes[0].set_title("tail error (saturated)")
+    axes[0].set_title("(a) tail error (saturated)")
     axes[1].semilogy(s, np.degrees([r.peak_command for r in rows]), "s-", color=OKABE_ITO["vermillion"])
     axes[1].axhline(ctx.params.simulation.actuator_limit_deg, ls="--", color=OKABE_ITO["black"], lw=0.8,
                     label="actuator limit")
     axes[1].set_ylabel("peak command [deg]")
-    axes[1].set_title("what (21) asks for (unsaturated)")
+    axes[1].set_title("(b) what (21) asks for (unsaturated)")
     axes[1].legend(fontsize=7)
     lo = np.array([r.level_range[0] for r in rows])
     hi = np.array([r.level_range[1] for r in rows])
     axes[2].fill_between(s, lo, hi, color=OKABE_ITO["green"], alpha=0.5, step="mid")
     axes[2].set_ylabel("tracked level-start e1(0) [m]")
-    axes[2].set_title("region (saturated)")
+    axes[2].set_title("(c) region (saturated)")
     end = PN.n2_end(ctx)
     for ax in axes:
         ax.set_xlabel("sigma [-]")
@@ -83,7 +89,9 @@ def sigma_tradeoff(ctx) -> Figure:
 @figure("practice_gain_ratio", caption="Model error in the input gain: tail error of the Fig. 5 task when "
         "the plant's input gain is k times the model's (controller unchanged); crosses: not tracked. "
         "Dashed: the exact Routh-Hurwitz threshold of the linearised loop; dotted: the ratio (60)'s "
-        "physical values imply.")
+        "physical values imply.",
+        alt='Tail depth error in metres (log scale, vertical) against the input-gain ratio k = true/model (horizontal): dots where the loop tracks, crosses where it fails. A dashed vertical line at the exact linear stability threshold separates the failing ratios on the left from the tracking ones on the right; a dotted line marks the ratio implied by the physical values of (60), on the failing side.',
+        claims=('practice-gain-ratio', 'practice-gain-nonlinear', 'practice-60-physics-plant'))
 def gain_ratio(ctx) -> Figure:
     sweep, _ = PN.gain_runs(ctx)
     from analysis.practice import physics_coefficients
@@ -104,7 +112,9 @@ def gain_ratio(ctx) -> Figure:
 
 @figure("practice_noise", caption="Sensor noise: RMS and peak stern-plane command and tail error of the "
         "Fig. 5 task against the noise level (multiples of practice.noise_std, drawn once per sample at "
-        "practice.sensor_period, ZOH controller, 3 seeds: worst tail, largest peak, mean RMS).")
+        "practice.sensor_period, ZOH controller, 3 seeds: worst tail, largest peak, mean RMS).",
+        alt='Two log-log panels against the sensor-noise level (multiples of the nominal noise): (a) the RMS applied stern-plane angle and the peak command in degrees, both growing in proportion to the noise and far above 20 degrees at the nominal level; (b) the tail depth error in metres.',
+        claims=('practice-noise', 'practice-noise-gain'))
 def noise(ctx) -> Figure:
     s = PN.noise_runs(ctx)
     fig = Figure(figsize=(10, 3.6))
@@ -115,14 +125,14 @@ def noise(ctx) -> Figure:
                label="actuator limit")
     ax.set_xlabel("noise level [x noise_std]")
     ax.set_ylabel("stern plane [deg]")
-    ax.set_title("command")
+    ax.set_title("(a) command")
     ax.legend(fontsize=7)
     ax2 = fig.add_subplot(1, 2, 2)
     ax2.loglog(s.values, s.tail, "o-", color=OKABE_ITO["green"])
     ax2.axhline(ctx.params.practice.track_tol, ls="--", color=OKABE_ITO["black"], lw=0.8, label="track_tol")
     ax2.set_xlabel("noise level [x noise_std]")
     ax2.set_ylabel("tail max |e1| [m]")
-    ax2.set_title("tail error")
+    ax2.set_title("(b) tail error")
     ax2.legend(fontsize=7)
     fig.tight_layout()
     return fig
@@ -131,7 +141,9 @@ def noise(ctx) -> Figure:
 @figure("practice_ts", caption="Sampled-data implementation. Left: critical zero-order-hold period of the "
         "linearised loop against sigma (exact discretisation, bisection). Right: the nonlinear Fig. 5 task "
         "under ZOH at each practice.sample_periods (tracks: blue; fails: cross), with the linear critical "
-        "period at the parameters' sigma dashed.")
+        "period at the parameters' sigma dashed.",
+        alt='Two panels on the zero-order-hold period: (a) the critical period of the linearised loop in seconds against sigma, a nearly straight line close to the diagonal; (b) the tail depth error of the Figure 5 task under each sample period (dots where it tracks, crosses where it fails), with the linear critical period dashed; the nonlinear loop already fails below it.',
+        claims=('practice-critical-ts', 'practice-sampled-nonlinear'))
 def sampling(ctx) -> Figure:
     curve = PL.ts_curve(ctx)
     s = PN.period_runs(ctx)
@@ -142,7 +154,7 @@ def sampling(ctx) -> Figure:
     ax.plot([c for c, _ in curve], [c for c, _ in curve], ":", color=OKABE_ITO["black"], label="Ts = sigma")
     ax.set_xlabel("sigma [-]")
     ax.set_ylabel("critical Ts [s]")
-    ax.set_title("linearised loop")
+    ax.set_title("(a) linearised loop")
     ax.legend(fontsize=7)
     ax2 = fig.add_subplot(1, 2, 2)
     _tracks_or_fails(ax2, s.values, s.tracked, s.tail, ctx.params.practice.track_tol)
@@ -150,7 +162,7 @@ def sampling(ctx) -> Figure:
     if ts is not None:
         ax2.axvline(ts, ls="--", color=OKABE_ITO["black"], label="linear critical Ts")
     ax2.set_xlabel("sample period Ts [s]")
-    ax2.set_title("nonlinear task")
+    ax2.set_title("(b) nonlinear task")
     ax2.legend(fontsize=7)
     fig.tight_layout()
     return fig
@@ -159,7 +171,9 @@ def sampling(ctx) -> Figure:
 @figure("practice_baseline", caption="Baseline comparison on one task (Fig. 5's start and level starts, the "
         "paper's disturbance, +-actuator limit, sensor noise, 50 Hz ZOH): (21), the same gains on the "
         "small-angle model (linear) and an LQR on the linearisation. Bars missing: the run did not track "
-        "(tail) or did not complete (RMS).")
+        "(tail) or did not complete (RMS).",
+        alt="Grouped bars comparing three controllers, the paper's (21), the same gains on the small-angle model, and an LQR, on one task: tail error, peak and RMS command, level-start region width, critical sampling period and tolerated input-gain ratio. Only the LQR has bars for every measure; the missing bars of (21) and the linear law mark runs that did not track or complete.",
+        claims=('practice-baseline-table', 'practice-intro-linear', 'practice-lqr-design'))
 def baseline(ctx) -> Figure:
     rows = PB.table(ctx)
     names = list(rows)
@@ -183,7 +197,7 @@ def baseline(ctx) -> Figure:
         ax.set_xticks(x, names)
         if log:
             ax.set_yscale("log")
-        ax.set_title(label, fontsize=9)
+        ax.set_title(f"({chr(97 + i)}) {label}", fontsize=9)
         ax.set_xlabel("controller")
         ax.set_ylabel(label.split(" [")[-1].rstrip("]") if "[" in label else "")
     fig.tight_layout()
