@@ -21,6 +21,14 @@ def _with(overrides):
     return Context(paper().replace(overrides))
 
 
+def _past_validation(**sections):
+    """Parameters outside the validated ranges (no actuator limit at all, a tolerance no
+    run meets): the claims' own answer to them, built past the validation."""
+    p = paper()
+    return Context(dataclasses.replace(p, **{name: dataclasses.replace(getattr(p, name), **kv)
+                                             for name, kv in sections.items()}))
+
+
 _V = vehicle(paper())
 NO_SIN = dataclasses.replace(_V, f=sp.ImmutableMatrix([_V.f[0], _V.f[1], X3 / sp.Rational(699, 200)]))
 NOT_STRICT = dataclasses.replace(_V, f=sp.ImmutableMatrix([_V.f[0] + X3, _V.f[1], _V.f[2]]))
@@ -56,19 +64,25 @@ PARAMS = [  # (claim id, override, status after)
     ("practice-model-errors", {"model": {"input_gain": 4.41749}}, Status.CONDITIONAL),
     ("practice-noise-gain", {"controller": {"sigma": 0.5}}, Status.HOLDS),
     ("practice-61-remus", {"model": {"x3_divisor": -3.495, "sin_divisor": -3.495}}, Status.HOLDS),
-    ("practice-saturation-fig5", {"simulation": {"actuator_limit_deg": 1e6},
-                                  "practice": {"rate_limit_deg_s": 1e9}}, Status.HOLDS),
-    ("practice-saturation-region", {"simulation": {"actuator_limit_deg": 1e6}}, Status.HOLDS),
+    ("practice-saturation-fig5", dict(simulation={"actuator_limit_deg": 1e6},
+                                      practice={"rate_limit_deg_s": 1e9}), Status.HOLDS),
+    ("practice-saturation-region", dict(simulation={"actuator_limit_deg": 1e6}), Status.HOLDS),
     ("practice-sigma-tradeoff", {"practice": {"sigma_grid": [0.05, 0.1]}}, Status.REFUTED),
-    ("practice-gain-nonlinear", {"practice": {"track_tol": 1e-9}}, Status.REFUTED),
+    ("practice-gain-nonlinear", dict(practice={"track_tol": 1e-9}), Status.REFUTED),
     ("practice-noise", {"practice": {"noise_std": [1e-6, 1e-7, 1e-7]}}, Status.HOLDS),
     ("practice-sampled-nonlinear", {"practice": {"sample_periods": [0.02, 0.05]}}, Status.HOLDS),
-    ("practice-intro-linear", {"practice": {"lqr_r": 1e6}}, Status.CONDITIONAL),
+    ("practice-intro-linear", dict(practice={"lqr_r": 1e6}), Status.CONDITIONAL),
 ]
+
+
+PAST = {  # rows outside the validated ranges
+        "practice-saturation-fig5", "practice-saturation-region", "practice-gain-nonlinear",
+        "practice-intro-linear"}
 
 
 @pytest.mark.parametrize("claim_id, override, status", PARAMS, ids=[p[0] for p in PARAMS])
 def test_wrong_parameters_change_the_verdict(claim_id, override, status):
     before = run(get(claim_id), CTX).status
-    after = run(get(claim_id), _with(override)).status
+    ctx = _past_validation(**override) if claim_id in PAST else _with(override)
+    after = run(get(claim_id), ctx).status
     assert (before != status, after) == (True, status)
