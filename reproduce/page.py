@@ -29,7 +29,7 @@ a{color:#0b5394}code,pre,.finding,dd,li,figcaption{overflow-wrap:anywhere}
 td,th,td code,th code{overflow-wrap:break-word}
 code{font-size:.92em;background:var(--bg2);padding:0 .2em;border-radius:3px}
 pre{white-space:pre-wrap;background:var(--bg2);padding:.6rem;border-radius:4px;font-size:.85rem}
-nav ol{columns:2 18rem}nav li{margin:.15rem 0}
+nav>ol{columns:2 18rem}nav ol ol{columns:auto}nav li{margin:.15rem 0;break-inside:avoid}
 .scroll{overflow-x:auto;max-width:100%}
 table{border-collapse:collapse;margin:.5rem 0}caption{text-align:left;font-weight:600;padding:.2rem 0}
 th,td{border:1px solid var(--rule);padding:.25rem .5rem;vertical-align:top;text-align:left}
