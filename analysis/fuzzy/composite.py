@@ -74,7 +74,8 @@ def tabulate(rules: RuleBase | None = None, points: int = GRID_POINTS,
 
 
 def lookup(fp: FuzzyParams, table: NormalisedMap) -> S.LookupTable:
-    """The kernel's additive term sign * u_range * y(e1 / e_range, e2 / edot_range)."""
+    """The additive term sign * u_range * y(e1 / e_range, e2 / edot_range) as one table on
+    the scaled grid (`simulate` passes the normalised table with per-row scales instead)."""
     return S.LookupTable(fp.e_range * table.grid, fp.edot_range * table.grid,
                          fp.sign * fp.u_range * table.values)
 
@@ -131,10 +132,33 @@ def simulate(params: Params, fp: FuzzyParams | None, x0: np.ndarray, radius: flo
     steepest slope (~2.7x that at the origin) keeps |lambda| dt < 1, inside RK4's
     stability interval (2.78).
     """
+    return simulate_configs(params, (fp,), x0, radius, table=table, disturbance=disturbance,
+                            t_final=t_final, dt=dt)
+
+
+def simulate_configs(params: Params, fps, x0: np.ndarray, radius: float, *,
+                     table: NormalisedMap | None = None, disturbance: Disturbances | None = None,
+                     t_final: float = 10.0, dt: float = 0.005) -> S.Trajectories:
+    """Every configuration of `fps` (FuzzyParams or None = feedback only) from every state
+    of x0 (B, 3), in one kernel call: row i * B + j is configuration i from state j.
+    disturbance: of size B (repeated per configuration) or len(fps) * B, default the
+    paper's. The table enters normalised, scaled per row (Batch.lookup_scale), so the
+    configurations share one lookup table; a feedback-only row has scale 0. With no
+    configuration but feedback only, the kernel runs without the lookup term."""
     x0 = np.atleast_2d(np.asarray(x0, float))
-    lk = None if fp is None else lookup(fp, tabulate() if table is None else table)
-    b = S.batch(params, x0=x0, disturbance=disturbance, t_final=t_final, dt=dt,
-                lookup=lk, switch_radius=radius)
+    fps = tuple(fps)
+    rows = len(fps) * len(x0)
+    if disturbance is not None and disturbance.size == len(x0) and len(fps) > 1:
+        disturbance = disturbance.take(np.tile(np.arange(len(x0)), len(fps)))
+    extra = {}
+    if any(fp is not None for fp in fps):
+        t = tabulate() if table is None else table
+        scale = [(1.0, 1.0, 0.0) if fp is None else (fp.e_range, fp.edot_range,
+                                                      fp.sign * fp.u_range) for fp in fps]
+        extra = dict(lookup=S.LookupTable(t.grid, t.grid, t.values),
+                     lookup_scale=np.repeat(np.array(scale, float), len(x0), axis=0))
+    b = S.batch(params, x0=np.tile(x0, (len(fps), 1)), disturbance=disturbance,
+                t_final=t_final, dt=dt, switch_radius=np.full(rows, float(radius)), **extra)
     return S.simulate(b)
 
 

@@ -6,11 +6,13 @@ of ||e_bar|| toward 0, which the disturbance's forced response would floor).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
 from analysis.fuzzy import composite as C
+from analysis.simulation import disturbances as D
+from analysis.simulation.disturbances import of_params
 from analysis.fuzzy.inference import FuzzyParams, slope_at_origin
 from analysis.params import Params
 
@@ -124,25 +126,44 @@ def run_sweep(params: Params, radius: float, spec: SweepSpec | None = None,
     base = FuzzyParams() if base is None else base
     table = C.tabulate() if table is None else table
     x0 = comparison_states(params) if states is None else np.atleast_2d(states)
-    still = C.zero_disturbance(len(x0))
-    kw = dict(table=table, t_final=spec.t_final, dt=spec.dt)
-
-    def both(fp):
-        d = C.measures(C.simulate(params, fp, x0, radius, **kw), radius, spec.window)
-        s = C.measures(C.simulate(params, fp, x0, radius, disturbance=still, **kw),
-                       radius, spec.window)
-        return d, s
-
-    base_d, base_s = both(None)
     configs = spec.configs(base)
     if base not in configs:  # the base (e.g. a [fuzzy] section's choice) is always measured
         configs = (base,) + configs
-    runs = [both(fp) for fp in configs]
+    runs = _measured(params, (None,) + configs, x0, radius, spec, table)
+    base_d, base_s = runs[0]
+    runs = runs[1:]
     slopes = slope_at_origin()
     linear = np.array([C.linear_rate(params, fp, slopes) for fp in configs])
     base_linear = C.linear_rate(params, None, slopes)
     return SweepResult(spec, x0, configs, base_d, base_s, tuple(r[0] for r in runs),
                        tuple(r[1] for r in runs), linear, base_linear)
+
+
+CALL_ROWS = 512  # trajectories per kernel call: 8 chunks of 64 lanes, ~30 MB of samples
+
+
+def _rows(m: C.Measures, rows: slice) -> C.Measures:
+    return C.Measures(*(getattr(m, f.name)[rows] for f in fields(C.Measures)))
+
+
+def _measured(params: Params, fps, x0: np.ndarray, radius: float, spec: SweepSpec,
+              table) -> list:
+    """[(disturbed, undisturbed) Measures] per configuration of fps (None = feedback
+    only), from a few large kernel calls: each holds several configurations, each from
+    every state with the paper's disturbance and without one (CALL_ROWS trajectories)."""
+    n = len(x0)
+    both = D.concatenate([of_params(params, n), C.zero_disturbance(n)])
+    per_call = max(1, CALL_ROWS // (2 * n))
+    out = []
+    for start in range(0, len(fps), per_call):
+        group = fps[start:start + per_call]
+        tr = C.simulate_configs(params, group, np.concatenate([x0, x0]), radius, table=table,
+                                disturbance=D.concatenate([both] * len(group)),
+                                t_final=spec.t_final, dt=spec.dt)
+        m = C.measures(tr, radius, spec.window)
+        out += [(_rows(m, slice(2 * n * i, 2 * n * i + n)),
+                 _rows(m, slice(2 * n * i + n, 2 * n * (i + 1)))) for i in range(len(group))]
+    return out
 
 
 def depth_starts(params: Params, radius: float, offsets=(1.01, 1.2, 1.5)) -> list[dict]:

@@ -1,11 +1,24 @@
-"""Compiled batch kernel: a fixed-step explicit Runge-Kutta method (tableau passed in:
-classical RK4 by default, or DOP853's 8th-order weights) on the closed loop (61) + (21)
-(+ optional additive lookup-table term for (56)).  Private; call it through
-`analysis.simulation.core.simulate`, which validates shapes and wraps the outputs.
+"""Compiled batch kernel, vectorised across trajectories: a fixed-step explicit
+Runge-Kutta method (tableau passed in: classical RK4 by default, or DOP853's 8th-order
+weights) on the closed loop (61) + (21) (+ the lookup-table term of (56), the
+practical-implementation options), with the monitors of (41), (46), (47), (55)
+evaluated in the kernel. Private; call it through `analysis.simulation.core.simulate`.
 
-One trajectory per `prange` iteration, so a batch spreads over the cores. The
-integrated state is augmented with z1' = e1^2 and z2' = theta^2, so the two
-integrals of (49) are as accurate as the state (same order).
+Layout: structure of arrays. A chunk of LANES trajectories is one `prange` item (the
+chunks spread over the cores); inside a chunk every quantity is an array over the
+lanes and every arithmetic pass is an innermost loop over the lanes, without branches,
+so LLVM turns it into SIMD instructions (one lane per trajectory per vector slot).
+Domain exits are masks: a lane that leaves the domain is frozen and its outputs are
+recorded once, in a scalar pass that runs only on steps where some lane exits.
+
+Trigonometry: sin/cos of the pitch are rotated from the step's values by the stage
+increment (Taylor series for |delta| <= 0.05, libm in a scalar pass for the rare lanes
+beyond), and re-evaluated exactly every RESYNC steps; the reference and the
+disturbance sinusoids are rotated by precomputed angles, likewise resynchronised.
+
+`opts` (the practical options) and `table` (the lookup term) are None or arrays:
+numba compiles one specialisation per combination and prunes every `is not None`
+branch of the ones it does not need, so the plain Monte Carlo pays nothing for them.
 """
 from __future__ import annotations
 
@@ -20,40 +33,45 @@ COMPLETED, PITCH_SINGULAR, CONTROL_BOUND, NONFINITE = 0, 1, 2, 3
 (MON_SUP_D, MON_MAX_E1, MON_TAIL_E1, MON_TAIL_EBAR, MON_MAX_U, MON_MAX_X2, MON_SWITCH,
  MON_MAX_UA, MON_RMS_UA, MON_MAX_RATE) = range(10)
 N_MON = 10
+# rows of one Lyapunov reading (lyap input, per trajectory and reading)
+(LY_P00, LY_P01, LY_P02, LY_P11, LY_P12, LY_P22, LY_SD, LY_N2, LY_W2, LY_GROWTH55, LY_ALPHA,
+ LY_R) = range(12)
+N_LY = 12
+# columns of the lyap_out output: max V/(46), max dV/dt - (41), max |dV/dt| + |(41)|,
+# max ||e_bar||/(55) before the first entry into B_r
+LO_46, LO_41, LO_41_SCALE, LO_55 = range(4)
+N_LO = 4
 FAST = {"contract", "arcp", "nsz"}  # fused multiply-add, reciprocal; no nnan/ninf: exits test isfinite
 RESYNC = 64  # steps between exact re-evaluations of rotated sines and cosines
+TAYLOR_MAX = 0.05  # |delta| up to which the rotation's Taylor series is exact to rounding
+LANES = 64  # lanes per chunk: a compile-time constant, so every lane loop has a known trip count
+
+# The per-lane quantities of a chunk live in one flat array W, quantity q in
+# W[q : q + LANES] (q a multiple of LANES below): one base pointer and constant
+# offsets, so LLVM proves the lane loops free of aliasing and vectorises them without
+# runtime checks (with one numpy array per quantity it gives up past ~8 of them).
+_NAMES = ("c ia ib ck cp iap ibp kp g1 g2 g3 sig freq rfc rfs rad pcw lim rate act0 msamp "
+          "inve invde usc nstd0 nstd1 nstd2 y0 y1 y2 y3 y4 s2 c2 ys yc x2p dpc pcnext d0 u0 ua0 "
+          "supd alive code fuzzy fail flag cnt ksamp nz0 nz1 nz2 nsc ncc uhold dlt uaprev "
+          "issample tailsq tailn x1s x2s x3s ss cc dst acc0 acc1 acc2 acc3 acc4 lsup "
+          "norm0 term").split()
+(C_, IA, IB, CK, CP, IAP, IBP, KP, G1, G2, G3, SIG, FREQ, RFC, RFS, RAD, PCW, LIM, RATE, ACT0,
+ MSAMP, INVE, INVDE, USC, NSTD0, NSTD1, NSTD2, Y0, Y1, Y2, Y3, Y4, S2, C2, YS, YC, X2P, DPC,
+ PCNEXT, D0, U0, UA0, SUPD, ALIVE, CODE, FUZZY, FAIL, FLAG, CNT, KSAMP, NZ0, NZ1, NZ2, NSC, NCC,
+ UHOLD, DLT, UAPREV, ISSAMPLE, TAILSQ, TAILN, X1S, X2S, X3S, SS, CC, DST, ACC0, ACC1, ACC2, ACC3,
+ ACC4, LSUP, NORM0, TERM) = (LANES * i for i in range(len(_NAMES)))
+MON0 = LANES * len(_NAMES)          # N_MON monitor rows
+N_W = MON0 + LANES * N_MON
 
 
-@njit(cache=True, inline="always", fastmath=FAST)
-def _bilinear(e, de, grid_e, grid_de, table):
-    """Bilinear interpolation of table[i, j] on (grid_e[i], grid_de[j]), clamped at the edges."""
-    ne, nd = grid_e.shape[0], grid_de.shape[0]
-    e = min(max(e, grid_e[0]), grid_e[ne - 1])
-    de = min(max(de, grid_de[0]), grid_de[nd - 1])
-    i = np.searchsorted(grid_e, e) - 1
-    j = np.searchsorted(grid_de, de) - 1
-    i = min(max(i, 0), ne - 2)
-    j = min(max(j, 0), nd - 2)
-    se = (e - grid_e[i]) / (grid_e[i + 1] - grid_e[i])
-    sd = (de - grid_de[j]) / (grid_de[j + 1] - grid_de[j])
-    return ((1 - se) * (1 - sd) * table[i, j] + se * (1 - sd) * table[i + 1, j]
-            + (1 - se) * sd * table[i, j + 1] + se * sd * table[i + 1, j + 1])
-
-
-@njit(cache=True, inline="always", fastmath=FAST)
-def _sincos_shift(s, c, delta):
-    """(sin(x + delta), cos(x + delta)) from s = sin x, c = cos x.
-
-    For |delta| <= 0.05 Taylor series to delta^7 / delta^8 (truncation < 1e-17);
-    otherwise libm. A stage's pitch differs from the step's by h x3 / 2 or h x3.
-    """
-    if abs(delta) <= 0.05:
-        d2 = delta * delta
-        sd = delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)))
-        cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)))
-    else:
-        sd, cd = math.sin(delta), math.cos(delta)
-    return s * cd + c * sd, c * cd - s * sd
+@njit(cache=True, inline="always", fastmath=FAST, error_model="numpy")
+def _taylor_sc(delta):
+    """(sin delta, cos delta) by Taylor series to delta^7 / delta^8 (truncation < 1e-17
+    for |delta| <= 0.05); no branch, so it vectorises."""
+    d2 = delta * delta
+    sd = delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)))
+    cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)))
+    return sd, cd
 
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
@@ -91,516 +109,595 @@ def gaussian3(seed, traj, sample):
             r2 * math.cos(2.0 * math.pi * u4))
 
 
-@njit(cache=True, inline="always", fastmath=FAST)
-def _control(x1, x3, s2, c2, ys, yc, c, ia, ib, ck, g1, g2, g3, freq, fuzzy_on, grid_e,
-             grid_de, table):
-    """Eq. (21) for the vehicle (with (64b)-(64f)), plus the lookup-table term of (56).
-
-    s2, c2 = sin x2, cos x2; ys, yc = y_t and y_t'/freq; ck = L_g L_f^2 h / cos x2;
-    g_i = n_i / sigma^(4-i). Returns (u, e1, e2) with e2 = de1/dt.
-    """
-    w2 = freq * freq
-    e1 = x1 - ys
-    e2 = -c * s2 - freq * yc
-    e3 = -c * x3 * c2 + w2 * ys
-    lf3 = c * x3 * x3 * s2 - c * c2 * (x3 * ia + s2 * ib)
-    v = -w2 * freq * yc - g1 * e1 - g2 * e2 - g3 * e3
-    u = (v - lf3) / (ck * c2)
-    if fuzzy_on:
-        u += _bilinear(e1, e2, grid_e, grid_de, table)
-    return u, e1, e2, e3
+@njit(cache=True, inline="always")
+def _top(n):
+    """The largest power of 2 <= max(n - 2, 1): the first step of `_cell`'s search."""
+    top = 1
+    while 2 * top <= n - 2:
+        top *= 2
+    return top
 
 
-@njit(cache=True, parallel=True, fastmath=FAST)
-def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_width,
-              grid_e, grid_de, table, switch_radius, env, tab_a, tab_b, tab_c, t0, h, nsteps,
-              save_every, t_tail, cos_min, u_max, xs, us, ds, integ, reason, t_exit, x_exit,
-              n_valid, mon, env_ratio):
-    """Integrate every trajectory of the batch without practical options; outputs are
-    written in place (`integrate_practice` with the options; this plain kernel stays
-    as it was so that results without the options are unchanged bit for bit).
-
-    One function on purpose: numba keeps the per-trajectory state, the RK stage values
-    and the monitors in registers across the whole step loop only while they are locals
-    of one loop body; the right-hand side and the interpolation are already separate
-    `inline="always"` functions, and what remains is the bookkeeping of one step
-    (exits, monitors, samples), which reads and writes those locals.
-
-    Shapes (B trajectories, S = nsteps // save_every + 1 saved samples, J envelopes):
-    x0 (B,3); model (B,4) = (c, a, b, k) of (61); ctrl (B,4) = (n1, n2, n3, sigma);
-    ref (B,2) = (amplitude, frequency); sin_* (B,K); pc_val (B,M); pc_width (B,);
-    grid_e (Ne,), grid_de (Nd,), table (Ne,Nd); switch_radius (B,) (< 0: never);
-    env (B,J,4) = (a, b, c, f) of |e1(t)| <= a exp(-b t) + c sup_{s<=t} |theta(s)| + f;
-    tab_a (S,S), tab_b (S,), tab_c (S,): an explicit Runge-Kutta tableau (c_0 = 0);
-    t0: the start time (monitors, integrals and envelopes count from t0).
-    Outputs: xs (B,S,3), us (B,S), ds (B,S), integ (B,2), reason (B,), t_exit (B,),
-    x_exit (B,3), n_valid (B,), mon (B,N_MON), env_ratio (B,J).
-
-    Time functions (y_t and the sinusoids) are evaluated exactly every RESYNC steps,
-    rotated by precomputed angles c_s h for the stages and h between steps.
-    """
-    nb = x0.shape[0]
-    nj = env.shape[1]
-    nk = sin_amp.shape[1]
-    nm = pc_val.shape[1]
-    ns = tab_b.shape[0]
-    for b in prange(nb):
-        c, ia, ib, k = model[b, 0], 1.0 / model[b, 1], 1.0 / model[b, 2], model[b, 3]
-        sig = ctrl[b, 3]
-        g1, g2, g3 = ctrl[b, 0] / sig**3, ctrl[b, 1] / sig**2, ctrl[b, 2] / sig
-        ck = -c * k
-        amp, freq = ref[b, 0], ref[b, 1]
-        rf_c, rf_s = math.cos(freq * h), math.sin(freq * h)
-        st_c, st_s = np.empty(ns), np.empty(ns)      # reference rotated to stage times
-        dt_c, dt_s = np.empty((ns, nk)), np.empty((ns, nk))   # sinusoids at stage times
-        df_c, df_s = np.empty(nk), np.empty(nk)
-        sk, cs = np.empty(nk), np.empty(nk)
-        for s in range(ns):
-            st_c[s], st_s[s] = math.cos(freq * tab_c[s] * h), math.sin(freq * tab_c[s] * h)
-            for q in range(nk):
-                dt_c[s, q] = math.cos(sin_freq[b, q] * tab_c[s] * h)
-                dt_s[s, q] = math.sin(sin_freq[b, q] * tab_c[s] * h)
-        for q in range(nk):
-            df_c[q], df_s[q] = math.cos(sin_freq[b, q] * h), math.sin(sin_freq[b, q] * h)
-        decay = np.empty(nj)
-        cur = np.ones(nj)
-        for j in range(nj):
-            decay[j] = math.exp(-env[b, j, 1] * h)
-            env_ratio[b, j] = 0.0
-        y = np.empty(5)
-        y[0], y[1], y[2], y[3], y[4] = x0[b, 0], x0[b, 1], x0[b, 2], 0.0, 0.0
-        kk = np.empty((ns, 5))
-        z = np.empty(5)
-        fuzzy_on = False
-        rad = switch_radius[b]
-        sup_d = 0.0
-        for m in range(N_MON):
-            mon[b, m] = 0.0
-        mon[b, MON_SWITCH] = -1.0
-        tail_sq, tail_n, u_prev = 0.0, 0, 0.0
-        pcw = pc_width[b]
-        code = COMPLETED
-        t = 0.0
-        x2_prev = y[1]
-        s2, c2, ys, yc = 0.0, 1.0, 0.0, amp
-        isave = 0
-        n = 0
-        while True:
-            t = t0 + n * h
-            # time functions and pitch trigonometry at t_n: exact every RESYNC steps,
-            # otherwise rotated from t_{n-1} (rounding drift < RESYNC * 1e-16)
-            if n % RESYNC == 0:
-                s2, c2 = math.sin(y[1]), math.cos(y[1])
-                ys, yc = amp * math.sin(freq * t), amp * math.cos(freq * t)
-                for q in range(nk):
-                    sk[q] = math.sin(sin_freq[b, q] * t + sin_phase[b, q])
-                    cs[q] = math.cos(sin_freq[b, q] * t + sin_phase[b, q])
-            else:
-                s2, c2 = _sincos_shift(s2, c2, y[1] - x2_prev)
-                ys, yc = ys * rf_c + yc * rf_s, yc * rf_c - ys * rf_s
-                for q in range(nk):
-                    sk[q], cs[q] = (sk[q] * df_c[q] + cs[q] * df_s[q],
-                                    cs[q] * df_c[q] - sk[q] * df_s[q])
-            x2_prev = y[1]
-            d_pc = 0.0
-            if pcw > 0.0:
-                d_pc = pc_val[b, min(int((t + 0.5 * h) / pcw), nm - 1)]
-            d0 = d_pc
-            for q in range(nk):
-                d0 += sin_amp[b, q] * sk[q]
-            sup_d = max(sup_d, abs(d0))
-            # the state y at t_n is accepted: switch rule, control, monitors, samples
-            e1 = y[0] - ys
-            e2 = -c * s2 - freq * yc
-            e3 = -c * y[2] * c2 + freq * freq * ys
-            ebar = math.sqrt(e1 * e1 + (sig * e2) ** 2 + (sig * sig * e3) ** 2)
-            if rad >= 0.0 and not fuzzy_on and ebar <= rad:
-                fuzzy_on = True
-                mon[b, MON_SWITCH] = t
-            ok = abs(c2) >= cos_min
-            u0 = 0.0
-            if ok:
-                u0, _, _, _ = _control(y[0], y[2], s2, c2, ys, yc, c, ia, ib, ck, g1, g2, g3,
-                                       freq, fuzzy_on, grid_e, grid_de, table)
-                if not math.isfinite(u0):
-                    code = NONFINITE
-                elif abs(u0) > u_max:
-                    code = CONTROL_BOUND
-            else:
-                code = PITCH_SINGULAR
-            ae1 = abs(e1)
-            mon[b, MON_MAX_E1] = max(mon[b, MON_MAX_E1], ae1)
-            mon[b, MON_MAX_X2] = max(mon[b, MON_MAX_X2], abs(y[1]))
-            if code == COMPLETED:
-                mon[b, MON_MAX_U] = max(mon[b, MON_MAX_U], abs(u0))
-                if n > 0:
-                    mon[b, MON_MAX_RATE] = max(mon[b, MON_MAX_RATE], abs(u0 - u_prev) / h)
-                if t >= t_tail:
-                    tail_sq += u0 * u0
-                    tail_n += 1
-                u_prev = u0
-            if t >= t_tail and math.isfinite(ebar):
-                mon[b, MON_TAIL_E1] = max(mon[b, MON_TAIL_E1], ae1)
-                mon[b, MON_TAIL_EBAR] = max(mon[b, MON_TAIL_EBAR], ebar)
-            for j in range(nj):
-                den = env[b, j, 0] * cur[j] + env[b, j, 2] * sup_d + env[b, j, 3]
-                cur[j] *= decay[j]
-                if ae1 > 0.0:
-                    env_ratio[b, j] = max(env_ratio[b, j], ae1 / max(den, 1e-300))
-            if n % save_every == 0:
-                xs[b, isave, 0], xs[b, isave, 1], xs[b, isave, 2] = y[0], y[1], y[2]
-                us[b, isave] = u0 if code == COMPLETED else 0.0  # no control at an exit sample
-                ds[b, isave] = d0
-                isave += 1
-            if n == nsteps or code != COMPLETED:
-                break
-            # one Runge-Kutta step from t_n to t_n + h; stage 0 reuses (u0, d0)
-            for s in range(ns):
-                if s == 0:
-                    x1s, x2s, x3s = y[0], y[1], y[2]
-                    ss, cc = s2, c2
-                    u, d, yss = u0, d0, ys
-                else:
-                    x1s, x2s, x3s = y[0], y[1], y[2]
-                    for j in range(s):
-                        w = h * tab_a[s, j]
-                        if w != 0.0:
-                            x1s += w * kk[j, 0]
-                            x2s += w * kk[j, 1]
-                            x3s += w * kk[j, 2]
-                    ss, cc = _sincos_shift(s2, c2, x2s - y[1])
-                    if abs(cc) < cos_min or cc * c2 <= 0.0:  # near or across cos x2 = 0
-                        code = PITCH_SINGULAR
-                        break
-                    yss = ys * st_c[s] + yc * st_s[s]
-                    ycs = yc * st_c[s] - ys * st_s[s]
-                    u, _, _, _ = _control(x1s, x3s, ss, cc, yss, ycs, c, ia, ib, ck, g1, g2,
-                                          g3, freq, fuzzy_on, grid_e, grid_de, table)
-                    if not math.isfinite(u):
-                        code = NONFINITE
-                        break
-                    if abs(u) > u_max:
-                        code = CONTROL_BOUND
-                        break
-                    d = d_pc
-                    for q in range(nk):
-                        d += sin_amp[b, q] * (sk[q] * dt_c[s, q] + cs[q] * dt_s[s, q])
-                    sup_d = max(sup_d, abs(d))
-                es1 = x1s - yss
-                kk[s, 0] = -c * ss
-                kk[s, 1] = x3s
-                kk[s, 2] = x3s * ia + ss * ib + k * u + d
-                kk[s, 3] = es1 * es1
-                kk[s, 4] = d * d
-            if code != COMPLETED:
-                break
-            finite = True
-            for i in range(5):
-                acc = 0.0
-                for s in range(ns):
-                    acc += tab_b[s] * kk[s, i]
-                z[i] = y[i] + h * acc
-                if not math.isfinite(z[i]):
-                    finite = False
-            if not finite:
-                code = NONFINITE
-                break
-            _, cn = _sincos_shift(s2, c2, z[1] - y[1])
-            if abs(cn) < cos_min or cn * c2 <= 0.0:  # the step ends near or across cos x2 = 0
-                code = PITCH_SINGULAR
-                break
-            for i in range(5):
-                y[i] = z[i]
-            n += 1
-        reason[b] = code
-        t_exit[b] = t
-        n_valid[b] = isave
-        for i in range(3):
-            x_exit[b, i] = y[i]
-        integ[b, 0], integ[b, 1] = y[3], y[4]
-        mon[b, MON_SUP_D] = sup_d
-        mon[b, MON_MAX_UA] = mon[b, MON_MAX_U]
-        mon[b, MON_RMS_UA] = math.sqrt(tail_sq / tail_n) if tail_n > 0 else 0.0
-        # hold the last accepted sample so no slot is left uninitialised
-        for s in range(isave, xs.shape[1]):
-            for i in range(3):
-                xs[b, s, i] = xs[b, isave - 1, i]
-            us[b, s] = us[b, isave - 1]
-            ds[b, s] = ds[b, isave - 1]
+@njit(cache=True, inline="always", fastmath=FAST, error_model="numpy")
+def _cell(x, grid, top):
+    """The largest i <= len(grid) - 2 with grid[i] < x (0 if none), as searchsorted - 1
+    clamped, by a branch-free binary search (so the lanes vectorise, with gathers)."""
+    n = grid.shape[0]
+    i = 0
+    step = top
+    while step > 0:
+        ci = min(i + step, n - 2)
+        i = ci if grid[ci] < x else i
+        step >>= 1
+    return i
 
 
-@njit(cache=True, parallel=True, fastmath=FAST)
-def integrate_practice(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_width,
-              grid_e, grid_de, table, switch_radius, env, opts, tab_a, tab_b, tab_c, t0, h, nsteps, save_every, t_tail, cos_min,
-              u_max, xs, us, uas, ds, integ, reason, t_exit, x_exit, n_valid, mon, env_ratio):
-    """Integrate every trajectory of the batch; outputs are written in place.
+@njit(cache=True, inline="always", fastmath=FAST, error_model="numpy")
+def _table_term(e, de, grid_e, grid_de, table, top_e, top_de):
+    """Bilinear interpolation of table[i, j] on (grid_e[i], grid_de[j]) at (e, de),
+    clamped at the edges (the kernel's lookup term of (56))."""
+    ne, nd = grid_e.shape[0], grid_de.shape[0]
+    e = min(max(e, grid_e[0]), grid_e[ne - 1])
+    de = min(max(de, grid_de[0]), grid_de[nd - 1])
+    i = _cell(e, grid_e, top_e)
+    j = _cell(de, grid_de, top_de)
+    se = (e - grid_e[i]) / (grid_e[i + 1] - grid_e[i])
+    sd = (de - grid_de[j]) / (grid_de[j + 1] - grid_de[j])
+    return ((1 - se) * (1 - sd) * table[i, j] + se * (1 - sd) * table[i + 1, j]
+            + (1 - se) * sd * table[i, j + 1] + se * sd * table[i + 1, j + 1])
 
-    One function on purpose: numba keeps the per-trajectory state, the RK stage values
-    and the monitors in registers across the whole step loop only while they are locals
-    of one loop body; the right-hand side and the interpolation are already separate
-    `inline="always"` functions, and what remains is the bookkeeping of one step
-    (exits, monitors, samples), which reads and writes those locals.
 
-    Shapes (B trajectories, S = nsteps // save_every + 1 saved samples, J envelopes):
-    x0 (B,3); model (B,4) = (c, a, b, k) of (61) as the controller knows them; ctrl (B,4) = (n1, n2,
-    n3, sigma); ref (B,2) = (amplitude, frequency); sin_* (B,K); pc_val (B,M); pc_width
-    (B,); grid_e (Ne,), grid_de (Nd,), table (Ne,Nd); switch_radius (B,) (< 0: never);
-    env (B,J,4) = (a, b, c, f) of |e1(t)| <= a exp(-b t) + c sup_{s<=t} |theta(s)| + f;
-    opts: (plant (B,4) the coefficients of the plant that is integrated, act (B,3) = (limit,
-    rate, initial) of the actuator (inf: none; initial NaN: the clipped initial
-    command), sample_every (B,) steps per control sample (0: continuous), noise_std
-    (B,3), noise_seed uint64); tab_a (S,S), tab_b (S,), tab_c (S,): an
-    explicit Runge-Kutta tableau (c_0 = 0); t0: the start time (monitors, integrals,
-    envelopes and control samples count from t0).
+@njit(cache=True, parallel=True, error_model="numpy")
+def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_width, table,
+              switch_radius, env, lyap, opts, tab_a, tab_b, tab_c, t0, h, nsteps,
+              save_every, mon_every, t_tail, cos_min, u_max, tol, xs, us, uas, ds, integ,
+              reason, t_exit, x_exit, n_valid, mon, env_ratio, lyap_out):
+    """Integrate every trajectory of the batch, LANES at a time; outputs in place.
+
+    Shapes (B trajectories, S = nsteps // save_every + 1 saved samples, J envelopes,
+    R Lyapunov readings): x0 (B,3); model (B,4) = (c, a, b, k) of (61) as the controller
+    knows them; ctrl (B,4) = (n1, n2, n3, sigma); ref (B,2) = (amplitude, frequency);
+    sin_* (B,K); pc_val (B,M); pc_width (B,); table None or (grid_e (Ne,), grid_de (Nd,),
+    values (Ne,Nd), scale (B,3) = (e, de, u) scales: u_table = u * bilinear(e1 / e, de1 /
+    de)); switch_radius (B,) (< 0: never); env (B,J,4) = (a, b, c, f) of |e1(t)| <=
+    a exp(-b t) + c sup_{s<=t} |theta(s)| + f; lyap (B,R,N_LY) the readings of (41), (46),
+    (55) (rows LY_*), checked every mon_every steps; opts None or (plant (B,4), act (B,3)
+    = (limit, rate, initial), sample_every (B,), noise_std (B,3), noise_seed uint64) (see
+    `core`); tab_a (S,S), tab_b (S,), tab_c (S,): an explicit Runge-Kutta tableau (c_0 =
+    0, at most MAX_STAGES stages); t0: the start time (monitors, integrals, envelopes and
+    control samples count from t0); tol: the state tolerance granted to (46) and (55).
     Outputs: xs (B,S,3), us (B,S) command, uas (B,S) applied angle, ds (B,S), integ
     (B,2), reason (B,), t_exit (B,), x_exit (B,3), n_valid (B,), mon (B,N_MON),
-    env_ratio (B,J).
-
-    Time functions (y_t and the sinusoids) are evaluated exactly every RESYNC steps,
-    rotated by precomputed angles c_s h for the stages and h between steps.
-
-    Actuator: the applied angle is clip(command, +-limit); with a finite rate it is an
-    extra state delta_n at the step ends, delta_n = delta_{n-1} + clip(target_n -
-    delta_{n-1}, +-rate h), and at a stage of the step from t_n, delta_n + clip(target
-    - delta_n, +-rate c_s h) (target: the clipped command there), so |d delta/dt| <=
-    rate and a limiter that never binds changes nothing. Sampled data: the command is
-    computed at the steps n = k sample_every from the measured state and held.
+    env_ratio (B,J), lyap_out (B,R,N_LO).
     """
     nb = x0.shape[0]
+    for ch in prange((nb + LANES - 1) // LANES):
+        _chunk(ch * LANES, min(LANES, nb - ch * LANES), x0, model, ctrl, ref, sin_amp,
+               sin_freq, sin_phase, pc_val, pc_width, table, switch_radius, env, lyap, opts,
+               tab_a, tab_b, tab_c, t0, h, nsteps, save_every, mon_every, t_tail, cos_min,
+               u_max, tol, xs, us, uas, ds, integ, reason, t_exit, x_exit, n_valid, mon,
+               env_ratio, lyap_out)
+
+
+@njit(cache=True, fastmath=FAST, error_model="numpy")
+def _chunk(first, used, x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val,
+           pc_width, table, switch_radius, env, lyap, opts, tab_a, tab_b, tab_c, t0, h,
+           nsteps, save_every, mon_every, t_tail, cos_min, u_max, tol, xs, us, uas, ds,
+           integ, reason, t_exit, x_exit, n_valid, mon, env_ratio, lyap_out):
+    """Trajectories first .. first + used - 1 as the lanes 0 .. used - 1 of one chunk
+    (lanes >= used repeat the first trajectory, dead from the start)."""
+    L = LANES
     nj = env.shape[1]
+    nr = lyap.shape[1]
     nk = sin_amp.shape[1]
     nm = pc_val.shape[1]
     ns = tab_b.shape[0]
-    for b in prange(nb):
-        c, ia, ib, k = model[b, 0], 1.0 / model[b, 1], 1.0 / model[b, 2], model[b, 3]
-        plant, act, sample_every, noise_std, noise_seed = opts
-        cp, iap, ibp, kp = plant[b, 0], 1.0 / plant[b, 1], 1.0 / plant[b, 2], plant[b, 3]
-        lim, rate, act0 = act[b, 0], act[b, 1], act[b, 2]
-        msamp = sample_every[b]
-        ns0, ns1, ns2 = noise_std[b, 0], noise_std[b, 1], noise_std[b, 2]
-        rate_on = rate < math.inf
-        noise_on = ns0 != 0.0 or ns1 != 0.0 or ns2 != 0.0
-        sig = ctrl[b, 3]
-        g1, g2, g3 = ctrl[b, 0] / sig**3, ctrl[b, 1] / sig**2, ctrl[b, 2] / sig
-        ck = -c * k
-        amp, freq = ref[b, 0], ref[b, 1]
-        rf_c, rf_s = math.cos(freq * h), math.sin(freq * h)
-        st_c, st_s = np.empty(ns), np.empty(ns)      # reference rotated to stage times
-        dt_c, dt_s = np.empty((ns, nk)), np.empty((ns, nk))   # sinusoids at stage times
-        df_c, df_s = np.empty(nk), np.empty(nk)
-        sk, cs = np.empty(nk), np.empty(nk)
-        for s in range(ns):
-            st_c[s], st_s[s] = math.cos(freq * tab_c[s] * h), math.sin(freq * tab_c[s] * h)
+    W = np.zeros(N_W)
+    row = np.empty(L, dtype=np.int64)
+    for l in range(L):
+        row[l] = first + (l if l < used else 0)
+    # per-lane constants; the groups of variable size (sinusoids, envelopes, readings,
+    # stage offsets) in their own arrays, read in their own small loops
+    st_c, st_s = np.empty((ns, L)), np.empty((ns, L))          # reference at stage times
+    s_amp = np.empty((nk, L))
+    df_c, df_s = np.empty((nk, L)), np.empty((nk, L))          # sinusoids: one step
+    dt_c, dt_s = np.empty((ns, nk, L)), np.empty((ns, nk, L))  # sinusoids: stage offsets
+    sk, cs = np.empty((nk, L)), np.empty((nk, L))
+    decay, env_a, env_c, env_f = (np.empty((nj, L)), np.empty((nj, L)), np.empty((nj, L)),
+                                  np.empty((nj, L)))
+    cur, eratio = np.ones((nj, L)), np.zeros((nj, L))
+    env_den = np.empty(L)
+    ly = np.empty((nr, N_LY, L))
+    ly_decay46, ly_decay55 = np.empty((nr, L)), np.empty((nr, L))
+    v0, cur46, cur55 = np.zeros((nr, L)), np.ones((nr, L)), np.ones((nr, L))
+    outside = np.ones((nr, L))
+    lo = np.zeros((nr, N_LO, L))
+    kk = np.empty((ns, 5, L))   # the stage derivatives (x1, x2, x3, e1^2, theta^2)
+    for l in range(L):
+        b = row[l]
+        W[C_ + l], W[IA + l], W[IB + l] = model[b, 0], 1.0 / model[b, 1], 1.0 / model[b, 2]
+        W[CK + l] = -model[b, 0] * model[b, 3]
+        W[CP + l], W[IAP + l], W[IBP + l], W[KP + l] = W[C_ + l], W[IA + l], W[IB + l], model[b, 3]
+        sg = ctrl[b, 3]
+        W[SIG + l] = sg
+        W[G1 + l], W[G2 + l], W[G3 + l] = ctrl[b, 0] / sg**3, ctrl[b, 1] / sg**2, ctrl[b, 2] / sg
+        w = ref[b, 1]
+        W[FREQ + l] = w
+        W[RFC + l], W[RFS + l] = math.cos(w * h), math.sin(w * h)
+        W[RAD + l], W[PCW + l] = switch_radius[b], pc_width[b]
+        W[LIM + l], W[RATE + l], W[ACT0 + l] = np.inf, np.inf, np.nan
+        W[INVE + l], W[INVDE + l] = 1.0, 1.0
+        W[Y0 + l], W[Y1 + l], W[Y2 + l] = x0[b, 0], x0[b, 1], x0[b, 2]
+        W[ALIVE + l] = 1.0 if l < used else 0.0
+        W[NCC + l] = 1.0
+        W[ISSAMPLE + l] = 1.0
+        W[PCNEXT + l] = np.inf
+        W[MON0 + MON_SWITCH * L + l] = -1.0
+        for si in range(ns):
+            st_c[si, l] = math.cos(w * tab_c[si] * h)
+            st_s[si, l] = math.sin(w * tab_c[si] * h)
             for q in range(nk):
-                dt_c[s, q] = math.cos(sin_freq[b, q] * tab_c[s] * h)
-                dt_s[s, q] = math.sin(sin_freq[b, q] * tab_c[s] * h)
+                dt_c[si, q, l] = math.cos(sin_freq[b, q] * tab_c[si] * h)
+                dt_s[si, q, l] = math.sin(sin_freq[b, q] * tab_c[si] * h)
         for q in range(nk):
-            df_c[q], df_s[q] = math.cos(sin_freq[b, q] * h), math.sin(sin_freq[b, q] * h)
-        decay = np.empty(nj)
-        cur = np.ones(nj)
+            s_amp[q, l] = sin_amp[b, q]
+            df_c[q, l], df_s[q, l] = math.cos(sin_freq[b, q] * h), math.sin(sin_freq[b, q] * h)
         for j in range(nj):
-            decay[j] = math.exp(-env[b, j, 1] * h)
-            env_ratio[b, j] = 0.0
-        y = np.empty(5)
-        y[0], y[1], y[2], y[3], y[4] = x0[b, 0], x0[b, 1], x0[b, 2], 0.0, 0.0
-        kk = np.empty((ns, 5))
-        z = np.empty(5)
-        fuzzy_on = False
-        rad = switch_radius[b]
-        sup_d = 0.0
-        for m in range(N_MON):
-            mon[b, m] = 0.0
-        mon[b, MON_SWITCH] = -1.0
-        tail_sq, tail_n = 0.0, 0
-        pcw = pc_width[b]
-        code = COMPLETED
-        t = 0.0
-        x2_prev = y[1]
-        s2, c2, ys, yc = 0.0, 1.0, 0.0, amp
-        nz0, nz1, nz2 = 0.0, 0.0, 0.0     # measurement noise of the current sample
-        u_hold = 0.0                      # the sampled-data command being held
-        dlt = 0.0                         # the rate-limited applied angle at t_n
-        ua_prev = 0.0
-        isave = 0
-        n = 0
-        while True:
-            t = t0 + n * h
-            # time functions and pitch trigonometry at t_n: exact every RESYNC steps,
-            # otherwise rotated from t_{n-1} (rounding drift < RESYNC * 1e-16)
-            if n % RESYNC == 0:
-                s2, c2 = math.sin(y[1]), math.cos(y[1])
-                ys, yc = amp * math.sin(freq * t), amp * math.cos(freq * t)
+            decay[j, l] = math.exp(-env[b, j, 1] * h)
+            env_a[j, l], env_c[j, l], env_f[j, l] = env[b, j, 0], env[b, j, 2], env[b, j, 3]
+        for r in range(nr):
+            for p in range(N_LY):
+                ly[r, p, l] = lyap[b, r, p]
+            ly_decay46[r, l] = math.exp(-lyap[b, r, LY_N2] / lyap[b, r, LY_W2] * mon_every * h)
+            ly_decay55[r, l] = math.exp(-0.5 * lyap[b, r, LY_ALPHA] * mon_every * h)
+    for r in range(nr):
+        for l in range(L):
+            lo[r, LO_41, l] = -np.inf
+    amp = np.empty(L)
+    for l in range(L):
+        amp[l] = ref[row[l], 0]
+    # practical options (pruned when opts is None)
+    noise_seed = np.uint64(0)
+    noise_on = False
+    if opts is not None:
+        plant, act, sample_every, noise_std, noise_seed = opts
+        for l in range(L):
+            b = row[l]
+            W[CP + l], W[IAP + l] = plant[b, 0], 1.0 / plant[b, 1]
+            W[IBP + l], W[KP + l] = 1.0 / plant[b, 2], plant[b, 3]
+            W[LIM + l], W[RATE + l], W[ACT0 + l] = act[b, 0], act[b, 1], act[b, 2]
+            W[MSAMP + l] = sample_every[b]
+            W[NSTD0 + l], W[NSTD1 + l], W[NSTD2 + l] = noise_std[b, 0], noise_std[b, 1], noise_std[b, 2]
+            noise_on = noise_on or noise_std[b, 0] != 0.0 or noise_std[b, 1] != 0.0 \
+                or noise_std[b, 2] != 0.0
+    # lookup table (pruned when table is None)
+    top_e, top_de = 0, 0
+    if table is not None:
+        grid_e, grid_de, values, scale = table
+        for l in range(L):
+            b = row[l]
+            W[INVE + l], W[INVDE + l], W[USC + l] = 1.0 / scale[b, 0], 1.0 / scale[b, 1], scale[b, 2]
+        top_e, top_de = _top(grid_e.shape[0]), _top(grid_de.shape[0])
+    b_0 = tab_b[0]
+    isave = 0
+    n = 0
+    n_alive = used
+    while True:
+        t = t0 + n * h
+        # time functions and pitch trigonometry at t_n
+        if n % RESYNC == 0:
+            for l in range(L):
+                W[S2 + l], W[C2 + l] = math.sin(W[Y1 + l]), math.cos(W[Y1 + l])
+                W[YS + l], W[YC + l] = amp[l] * math.sin(W[FREQ + l] * t), amp[l] * math.cos(W[FREQ + l] * t)
                 for q in range(nk):
-                    sk[q] = math.sin(sin_freq[b, q] * t + sin_phase[b, q])
-                    cs[q] = math.cos(sin_freq[b, q] * t + sin_phase[b, q])
-            else:
-                s2, c2 = _sincos_shift(s2, c2, y[1] - x2_prev)
-                ys, yc = ys * rf_c + yc * rf_s, yc * rf_c - ys * rf_s
-                for q in range(nk):
-                    sk[q], cs[q] = (sk[q] * df_c[q] + cs[q] * df_s[q],
-                                    cs[q] * df_c[q] - sk[q] * df_s[q])
-            x2_prev = y[1]
-            d_pc = 0.0
-            if pcw > 0.0:
-                d_pc = pc_val[b, min(int((t + 0.5 * h) / pcw), nm - 1)]
-            d0 = d_pc
+                    ph = sin_freq[row[l], q] * t + sin_phase[row[l], q]
+                    sk[q, l], cs[q, l] = math.sin(ph), math.cos(ph)
+        else:
+            nbig = 0
+            for l in range(L):
+                delta = W[Y1 + l] - W[X2P + l]
+                sd, cd = _taylor_sc(delta)
+                a_s, a_c = W[S2 + l], W[C2 + l]
+                W[S2 + l], W[C2 + l] = a_s * cd + a_c * sd, a_c * cd - a_s * sd
+                big = abs(delta) > TAYLOR_MAX
+                W[FLAG + l] = 1.0 if big else 0.0
+                nbig += 1 if big else 0
+                a_y, a_yc = W[YS + l], W[YC + l]
+                W[YS + l] = a_y * W[RFC + l] + a_yc * W[RFS + l]
+                W[YC + l] = a_yc * W[RFC + l] - a_y * W[RFS + l]
+            if nbig > 0:
+                for l in range(L):
+                    if W[FLAG + l] != 0.0:
+                        W[S2 + l], W[C2 + l] = math.sin(W[Y1 + l]), math.cos(W[Y1 + l])
             for q in range(nk):
-                d0 += sin_amp[b, q] * sk[q]
-            sup_d = max(sup_d, abs(d0))
-            # the state y at t_n is accepted: switch rule, control, monitors, samples
-            e1 = y[0] - ys
-            e2 = -c * s2 - freq * yc
-            e3 = -c * y[2] * c2 + freq * freq * ys
-            ebar = math.sqrt(e1 * e1 + (sig * e2) ** 2 + (sig * sig * e3) ** 2)
-            sample = msamp == 0 or n % msamp == 0
-            # what the controller sees: the measured state (the true one without noise)
-            xm0, xm2, s2m, c2m, ebar_m = y[0], y[2], s2, c2, ebar
+                for l in range(L):
+                    a_s, a_c = sk[q, l], cs[q, l]
+                    sk[q, l] = a_s * df_c[q, l] + a_c * df_s[q, l]
+                    cs[q, l] = a_c * df_c[q, l] - a_s * df_s[q, l]
+        for l in range(L):
+            W[X2P + l] = W[Y1 + l]
+        if nm > 0:  # the piecewise-constant part: re-read only where its index moves
+            tm = t + 0.5 * h
+            moved = 0
+            for l in range(L):
+                moved += 1 if tm >= W[PCNEXT + l] else 0
+            if moved > 0 or n == 0:
+                for l in range(L):
+                    pw = W[PCW + l]
+                    if pw > 0.0 and (n == 0 or tm >= W[PCNEXT + l]):
+                        k_pc = min(int(tm / pw), nm - 1)
+                        W[DPC + l] = pc_val[row[l], k_pc]
+                        W[PCNEXT + l] = (k_pc + 1) * pw if k_pc < nm - 1 else np.inf
+        for l in range(L):
+            W[D0 + l] = W[DPC + l]
+        for q in range(nk):
+            for l in range(L):
+                W[D0 + l] += s_amp[q, l] * sk[q, l]
+        # measurement noise of this control sample (options only)
+        if opts is not None:
+            for l in range(L):
+                W[ISSAMPLE + l] = 1.0 if W[MSAMP + l] == 0.0 or W[CNT + l] == 0.0 else 0.0
             if noise_on:
-                if sample:
-                    g0, g1n, g2n = gaussian3(noise_seed, b, n if msamp == 0 else n // msamp)
-                    nz0, nz1, nz2 = ns0 * g0, ns1 * g1n, ns2 * g2n
-                xm0, xm2 = y[0] + nz0, y[2] + nz2
-                s2m, c2m = _sincos_shift(s2, c2, nz1)
-                em1 = xm0 - ys
-                em2 = -c * s2m - freq * yc
-                em3 = -c * xm2 * c2m + freq * freq * ys
-                ebar_m = math.sqrt(em1 * em1 + (sig * em2) ** 2 + (sig * sig * em3) ** 2)
-            if rad >= 0.0 and not fuzzy_on and ebar_m <= rad:
-                fuzzy_on = True
-                mon[b, MON_SWITCH] = t
-            ok = abs(c2) >= cos_min
-            ok = ok and abs(c2m) >= cos_min
-            u0 = u_hold
-            if not ok:
-                code = PITCH_SINGULAR
-            elif sample:
-                u0, _, _, _ = _control(xm0, xm2, s2m, c2m, ys, yc, c, ia, ib, ck, g1, g2, g3,
-                                       freq, fuzzy_on, grid_e, grid_de, table)
-                if not math.isfinite(u0):
-                    code = NONFINITE
-                elif abs(u0) > u_max:
-                    code = CONTROL_BOUND
-                u_hold = u0
-            ua0 = min(max(u0, -lim), lim)
-            if rate_on:
-                if n == 0:
-                    dlt = ua0 if math.isnan(act0) else act0
-                else:
-                    dlt += min(max(ua0 - dlt, -rate * h), rate * h)
-                ua0 = dlt
+                for l in range(L):
+                    if W[ISSAMPLE + l] != 0.0 and W[ALIVE + l] != 0.0:
+                        k_n = n if W[MSAMP + l] == 0.0 else int(W[KSAMP + l])
+                        g_a, g_b, g_c = gaussian3(noise_seed, row[l], k_n)
+                        W[NZ0 + l] = W[NSTD0 + l] * g_a
+                        W[NZ1 + l] = W[NSTD1 + l] * g_b
+                        W[NZ2 + l] = W[NSTD2 + l] * g_c
+                        W[NSC + l], W[NCC + l] = math.sin(W[NZ1 + l]), math.cos(W[NZ1 + l])
+        if table is not None:  # the lookup term at the measured state, in its own pass
+            for l in range(L):
+                sm, xm0 = W[S2 + l], W[Y0 + l]
+                if opts is not None:
+                    xm0 = xm0 + W[NZ0 + l]
+                    sm = W[S2 + l] * W[NCC + l] + W[C2 + l] * W[NSC + l]
+                f1 = xm0 - W[YS + l]
+                f2 = -W[C_ + l] * sm - W[FREQ + l] * W[YC + l]
+                W[TERM + l] = W[USC + l] * _table_term(f1 * W[INVE + l], f2 * W[INVDE + l],
+                                                       grid_e, grid_de, values, top_e, top_de)
+        # the state at t_n is accepted: switch rule, control, exits, monitors
+        n_exit = 0
+        for l in range(L):
+            al = W[ALIVE + l] != 0.0
+            c, fr, sg = W[C_ + l], W[FREQ + l], W[SIG + l]
+            y0, y1, y2, s2, c2, ys, yc = (W[Y0 + l], W[Y1 + l], W[Y2 + l], W[S2 + l], W[C2 + l],
+                                          W[YS + l], W[YC + l])
+            d0 = W[D0 + l]
+            W[SUPD + l] = max(W[SUPD + l], abs(d0)) if al else W[SUPD + l]
+            e1 = y0 - ys
+            e2 = -c * s2 - fr * yc
+            e3 = -c * y2 * c2 + fr * fr * ys
+            ebar2 = e1 * e1 + (sg * e2) ** 2 + (sg * sg * e3) ** 2   # ||e_bar||^2: no sqrt per step
+            xm0, xm2, sm, cm, ebar_m2 = y0, y2, s2, c2, ebar2
+            if opts is not None:
+                xm0, xm2 = y0 + W[NZ0 + l], y2 + W[NZ2 + l]
+                sm = s2 * W[NCC + l] + c2 * W[NSC + l]
+                cm = c2 * W[NCC + l] - s2 * W[NSC + l]
+                m1 = xm0 - ys
+                m2 = -c * sm - fr * yc
+                m3 = -c * xm2 * cm + fr * fr * ys
+                ebar_m2 = m1 * m1 + (sg * m2) ** 2 + (sg * sg * m3) ** 2
+            fz = W[FUZZY + l] != 0.0
+            rd = W[RAD + l]
+            switch = al and rd >= 0.0 and not fz and ebar_m2 <= rd * rd
+            fz = fz or switch
+            W[FUZZY + l] = 1.0 if fz else 0.0
+            W[MON0 + MON_SWITCH * L + l] = t if switch else W[MON0 + MON_SWITCH * L + l]
+            # (21) at the measured state; the lookup term of (56) once switched on
+            f1 = xm0 - ys
+            f2 = -c * sm - fr * yc
+            f3 = -c * xm2 * cm + fr * fr * ys
+            lf3 = c * xm2 * xm2 * sm - c * cm * (xm2 * W[IA + l] + sm * W[IB + l])
+            v = -fr * fr * fr * yc - W[G1 + l] * f1 - W[G2 + l] * f2 - W[G3 + l] * f3
+            u = (v - lf3) / (W[CK + l] * cm)
+            if table is not None:
+                u = u + W[TERM + l] if fz else u
+            ok = abs(c2) >= cos_min and abs(cm) >= cos_min
+            if opts is not None:
+                u = u if W[ISSAMPLE + l] != 0.0 else W[UHOLD + l]
+            cd0 = (PITCH_SINGULAR if not ok else NONFINITE if not math.isfinite(u) else
+                   CONTROL_BOUND if abs(u) > u_max else COMPLETED)
+            W[U0 + l] = u
+            ua = u
+            if opts is not None:
+                W[UHOLD + l] = u
+                ua = min(max(u, -W[LIM + l]), W[LIM + l])
+                rt = W[RATE + l]
+                if rt < np.inf:
+                    first_dlt = W[ACT0 + l] if not math.isnan(W[ACT0 + l]) else ua
+                    nxt = W[DLT + l] + min(max(ua - W[DLT + l], -rt * h), rt * h)
+                    ua = first_dlt if n == 0 else nxt
+                    W[DLT + l] = ua
+            W[UA0 + l] = ua
+            W[CODE + l] = cd0 if al else W[CODE + l]
+            n_exit += 1 if al and cd0 != COMPLETED else 0
+            # monitors at t_n
             ae1 = abs(e1)
-            mon[b, MON_MAX_E1] = max(mon[b, MON_MAX_E1], ae1)
-            mon[b, MON_MAX_X2] = max(mon[b, MON_MAX_X2], abs(y[1]))
-            if code == COMPLETED:
-                mon[b, MON_MAX_U] = max(mon[b, MON_MAX_U], abs(u0))
-                mon[b, MON_MAX_UA] = max(mon[b, MON_MAX_UA], abs(ua0))
-                if n > 0:
-                    mon[b, MON_MAX_RATE] = max(mon[b, MON_MAX_RATE], abs(ua0 - ua_prev) / h)
-                if t >= t_tail:
-                    tail_sq += ua0 * ua0
-                    tail_n += 1
-                ua_prev = ua0
-            if t >= t_tail and math.isfinite(ebar):
-                mon[b, MON_TAIL_E1] = max(mon[b, MON_TAIL_E1], ae1)
-                mon[b, MON_TAIL_EBAR] = max(mon[b, MON_TAIL_EBAR], ebar)
-            for j in range(nj):
-                den = env[b, j, 0] * cur[j] + env[b, j, 2] * sup_d + env[b, j, 3]
-                cur[j] *= decay[j]
-                if ae1 > 0.0:
-                    env_ratio[b, j] = max(env_ratio[b, j], ae1 / max(den, 1e-300))
-            if n % save_every == 0:
-                xs[b, isave, 0], xs[b, isave, 1], xs[b, isave, 2] = y[0], y[1], y[2]
-                us[b, isave] = u0 if code == COMPLETED else 0.0  # no control at an exit sample
-                uas[b, isave] = ua0 if code == COMPLETED else 0.0
-                ds[b, isave] = d0
-                isave += 1
-            if n == nsteps or code != COMPLETED:
-                break
-            # one Runge-Kutta step from t_n to t_n + h; stage 0 reuses (u0, d0)
-            for s in range(ns):
-                if s == 0:
-                    x1s, x2s, x3s = y[0], y[1], y[2]
-                    ss, cc = s2, c2
-                    u, d, yss = ua0, d0, ys
-                else:
-                    x1s, x2s, x3s = y[0], y[1], y[2]
-                    for j in range(s):
-                        w = h * tab_a[s, j]
-                        if w != 0.0:
-                            x1s += w * kk[j, 0]
-                            x2s += w * kk[j, 1]
-                            x3s += w * kk[j, 2]
-                    ss, cc = _sincos_shift(s2, c2, x2s - y[1])
-                    if abs(cc) < cos_min or cc * c2 <= 0.0:  # near or across cos x2 = 0
-                        code = PITCH_SINGULAR
-                        break
-                    yss = ys * st_c[s] + yc * st_s[s]
-                    ycs = yc * st_c[s] - ys * st_s[s]
-                    u = u_hold
-                    if msamp == 0:
-                        if noise_on:
-                            ssm, ccm = _sincos_shift(ss, cc, nz1)
-                            if abs(ccm) < cos_min or ccm * c2m <= 0.0:
-                                code = PITCH_SINGULAR
-                                break
-                            u, _, _, _ = _control(x1s + nz0, x3s + nz2, ssm, ccm, yss, ycs, c,
-                                                  ia, ib, ck, g1, g2, g3, freq, fuzzy_on,
-                                                  grid_e, grid_de, table)
-                        else:
-                            u, _, _, _ = _control(x1s, x3s, ss, cc, yss, ycs, c, ia, ib, ck,
-                                                  g1, g2, g3, freq, fuzzy_on, grid_e, grid_de,
-                                                  table)
-                        if not math.isfinite(u):
-                            code = NONFINITE
-                            break
-                        if abs(u) > u_max:
-                            code = CONTROL_BOUND
-                            break
-                    u = min(max(u, -lim), lim)
-                    if rate_on:
-                        u = dlt + min(max(u - dlt, -rate * tab_c[s] * h), rate * tab_c[s] * h)
-                    d = d_pc
-                    for q in range(nk):
-                        d += sin_amp[b, q] * (sk[q] * dt_c[s, q] + cs[q] * dt_s[s, q])
-                    sup_d = max(sup_d, abs(d))
-                es1 = x1s - yss
-                kk[s, 0] = -cp * ss
-                kk[s, 1] = x3s
-                kk[s, 2] = x3s * iap + ss * ibp + kp * u + d
-                kk[s, 3] = es1 * es1
-                kk[s, 4] = d * d
-            if code != COMPLETED:
-                break
-            finite = True
-            for i in range(5):
-                acc = 0.0
-                for s in range(ns):
-                    acc += tab_b[s] * kk[s, i]
-                z[i] = y[i] + h * acc
-                if not math.isfinite(z[i]):
-                    finite = False
-            if not finite:
-                code = NONFINITE
-                break
-            _, cn = _sincos_shift(s2, c2, z[1] - y[1])
-            if abs(cn) < cos_min or cn * c2 <= 0.0:  # the step ends near or across cos x2 = 0
-                code = PITCH_SINGULAR
-                break
-            for i in range(5):
-                y[i] = z[i]
-            n += 1
-        reason[b] = code
-        t_exit[b] = t
-        n_valid[b] = isave
-        for i in range(3):
-            x_exit[b, i] = y[i]
-        integ[b, 0], integ[b, 1] = y[3], y[4]
-        mon[b, MON_SUP_D] = sup_d
-        mon[b, MON_RMS_UA] = math.sqrt(tail_sq / tail_n) if tail_n > 0 else 0.0
+            mx = MON0 + MON_MAX_E1 * L + l
+            W[mx] = max(W[mx], ae1) if al else W[mx]
+            mx = MON0 + MON_MAX_X2 * L + l
+            W[mx] = max(W[mx], abs(y1)) if al else W[mx]
+            good = al and cd0 == COMPLETED
+            mx = MON0 + MON_MAX_U * L + l
+            W[mx] = max(W[mx], abs(u)) if good else W[mx]
+            mx = MON0 + MON_MAX_UA * L + l
+            W[mx] = max(W[mx], abs(ua)) if good else W[mx]
+            mx = MON0 + MON_MAX_RATE * L + l
+            W[mx] = max(W[mx], abs(ua - W[UAPREV + l]) / h) if good and n > 0 else W[mx]
+            W[UAPREV + l] = ua if good else W[UAPREV + l]
+            in_tail = good and t >= t_tail
+            W[TAILSQ + l] += ua * ua if in_tail else 0.0
+            W[TAILN + l] += 1.0 if in_tail else 0.0
+            tl = al and t >= t_tail and math.isfinite(ebar2)
+            mx = MON0 + MON_TAIL_E1 * L + l
+            W[mx] = max(W[mx], ae1) if tl else W[mx]
+            mx = MON0 + MON_TAIL_EBAR * L + l   # the square until the end
+            W[mx] = max(W[mx], ebar2) if tl else W[mx]
+            k0, k1 = -W[CP + l] * s2, y2
+            k2 = y2 * W[IAP + l] + s2 * W[IBP + l] + W[KP + l] * ua + d0
+            k3, k4 = e1 * e1, d0 * d0
+            kk[0, 0, l], kk[0, 1, l], kk[0, 2, l], kk[0, 3, l], kk[0, 4, l] = k0, k1, k2, k3, k4
+            W[ACC0 + l], W[ACC1 + l], W[ACC2 + l] = 0.0 + b_0 * k0, 0.0 + b_0 * k1, 0.0 + b_0 * k2
+            W[ACC3 + l], W[ACC4 + l] = 0.0 + b_0 * k3, 0.0 + b_0 * k4
+            W[FAIL + l] = COMPLETED
+        for j in range(nj):  # (47): divide only on steps where some lane's ratio may grow
+            grow = 0
+            for l in range(L):
+                den = max(env_a[j, l] * cur[j, l] + env_c[j, l] * W[SUPD + l] + env_f[j, l], 1e-300)
+                cur[j, l] *= decay[j, l]
+                ae1 = abs(W[Y0 + l] - W[YS + l])
+                upd = W[ALIVE + l] != 0.0 and ae1 > 0.0 and ae1 >= eratio[j, l] * den
+                env_den[l] = den
+                W[FLAG + l] = 1.0 if upd else 0.0
+                grow += 1 if upd else 0
+            if grow > 0:
+                for l in range(L):
+                    r_new = abs(W[Y0 + l] - W[YS + l]) / env_den[l]
+                    eratio[j, l] = max(eratio[j, l], r_new) if W[FLAG + l] != 0.0 else eratio[j, l]
+        if nr > 0 and n % mon_every == 0:
+            _lyapunov_sample(W, nr, t - t0, n == 0, ly, ly_decay46, ly_decay55, tol, v0, cur46,
+                             cur55, outside, lo)
+        if n % save_every == 0:
+            for l in range(used):
+                if W[ALIVE + l] != 0.0:
+                    b = row[l]
+                    xs[b, isave, 0], xs[b, isave, 1], xs[b, isave, 2] = W[Y0 + l], W[Y1 + l], W[Y2 + l]
+                    ok_l = W[CODE + l] == COMPLETED
+                    us[b, isave] = W[U0 + l] if ok_l else 0.0  # no control at an exit sample
+                    uas[b, isave] = W[UA0 + l] if ok_l else 0.0
+                    ds[b, isave] = W[D0 + l]
+            isave += 1
+        if n_exit > 0:
+            n_alive -= _exits(W, used, row, t, isave, reason, t_exit, x_exit, n_valid, integ)
+        if n == nsteps or n_alive == 0:
+            break
+        # one Runge-Kutta step from t_n to t_n + h; stage 0 is kk[0]
+        for si in range(1, ns):
+            for l in range(L):
+                W[X1S + l], W[X2S + l], W[X3S + l] = W[Y0 + l], W[Y1 + l], W[Y2 + l]
+            for j in range(si):
+                w = h * tab_a[si, j]
+                if w != 0.0:
+                    for l in range(L):
+                        W[X1S + l] += w * kk[j, 0, l]
+                        W[X2S + l] += w * kk[j, 1, l]
+                        W[X3S + l] += w * kk[j, 2, l]
+            nbig = 0
+            for l in range(L):
+                delta = W[X2S + l] - W[Y1 + l]
+                sd, cd = _taylor_sc(delta)
+                s2, c2 = W[S2 + l], W[C2 + l]
+                W[SS + l], W[CC + l] = s2 * cd + c2 * sd, c2 * cd - s2 * sd
+                big = abs(delta) > TAYLOR_MAX
+                W[FLAG + l] = 1.0 if big else 0.0
+                nbig += 1 if big else 0
+            if nbig > 0:
+                for l in range(L):
+                    if W[FLAG + l] != 0.0:
+                        W[SS + l], W[CC + l] = math.sin(W[X2S + l]), math.cos(W[X2S + l])
+            for l in range(L):
+                W[DST + l] = W[DPC + l]
+            for q in range(nk):
+                for l in range(L):
+                    W[DST + l] += s_amp[q, l] * (sk[q, l] * dt_c[si, q, l] + cs[q, l] * dt_s[si, q, l])
+            if table is not None:  # the lookup term at the stage's measured state
+                for l in range(L):
+                    yss = W[YS + l] * st_c[si, l] + W[YC + l] * st_s[si, l]
+                    ycs = W[YC + l] * st_c[si, l] - W[YS + l] * st_s[si, l]
+                    x1, sn = W[X1S + l], W[SS + l]
+                    if opts is not None:
+                        x1 = x1 + W[NZ0 + l]
+                        sn = W[SS + l] * W[NCC + l] + W[CC + l] * W[NSC + l]
+                    f1 = x1 - yss
+                    f2 = -W[C_ + l] * sn - W[FREQ + l] * ycs
+                    W[TERM + l] = W[USC + l] * _table_term(f1 * W[INVE + l], f2 * W[INVDE + l],
+                                                           grid_e, grid_de, values, top_e,
+                                                           top_de)
+            ch_s = tab_c[si] * h
+            b_s = tab_b[si]
+            for l in range(L):  # stage si: the control at the stage state, exit tests
+                c, fr = W[C_ + l], W[FREQ + l]
+                ys, yc = W[YS + l], W[YC + l]
+                yss = ys * st_c[si, l] + yc * st_s[si, l]
+                ycs = yc * st_c[si, l] - ys * st_s[si, l]
+                x1, x3, sn, cn = W[X1S + l], W[X3S + l], W[SS + l], W[CC + l]
+                pitch_bad = abs(cn) < cos_min or cn * W[C2 + l] <= 0.0  # near or across cos x2 = 0
+                if opts is not None:
+                    x1, x3 = x1 + W[NZ0 + l], x3 + W[NZ2 + l]
+                    sn = W[SS + l] * W[NCC + l] + W[CC + l] * W[NSC + l]
+                    cn = W[CC + l] * W[NCC + l] - W[SS + l] * W[NSC + l]
+                    pitch_bad = pitch_bad or abs(cn) < cos_min
+                f1 = x1 - yss
+                f2 = -c * sn - fr * ycs
+                f3 = -c * x3 * cn + fr * fr * yss
+                lf3 = c * x3 * x3 * sn - c * cn * (x3 * W[IA + l] + sn * W[IB + l])
+                v = -fr * fr * fr * ycs - W[G1 + l] * f1 - W[G2 + l] * f2 - W[G3 + l] * f3
+                u = (v - lf3) / (W[CK + l] * cn)
+                if table is not None:
+                    u = u + W[TERM + l] if W[FUZZY + l] != 0.0 else u
+                if opts is not None:  # sampled data: the command held from its sample
+                    u = W[UHOLD + l] if W[MSAMP + l] > 0.0 else u
+                cd = (PITCH_SINGULAR if pitch_bad else NONFINITE if not math.isfinite(u) else
+                      CONTROL_BOUND if abs(u) > u_max else COMPLETED)
+                if opts is not None:
+                    u = min(max(u, -W[LIM + l]), W[LIM + l])
+                    rt = W[RATE + l]
+                    if rt < np.inf:
+                        u = W[DLT + l] + min(max(u - W[DLT + l], -rt * ch_s), rt * ch_s)
+                d = W[DST + l]
+                before = W[FAIL + l] == COMPLETED
+                W[FAIL + l] = cd if before else W[FAIL + l]
+                fresh = before and cd == COMPLETED and W[ALIVE + l] != 0.0
+                W[SUPD + l] = max(W[SUPD + l], abs(d)) if fresh else W[SUPD + l]
+                x3t, st = W[X3S + l], W[SS + l]
+                es1 = W[X1S + l] - yss
+                k0, k1 = -W[CP + l] * st, x3t
+                k2 = x3t * W[IAP + l] + st * W[IBP + l] + W[KP + l] * u + d
+                k3, k4 = es1 * es1, d * d
+                kk[si, 0, l], kk[si, 1, l], kk[si, 2, l] = k0, k1, k2
+                kk[si, 3, l], kk[si, 4, l] = k3, k4
+                W[ACC0 + l] += b_s * k0
+                W[ACC1 + l] += b_s * k1
+                W[ACC2 + l] += b_s * k2
+                W[ACC3 + l] += b_s * k3
+                W[ACC4 + l] += b_s * k4
+        nbig = 0
+        for l in range(L):
+            dz = h * W[ACC1 + l]
+            sd, cd = _taylor_sc(dz)
+            W[CC + l] = W[C2 + l] * cd - W[S2 + l] * sd
+            big = abs(dz) > TAYLOR_MAX
+            W[FLAG + l] = 1.0 if big else 0.0
+            nbig += 1 if big else 0
+        if nbig > 0:
+            for l in range(L):
+                if W[FLAG + l] != 0.0:
+                    W[CC + l] = math.cos(W[Y1 + l] + h * W[ACC1 + l])
+        n_fail = 0
+        for l in range(L):
+            z0, z1, z2 = W[Y0 + l] + h * W[ACC0 + l], W[Y1 + l] + h * W[ACC1 + l], W[Y2 + l] + h * W[ACC2 + l]
+            z3, z4 = W[Y3 + l] + h * W[ACC3 + l], W[Y4 + l] + h * W[ACC4 + l]
+            finite = (math.isfinite(z0) and math.isfinite(z1) and math.isfinite(z2)
+                      and math.isfinite(z3) and math.isfinite(z4))
+            cn = W[CC + l]
+            f = W[FAIL + l]
+            f = f if f != COMPLETED else NONFINITE if not finite else \
+                PITCH_SINGULAR if abs(cn) < cos_min or cn * W[C2 + l] <= 0.0 else COMPLETED
+            al = W[ALIVE + l] != 0.0
+            go = al and f == COMPLETED
+            W[CODE + l] = f if al else W[CODE + l]
+            n_fail += 1 if al and f != COMPLETED else 0
+            W[Y0 + l] = z0 if go else W[Y0 + l]
+            W[Y1 + l] = z1 if go else W[Y1 + l]
+            W[Y2 + l] = z2 if go else W[Y2 + l]
+            W[Y3 + l] = z3 if go else W[Y3 + l]
+            W[Y4 + l] = z4 if go else W[Y4 + l]
+        if n_fail > 0:
+            n_alive -= _exits(W, used, row, t, isave, reason, t_exit, x_exit, n_valid, integ)
+        if opts is not None:
+            for l in range(L):
+                cnt = W[CNT + l] + 1.0
+                roll = cnt == W[MSAMP + l]
+                W[KSAMP + l] += 1.0 if roll else 0.0
+                W[CNT + l] = 0.0 if roll else cnt
+        n += 1
+    t_end = t0 + n * h
+    for l in range(used):
+        b = row[l]
+        if W[ALIVE + l] != 0.0:  # completed
+            reason[b] = COMPLETED
+            t_exit[b] = t_end
+            n_valid[b] = isave
+            x_exit[b, 0], x_exit[b, 1], x_exit[b, 2] = W[Y0 + l], W[Y1 + l], W[Y2 + l]
+            integ[b, 0], integ[b, 1] = W[Y3 + l], W[Y4 + l]
+        for m in range(N_MON):
+            mon[b, m] = W[MON0 + m * L + l]
+        mon[b, MON_SUP_D] = W[SUPD + l]
+        mon[b, MON_TAIL_EBAR] = math.sqrt(W[MON0 + MON_TAIL_EBAR * L + l])
+        tn = W[TAILN + l]
+        mon[b, MON_RMS_UA] = math.sqrt(W[TAILSQ + l] / tn) if tn > 0 else 0.0
+        for j in range(nj):
+            env_ratio[b, j] = eratio[j, l]
+        for r in range(nr):
+            for p in range(N_LO):
+                lyap_out[b, r, p] = lo[r, p, l]
         # hold the last accepted sample so no slot is left uninitialised
-        for s in range(isave, xs.shape[1]):
+        last = n_valid[b] - 1
+        for s in range(n_valid[b], xs.shape[1]):
             for i in range(3):
-                xs[b, s, i] = xs[b, isave - 1, i]
-            us[b, s] = us[b, isave - 1]
-            uas[b, s] = uas[b, isave - 1]
-            ds[b, s] = ds[b, isave - 1]
+                xs[b, s, i] = xs[b, last, i]
+            us[b, s], uas[b, s], ds[b, s] = us[b, last], uas[b, last], ds[b, last]
+
+
+@njit(cache=True, fastmath=FAST, error_model="numpy")
+def _exits(W, used, row, t, isave, reason, t_exit, x_exit, n_valid, integ):
+    """Record the lanes that leave the domain at t (state y at t); returns how many."""
+    gone = 0
+    for l in range(used):
+        if W[ALIVE + l] != 0.0 and W[CODE + l] != COMPLETED:
+            b = row[l]
+            reason[b] = int(W[CODE + l])
+            t_exit[b] = t
+            n_valid[b] = isave
+            x_exit[b, 0], x_exit[b, 1], x_exit[b, 2] = W[Y0 + l], W[Y1 + l], W[Y2 + l]
+            integ[b, 0], integ[b, 1] = W[Y3 + l], W[Y4 + l]
+            W[ALIVE + l] = 0.0
+            gone += 1
+    return gone
+
+
+@njit(cache=True, fastmath=FAST, error_model="numpy")
+def _lyapunov_sample(W, nr, t, first, ly, ly_decay46, ly_decay55, tol, v0, cur46, cur55,
+                     outside, lo):
+    """(41), (46), (55) at one monitor sample t (from t0), for every reading r:
+    V = sd e_bar^T P e_bar (37), dV/dt = 2 sd de_bar/dt^T P e_bar with de_bar/dt from the
+    plant's (61) at the applied angle and theta(t_n)."""
+    L = LANES
+    for l in range(L):
+        W[LSUP + l] = max(W[LSUP + l], abs(W[D0 + l])) if W[ALIVE + l] != 0.0 else W[LSUP + l]
+    for r in range(nr):
+        for l in range(L):
+            w, sg, c = W[FREQ + l], W[SIG + l], W[C_ + l]
+            y0, y2, s2, c2, ys, yc = (W[Y0 + l], W[Y2 + l], W[S2 + l], W[C2 + l], W[YS + l],
+                                      W[YC + l])
+            d0 = W[D0 + l]
+            e1 = y0 - ys
+            e2 = -c * s2 - w * yc
+            e3 = -c * y2 * c2 + w * w * ys
+            b1, b2, b3 = e1, sg * e2, sg * sg * e3
+            x3dot = y2 * W[IAP + l] + s2 * W[IBP + l] + W[KP + l] * W[UA0 + l] + d0
+            q1 = -W[CP + l] * s2 - w * yc
+            q2 = -c * c2 * y2 + w * w * ys
+            q3 = -c * c2 * x3dot + c * y2 * y2 * s2 + w * w * w * yc
+            db1, db2, db3 = q1, sg * q2, sg * sg * q3
+            p00, p01, p02 = ly[r, LY_P00, l], ly[r, LY_P01, l], ly[r, LY_P02, l]
+            p11, p12, p22 = ly[r, LY_P11, l], ly[r, LY_P12, l], ly[r, LY_P22, l]
+            pe1 = p00 * b1 + p01 * b2 + p02 * b3
+            pe2 = p01 * b1 + p11 * b2 + p12 * b3
+            pe3 = p02 * b1 + p12 * b2 + p22 * b3
+            sd = ly[r, LY_SD, l]
+            vv = sd * (b1 * pe1 + b2 * pe2 + b3 * pe3)
+            vdot = 2.0 * sd * (db1 * pe1 + db2 * pe2 + db3 * pe3)
+            nsq = b1 * b1 + b2 * b2 + b3 * b3
+            rhs41 = -ly[r, LY_N2, l] * nsq + 0.5 * d0 * d0
+            al = W[ALIVE + l] != 0.0
+            v0[r, l] = vv if first else v0[r, l]
+            nrm = math.sqrt(nsq)
+            if r == 0:
+                W[NORM0 + l] = nrm if first else W[NORM0 + l]
+            w2 = ly[r, LY_W2, l]
+            lsup = W[LSUP + l]
+            rhs46 = v0[r, l] * cur46[r, l] + w2 / (2.0 * ly[r, LY_N2, l]) * lsup * lsup
+            slack = 2.0 * math.sqrt(w2 * vv) * tol + w2 * tol * tol
+            cur46[r, l] *= ly_decay46[r, l]
+            lo[r, LO_46, l] = max(lo[r, LO_46, l], vv / (rhs46 + slack)) if al else lo[r, LO_46, l]
+            lo[r, LO_41, l] = max(lo[r, LO_41, l], vdot - rhs41) if al else lo[r, LO_41, l]
+            lo[r, LO_41_SCALE, l] = (max(lo[r, LO_41_SCALE, l], abs(vdot) + abs(rhs41)) if al
+                                     else lo[r, LO_41_SCALE, l])
+            out = outside[r, l] != 0.0 and nrm > ly[r, LY_R, l]
+            outside[r, l] = (1.0 if out else 0.0) if al else outside[r, l]
+            bound = ly[r, LY_GROWTH55, l] * W[NORM0 + l] * cur55[r, l]
+            cur55[r, l] *= ly_decay55[r, l]
+            lo[r, LO_55, l] = (max(lo[r, LO_55, l], nrm / (bound + tol)) if al and out
+                               else lo[r, LO_55, l])

@@ -7,8 +7,11 @@ API (stable; other modules build on it)
   sets) into one frozen `Batch` of plain arrays, so a sweep over sigma is one batch.
 - `simulate(batch) -> Trajectories`: fixed-step explicit Runge-Kutta, classical RK4
   (order 4, the default) or DOP853's 8th-order weights (`method="dop853"`, for long
-  smooth runs at large steps), in a numba kernel (`analysis/simulation/_kernel.py`, parallel
-  over trajectories, cached). Monitors are updated at every step end.
+  smooth runs at large steps), in a numba kernel (`analysis/simulation/_kernel.py`:
+  vectorised across trajectories, 64 SIMD lanes per chunk, chunks parallel over the
+  cores, cached). Monitors are updated at every step end; the (41), (46), (55) monitors
+  of `Batch.lyapunov` readings every `monitor_every` steps, so a batch that needs no
+  figure saves only its first and last state (`save_every = nsteps`).
 - `Trajectories`: times, states, control u (= the stern-plane command delta_q,
   rad), disturbance theta, the tracking errors e (9) and e_bar (11), V of (37)
   and dV/dt for any P, the integrals of (49), running monitors, and an `exit`
@@ -73,8 +76,16 @@ from analysis.simulation.disturbances import Disturbances, of_params
 from analysis.params import ParameterError, Params
 
 REASONS = ("completed", "pitch_singular", "control_bound", "nonfinite")
+N_LY = K.N_LY  # rows of one Lyapunov reading (measures.lyapunov_rows)
 MONITORS = ("sup_theta", "max_abs_e1", "tail_max_abs_e1", "tail_max_ebar", "max_abs_u",
             "max_abs_x2", "switch_time", "max_abs_u_applied", "rms_u", "max_abs_rate")
+
+# ||e_bar_simulated - e_bar_exact|| <= STATE_TOL at the default step: the kernel's
+# max |dx| against DOP853 (rtol = atol = 1e-12) is < 1e-6 per state
+# (tests/unit/test_simulation.py), and e_bar = (e1, sigma e2, sigma^2 e3) scales
+# the x2, x3 errors by sigma |c| <= 0.16 (sigma = 0.1); 1e-6 covers both. The bounds
+# of measures (and the kernel's monitors of them) are granted this slack.
+STATE_TOL = 1e-6
 
 # RK4 step: 0.01 s keeps max |x1 - x1_DOP853| below 1e-6 on the paper's scenario
 # (tests/unit/test_simulation.py); the closed-loop poles are |eig(A_pvc)|/sigma ~ 12 1/s.
@@ -163,6 +174,9 @@ class Batch:
     sample_period: np.ndarray | None = None
     noise_std: np.ndarray | None = None
     noise_seed: int = 0
+    lookup_scale: np.ndarray | None = None
+    lyapunov: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, K.N_LY)))
+    monitor_every: int | None = None
 
     def __post_init__(self):
         if self.method not in METHODS:
@@ -191,6 +205,19 @@ class Batch:
                          or not np.all(np.isfinite(env))):
             raise ParameterError(f"envelopes must be finite with shape ({b}, J, 4), got {env.shape}")
         self._check_practice(b, steps)
+        ly = np.asarray(self.lyapunov)
+        if ly.size and (ly.ndim != 3 or ly.shape[0] != b or ly.shape[2] != K.N_LY
+                        or not np.all(np.isfinite(ly))):
+            raise ParameterError(f"lyapunov must be finite with shape ({b}, R, {K.N_LY}), got "
+                                 f"{ly.shape}")
+        if self.monitor_every is not None and not (isinstance(self.monitor_every, (int, np.integer))
+                                                   and self.monitor_every >= 1):
+            raise ParameterError(f"monitor_every must be an int >= 1, got {self.monitor_every!r}")
+        scale = self.lookup_scale
+        if scale is not None and (np.shape(scale) != (b, 3) or not np.all(np.isfinite(scale))
+                                  or np.any(np.asarray(scale)[:, :2] <= 0)):
+            raise ParameterError(f"lookup_scale must be finite with shape ({b}, 3) and positive "
+                                 f"input scales, got {np.shape(scale)}")
 
     def _check_practice(self, b, steps):
         """The practical-implementation options (all None = off)."""
@@ -226,9 +253,10 @@ class Batch:
         """The sub-batch at `index` (ints), with scalar fields optionally changed."""
         index = np.asarray(index, dtype=int)
         rows = {f: getattr(self, f)[index] for f in ("x0", "model", "ctrl", "ref")}
-        if self.envelopes.size:
-            rows["envelopes"] = self.envelopes[index]
-        for name in ("switch_radius",) + PRACTICE:
+        for name in ("envelopes", "lyapunov"):
+            if getattr(self, name).size:
+                rows[name] = getattr(self, name)[index]
+        for name in ("switch_radius", "lookup_scale") + PRACTICE:
             if getattr(self, name) is not None:
                 rows[name] = getattr(self, name)[index]
         return dataclasses.replace(self, disturbance=self.disturbance.take(index),
@@ -259,7 +287,7 @@ def batch(params: Params, *, x0=None, sigma=None, gains=None, disturbance=None,
           t_final=None, dt=DEFAULT_DT, save_every=1, t_tail=0.0, envelopes=None,
           lookup=None, switch_radius=None, method="rk4", plant=None, actuator_limit=None,
           actuator_rate=None, actuator_initial=None, sample_period=None, noise_std=None,
-          noise_seed=0) -> Batch:
+          noise_seed=0, lookup_scale=None, monitor_every=None) -> Batch:
     """A batch from the parameters, broadcasting per-trajectory overrides.
 
     x0 : (B, 3) or (3,), default params.simulation.initial_state
@@ -268,6 +296,8 @@ def batch(params: Params, *, x0=None, sigma=None, gains=None, disturbance=None,
     plant : (B, 4) or (4,); actuator_limit, actuator_rate, actuator_initial,
     sample_period : (B,) or scalar; noise_std : (B, 3) or (3,); each None = off (see
     the module docstring). inf for a limit or a rate means none.
+    lookup_scale : (B, 3) or (3,) per-trajectory (e, de, u) scales of the lookup term;
+    monitor_every : steps between the samples of the (41), (46), (55) monitors.
     """
     p = params
     x0 = np.atleast_2d(np.asarray(p.simulation.initial_state if x0 is None else x0, float))
@@ -276,7 +306,8 @@ def batch(params: Params, *, x0=None, sigma=None, gains=None, disturbance=None,
     dist = of_params(p) if disturbance is None else disturbance
     rows = {"plant": (plant, 2), "actuator_limit": (actuator_limit, 1),
             "actuator_rate": (actuator_rate, 1), "actuator_initial": (actuator_initial, 1),
-            "sample_period": (sample_period, 1), "noise_std": (noise_std, 2)}
+            "sample_period": (sample_period, 1), "noise_std": (noise_std, 2),
+            "lookup_scale": (lookup_scale, 2)}
     rows = {k: (np.atleast_2d if nd == 2 else np.atleast_1d)(np.asarray(v, float))
             for k, (v, nd) in rows.items() if v is not None}
     b = max(len(x0), len(sigma), len(gains), dist.size,
@@ -300,7 +331,7 @@ def batch(params: Params, *, x0=None, sigma=None, gains=None, disturbance=None,
                  t_final=float(p.simulation.t_final if t_final is None else t_final), dt=dt,
                  save_every=save_every, cos_min=p.simulation.cos_min, u_max=p.simulation.u_max,
                  t_tail=t_tail, envelopes=env, lookup=lookup or _NO_TABLE, switch_radius=radius,
-                 method=method, noise_seed=noise_seed, **rows)
+                 method=method, noise_seed=noise_seed, monitor_every=monitor_every, **rows)
 
 
 @dataclass(frozen=True)
@@ -321,6 +352,9 @@ class Trajectories:
     t_exit : (B,); x_exit : (B, 3); integrals : (B, 2) = (int e1^2, int theta^2) to t_exit
     monitors : (B, len(MONITORS)) evaluated at every step; envelope_ratio : (B, J)
     u_applied : (B, S) the applied stern-plane angle (= u without actuator options)
+    lyapunov_monitors : (B, R, 4) per reading of batch.lyapunov, over the monitor samples
+        (every monitor_every steps): max V / rhs(46), max dV/dt - rhs(41), max |dV/dt| +
+        |rhs(41)|, max ||e_bar|| / rhs(55) before the first entry into B_r
     """
     batch: Batch
     times: np.ndarray
@@ -335,6 +369,7 @@ class Trajectories:
     monitors: np.ndarray
     envelope_ratio: np.ndarray
     u_applied: np.ndarray
+    lyapunov_monitors: np.ndarray
 
     @property
     def completed(self) -> np.ndarray:
@@ -421,36 +456,43 @@ def _options(b: Batch):
             np.uint64(b.noise_seed))
 
 
+def _table(b: Batch):
+    """The kernel's `table`: None without a lookup term, else (grids, values, scales)."""
+    if (b.switch_radius is None or not np.any(b.switch_radius >= 0)
+            or (b.lookup is _NO_TABLE and b.lookup_scale is None)):
+        return None  # the term never switches on: the kernel's plain specialisation
+    c = np.ascontiguousarray
+    lk = b.lookup
+    scale = np.ones((b.size, 3)) if b.lookup_scale is None else b.lookup_scale
+    return c(lk.grid_e, float), c(lk.grid_de, float), c(lk.values, float), c(scale, float)
+
+
 def simulate(b: Batch) -> Trajectories:
     """Integrate every trajectory of `b` (b.method, step b.dt); see the module docstring."""
     n, nsave = b.size, b.nsteps // b.save_every + 1
     d = b.disturbance
     env = np.ascontiguousarray(b.envelopes if b.envelopes.size else np.zeros((n, 0, 4)))
+    ly = np.ascontiguousarray(b.lyapunov if b.lyapunov.size else np.zeros((n, 0, K.N_LY)))
     radius = np.full(n, -1.0) if b.switch_radius is None else b.switch_radius
-    lk = b.lookup
     xs, us, ds = np.empty((n, nsave, 3)), np.empty((n, nsave)), np.empty((n, nsave))
     uas = np.empty((n, nsave))
     integ, reason = np.empty((n, 2)), np.empty(n, dtype=np.int64)
     t_exit, x_exit, n_valid = np.empty(n), np.empty((n, 3)), np.empty(n, dtype=np.int64)
     mon, ratio = np.empty((n, K.N_MON)), np.empty((n, env.shape[1]))
+    lyap_out = np.empty((n, ly.shape[1], K.N_LO))
     c = np.ascontiguousarray
-    head = (c(b.x0, float), c(b.model, float), c(b.ctrl, float), c(b.ref, float),
-            c(d.sin_amp, float), c(d.sin_freq, float), c(d.sin_phase, float),
-            c(d.pc_values, float), c(d.pc_width, float), c(lk.grid_e, float),
-            c(lk.grid_de, float), c(lk.values, float), c(radius, float), env)
-    tail = (*(c(a, float) for a in METHODS[b.method]), float(b.t0), float(b.dt), b.nsteps,
-            b.save_every, float(b.t_tail), float(b.cos_min), float(b.u_max), xs, us)
-    outs = (ds, integ, reason, t_exit, x_exit, n_valid, mon, ratio)
-    opts = _options(b)
-    if opts is None:
-        K.integrate(*head, *tail, *outs)
-        uas[:] = us
-    else:
-        K.integrate_practice(*head, opts, *tail, uas, *outs)
+    every = b.save_every if b.monitor_every is None else b.monitor_every
+    K.integrate(c(b.x0, float), c(b.model, float), c(b.ctrl, float), c(b.ref, float),
+                c(d.sin_amp, float), c(d.sin_freq, float), c(d.sin_phase, float),
+                c(d.pc_values, float), c(d.pc_width, float), _table(b), c(radius, float), env,
+                ly, _options(b), *(c(a, float) for a in METHODS[b.method]), float(b.t0),
+                float(b.dt), b.nsteps, b.save_every, int(every), float(b.t_tail),
+                float(b.cos_min), float(b.u_max), STATE_TOL, xs, us, uas, ds,
+                integ, reason, t_exit, x_exit, n_valid, mon, ratio, lyap_out)
     times = b.t0 + np.arange(nsave) * (b.dt * b.save_every)
     valid = np.arange(nsave)[None, :] < n_valid[:, None]
     return Trajectories(b, times, xs, us, ds, valid, reason, t_exit, x_exit, integ, mon, ratio,
-                        uas)
+                        uas, lyap_out)
 
 
 def measurement_noise(b: Batch, samples) -> np.ndarray:

@@ -25,13 +25,8 @@ import numpy as np
 from analysis.symbolic import bounds
 from analysis.symbolic.constants import resolve_delta, vehicle_constants
 from analysis.params import Params
-from analysis.simulation.core import Batch, Trajectories
-
-# ||e_bar_simulated - e_bar_exact|| <= STATE_TOL at the default step: the kernel's
-# max |dx| against DOP853 (rtol = atol = 1e-12) is < 1e-6 per state
-# (tests/unit/test_simulation.py), and e_bar = (e1, sigma e2, sigma^2 e3) scales
-# the x2, x3 errors by sigma |c| <= 0.16 (sigma = 0.1); 1e-6 covers both.
-STATE_TOL = 1e-6
+from analysis.simulation import _kernel as K
+from analysis.simulation.core import STATE_TOL, Batch, Trajectories
 
 
 @dataclass(frozen=True)
@@ -72,7 +67,7 @@ class BoundConstants:
 
 
 def constants(params: Params, sigma, bound, *, P=None, N2=None, delta=None,
-              label: str = "suite") -> BoundConstants:
+              label: str = "suite", vc=None) -> BoundConstants:
     """The constants for per-trajectory sigma (B,) and disturbance bound D (B,).
 
     P : sympy Matrix or None (the exact solution of (16) from analysis.symbolic.constants);
@@ -80,9 +75,11 @@ def constants(params: Params, sigma, bound, *, P=None, N2=None, delta=None,
     delta : a number or a rule of params.proof.delta (default params.proof.delta),
     resolved per sigma. ||Phi_xi|| is sup over the domain = |c| sigma^3 (|cos x2| <= 1,
     attained at x2 = 0), the value analysis.symbolic.constants finds for the paper's sigma.
+    vc : vehicle_constants(params, P=P) if already computed (it is exact and symbolic, the
+    slow part), else computed here.
     """
     import sympy as sp
-    vc = vehicle_constants(params, P=P)
+    vc = vehicle_constants(params, P=P) if vc is None else vc
     sigma = np.atleast_1d(np.asarray(sigma, float))
     bound = np.broadcast_to(np.asarray(bound, float), sigma.shape)
     rule = params.proof.delta if delta is None else delta
@@ -125,6 +122,24 @@ def envelope_47(b: Batch, k: BoundConstants) -> np.ndarray:
     return np.column_stack([np.sqrt(initial_v(b, k) / sdl), k.N2 / (2 * k.omega2),
                             np.sqrt(k.omega2 / (2 * k.N2 * sdl)),
                             np.full(b.size, STATE_TOL)])
+
+
+def lyapunov_rows(k: BoundConstants) -> np.ndarray:
+    """One reading's rows for the kernel's (41), (46), (55) monitors, shape (B, N_LY):
+    the entries of P, sigma delta, N2, omega2, sqrt(omega2/omega1), alpha*, r."""
+    P = np.asarray(k.P, float)
+    n = len(k.N2)
+    rows = np.empty((n, K.N_LY))
+    for col, (i, j) in zip((K.LY_P00, K.LY_P01, K.LY_P02, K.LY_P11, K.LY_P12, K.LY_P22),
+                           ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))):
+        rows[:, col] = P[i, j]
+    rows[:, K.LY_SD] = k.sigma * k.delta
+    rows[:, K.LY_N2] = k.N2
+    rows[:, K.LY_W2] = k.omega2
+    rows[:, K.LY_GROWTH55] = np.sqrt(k.omega2 / k.omega1)
+    rows[:, K.LY_ALPHA] = k.alpha_star
+    rows[:, K.LY_R] = k.r
+    return rows
 
 
 def ratio_49(tr: Trajectories, k: BoundConstants) -> np.ndarray:
@@ -219,8 +234,23 @@ class Summary:
 
 
 def summarise(tr: Trajectories, readings) -> Summary:
-    """Every dynamic check on one simulated batch (readings as in the envelopes)."""
+    """Every dynamic check on one simulated batch (readings as in the envelopes).
+
+    (41), (46), (55) come from the kernel's monitors when the batch carries the readings'
+    `lyapunov_rows` (scenarios.with_envelopes), else from the saved samples (ratio_46,
+    excess_41, ratio_55 on the numpy path, which the tests keep as the oracle)."""
     stack = lambda f: np.stack([f(k) for k in readings], axis=1)  # noqa: E731
+    lo = tr.lyapunov_monitors
+    if lo.shape[1] == len(readings):
+        return Summary(
+            labels=tuple(k.label for k in readings), x0=tr.batch.x0, reason=tr.reason,
+            t_exit=tr.t_exit, ebar0=np.linalg.norm(initial_ebar(tr.batch), axis=1),
+            radius=stack(lambda k: k.r), ratio_47=tr.envelope_ratio,
+            ratio_49=stack(lambda k: ratio_49(tr, k)), ratio_46=lo[:, :, K.LO_46].copy(),
+            excess_41=lo[:, :, K.LO_41].copy(), scale_41=lo[:, :, K.LO_41_SCALE].copy(),
+            ratio_55=lo[:, :, K.LO_55].copy(), tail_ebar=tr.monitor("tail_max_ebar"),
+            tail_e1=tr.monitor("tail_max_abs_e1"), max_u=tr.monitor("max_abs_u"),
+            sup_theta=tr.monitor("sup_theta"))
     ex = [excess_41(tr, k) for k in readings]
     return Summary(
         labels=tuple(k.label for k in readings), x0=tr.batch.x0, reason=tr.reason,

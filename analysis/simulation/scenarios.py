@@ -7,6 +7,8 @@ All random draws come from numpy Generators with explicit seeds.
 """
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from analysis.simulation import measures as C
@@ -28,6 +30,18 @@ MC_PARTS = (  # (name, box, share of the trajectories, dt [s], horizon [s] or No
 )
 MC_SEED = 20261213
 MC_SAVE_DT = 0.1  # sample spacing for (41), (46), (55) on the Monte-Carlo runs [s]
+# The steps of MC_PARTS were chosen at sigma = 0.1. The closed loop's time scale is
+# sigma: the error dynamics' poles are eig(A_pvc) / sigma (11)-(14), so below this sigma
+# the step shrinks in proportion (an audit at sigma = 0.05 gets half the step and the
+# accuracy of the defaults, instead of an `inconclusive`); above it the step is kept.
+MC_SIGMA = 0.1
+
+
+def scaled_step(dt: float, sigma: float) -> float:
+    """dt * min(1, sigma / MC_SIGMA), rounded down to MC_SAVE_DT / k (k integer) so the
+    monitor samples stay on the step grid; dt itself at sigma >= MC_SIGMA."""
+    raw = dt * min(1.0, float(sigma) / MC_SIGMA)
+    return MC_SAVE_DT / int(np.ceil(MC_SAVE_DT / raw - 1e-9))
 
 
 def initial_states(rng: np.random.Generator, size: int, box, params: Params) -> np.ndarray:
@@ -39,25 +53,33 @@ def initial_states(rng: np.random.Generator, size: int, box, params: Params) -> 
 
 
 def with_envelopes(b: S.Batch, readings) -> S.Batch:
-    """The batch with the (47) envelopes of each reading attached (J = len(readings))."""
+    """The batch with each reading's (47) envelope and (41), (46), (55) rows attached for
+    the kernel's monitors (J = R = len(readings))."""
     env = np.stack([C.envelope_47(b, k) for k in readings], axis=1)
-    return S.Batch(**{**{f: getattr(b, f) for f in b.__dataclass_fields__}, "envelopes": env})
+    ly = np.stack([C.lyapunov_rows(k) for k in readings], axis=1)
+    return dataclasses.replace(b, envelopes=env, lyapunov=ly)
 
 
 def montecarlo_batches(params: Params, size: int = 10_000, chunk: int = 1_000,
                        seed: int = MC_SEED):
     """`size` trajectories split over MC_PARTS, in batches of at most `chunk`; disturbances
-    `random_mix` with sup |theta| <= params.disturbance.bound. Yields (part name, Batch)."""
+    `random_mix` with sup |theta| <= params.disturbance.bound; each part's step scaled to
+    the parameters' sigma (`scaled_step`). Yields (part name, Batch). The batches save
+    only the first and last state: the bounds are monitored in the kernel every
+    MC_SAVE_DT (monitor_every), so memory stays flat whatever the size."""
     rng = np.random.default_rng(seed)
-    for name, box, share, dt, horizon in MC_PARTS:
+    for name, box, share, part_dt, horizon in MC_PARTS:
+        dt = scaled_step(part_dt, params.controller.sigma)
         t_final = params.simulation.t_final if horizon is None else horizon
         total = int(round(share * size))
+        steps = int(round(t_final / dt))
         for start in range(0, total, chunk):
             n = min(chunk, total - start)
             x0 = initial_states(rng, n, box, params)
             dist = random_mix(rng, n, params.disturbance.bound, t_final, dt)
             yield name, S.batch(params, x0=x0, disturbance=dist, dt=dt, t_final=t_final,
-                                save_every=int(round(MC_SAVE_DT / dt)), t_tail=0.5 * t_final)
+                                save_every=steps, t_tail=0.5 * t_final,
+                                monitor_every=int(round(MC_SAVE_DT / dt)))
 
 
 def run_and_summarise(b: S.Batch, readings) -> C.Summary:
@@ -107,10 +129,10 @@ def accuracy(b: S.Batch, count: int = 50, t_final: float = 20.0) -> tuple[float,
     without bound and no fixed step is accurate there. Returns (estimate, runs used)."""
     idx = np.argsort(-np.linalg.norm(C.initial_ebar(b), axis=1))[:4 * count]
     every = int(round(MC_SAVE_DT / b.dt))
-    none = np.zeros((len(idx), 0, 4))
-    coarse = S.simulate(b.take(idx, t_final=t_final, save_every=every, envelopes=none))
-    fine = S.simulate(b.take(idx, t_final=t_final, dt=b.dt / 2, save_every=2 * every,
-                             envelopes=none))
+    none = dict(envelopes=np.zeros((len(idx), 0, 4)), lyapunov=np.zeros((len(idx), 0, S.N_LY)),
+                monitor_every=None)
+    coarse = S.simulate(b.take(idx, t_final=t_final, save_every=every, **none))
+    fine = S.simulate(b.take(idx, t_final=t_final, dt=b.dt / 2, save_every=2 * every, **none))
     keep = np.nonzero(coarse.completed & fine.completed)[0][:count]
     diff = np.abs(coarse.ebar()[keep] - fine.ebar()[keep])
     gain = 2.0 ** S.ORDERS[b.method] / (2.0 ** S.ORDERS[b.method] - 1)  # Richardson, order p

@@ -14,6 +14,7 @@ import numpy as np
 from analysis.simulation import measures as C
 from analysis.simulation import scenarios as SC
 from analysis.simulation import core as S
+from analysis.symbolic.constants import vehicle_constants
 from claims import Inapplicable
 from claims.model.eq62_lyapunov import P_PRINTED, _matrix
 
@@ -26,18 +27,25 @@ ROA_DEPTHS = np.linspace(-0.6, 0.6, 49)
 ROA_PITCHES = np.radians(np.linspace(-85.0, 85.0, 35))
 
 
+def vehicle(ctx, printed: bool = False):
+    """vehicle_constants with the exact P of (16), or with the printed P (63); once per run."""
+    return ctx.memo(f"sim.vehicle_constants.{'printed' if printed else 'exact'}",
+                    lambda: vehicle_constants(ctx.params, P=_matrix(P_PRINTED) if printed else None))
+
+
 def readings(ctx, sigma, bound=None):
     """(suite, printed) BoundConstants for per-trajectory sigma, shape (B,)."""
     p = ctx.params
     bound = p.disturbance.bound if bound is None else bound
-    suite = C.constants(p, sigma, bound, label="suite")
+    suite = C.constants(p, sigma, bound, label="suite", vc=vehicle(ctx))
     if suite.lam_min <= 0 or (suite.N2 <= 0).any():
         raise Inapplicable(
             f"Theorem 4 does not apply: {'P_pd is not positive definite (A_pvc not Hurwitz)' if suite.lam_min <= 0 else ''}"
             f"{'; ' if suite.lam_min <= 0 and (suite.N2 <= 0).any() else ''}"
             f"{f'N2 = {float(suite.N2.min()):.4g} <= 0 at the chosen delta' if (suite.N2 <= 0).any() else ''}"
             "; the bounds (41)-(55) are undefined (see claims n2-22a, hurwitz-62)")
-    return (suite, C.constants(p, sigma, bound, P=_matrix(P_PRINTED), N2=PRINTED_N2, label="printed"))
+    return (suite, C.constants(p, sigma, bound, P=_matrix(P_PRINTED), N2=PRINTED_N2,
+                               label="printed", vc=vehicle(ctx, printed=True)))
 
 
 def fig5(ctx):
@@ -115,7 +123,7 @@ def sweep(ctx):
             tr = S.simulate(b)
             limit = SC.depth_limits(p, s, points=100)[1]
             for rule in SWEEP_DELTAS:
-                k = C.constants(p, b.sigma, p.disturbance.bound, delta=rule)
+                k = C.constants(p, b.sigma, p.disturbance.bound, delta=rule, vc=vehicle(ctx))
                 sdl = k.sigma * k.delta * k.lam_min
                 if k.lam_min <= 0 or k.N2[0] <= 0:
                     raise Inapplicable(f"N2 = {float(k.N2[0]):.4g} at sigma = {s}, delta = {rule} "
