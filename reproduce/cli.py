@@ -24,6 +24,8 @@ def _parser() -> argparse.ArgumentParser:
     system = sub.add_parser("system", help="check Theorem 4's zero-dynamics hypotheses on your system file")
     system.add_argument("file", help="TOML system file (layout: analysis/systems/files.py, examples: analysis/systems/*.toml)")
     system.add_argument("--params", metavar="FILE", help="for the reference of the tracking check")
+    sub.add_parser("warmup", help="compile the simulation kernel now (otherwise the first "
+                                  "simulating command does, once)")
     listing = sub.add_parser("list", help="list the claims (id, equations, module)")
     listing.add_argument("--equation", metavar="EQ",
                          help="only the claims that check this equation, e.g. 47 or 64b "
@@ -34,7 +36,14 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        if args.command == "all":
+        if args.command in ("all", "claim", "warmup"):
+            from analysis.simulation.core import warmup
+            due = warmup(notify=lambda message: print(message, file=sys.stderr, flush=True))
+            if args.command == "warmup":
+                print("simulation kernel " + ("compiled" if due else "loaded from numba's cache"))
+        if args.command == "warmup":
+            pass
+        elif args.command == "all":
             from reproduce.build import build_all, update_readme
             out = args.out or DEFAULT_OUT
             result = build_all(args.params, out)

@@ -233,15 +233,21 @@ def _chunk(first, used, x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_v
         W[ISSAMPLE + l] = 1.0
         W[PCNEXT + l] = np.inf
         W[MON0 + MON_SWITCH * L + l] = -1.0
+        # rotations by the stage offsets and the step: libm once per distinct frequency
+        # (a lane with its predecessor's frequency copies them; batches share frequencies)
+        same = l > 0 and w == W[FREQ + l - 1]
         for si in range(ns):
-            st_c[si, l] = math.cos(w * tab_c[si] * h)
-            st_s[si, l] = math.sin(w * tab_c[si] * h)
-            for q in range(nk):
-                dt_c[si, q, l] = math.cos(sin_freq[b, q] * tab_c[si] * h)
-                dt_s[si, q, l] = math.sin(sin_freq[b, q] * tab_c[si] * h)
+            st_c[si, l] = st_c[si, l - 1] if same else math.cos(w * tab_c[si] * h)
+            st_s[si, l] = st_s[si, l - 1] if same else math.sin(w * tab_c[si] * h)
         for q in range(nk):
+            f = sin_freq[b, q]
+            same = l > 0 and f == sin_freq[row[l - 1], q]
+            for si in range(ns):
+                dt_c[si, q, l] = dt_c[si, q, l - 1] if same else math.cos(f * tab_c[si] * h)
+                dt_s[si, q, l] = dt_s[si, q, l - 1] if same else math.sin(f * tab_c[si] * h)
             s_amp[q, l] = sin_amp[b, q]
-            df_c[q, l], df_s[q, l] = math.cos(sin_freq[b, q] * h), math.sin(sin_freq[b, q] * h)
+            df_c[q, l] = df_c[q, l - 1] if same else math.cos(f * h)
+            df_s[q, l] = df_s[q, l - 1] if same else math.sin(f * h)
         for j in range(nj):
             decay[j, l] = math.exp(-env[b, j, 1] * h)
             env_a[j, l], env_c[j, l], env_f[j, l] = env[b, j, 0], env[b, j, 2], env[b, j, 3]
@@ -279,6 +285,18 @@ def _chunk(first, used, x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_v
             W[INVE + l], W[INVDE + l], W[USC + l] = 1.0 / scale[b, 0], 1.0 / scale[b, 1], scale[b, 2]
         top_e, top_de = _top(grid_e.shape[0]), _top(grid_de.shape[0])
     b_0 = tab_b[0]
+    # the nonzero h a_sj of each stage in groups of four (padded with weight 0 on a real
+    # entry, whose k is finite while the lane lives: adding 0 w k changes nothing)
+    nz_n = np.zeros(ns, np.int64)
+    nz_j = np.zeros((ns, ns + 4), np.int64)
+    nz_w = np.zeros((ns, ns + 4))
+    for si in range(1, ns):
+        for j in range(si):
+            if tab_a[si, j] != 0.0:
+                nz_j[si, nz_n[si]], nz_w[si, nz_n[si]] = j, h * tab_a[si, j]
+                nz_n[si] += 1
+        for m in range(nz_n[si], ns + 4):
+            nz_j[si, m] = nz_j[si, 0]
     isave = 0
     n = 0
     n_alive = used
@@ -476,13 +494,24 @@ def _chunk(first, used, x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_v
         for si in range(1, ns):
             for l in range(L):
                 W[X1S + l], W[X2S + l], W[X3S + l] = W[Y0 + l], W[Y1 + l], W[Y2 + l]
-            for j in range(si):
-                w = h * tab_a[si, j]
-                if w != 0.0:
-                    for l in range(L):
-                        W[X1S + l] += w * kk[j, 0, l]
-                        W[X2S + l] += w * kk[j, 1, l]
-                        W[X3S + l] += w * kk[j, 2, l]
+            for g in range(0, nz_n[si], 4):  # four tableau entries per pass, in j order
+                j0, j1, j2, j3 = nz_j[si, g], nz_j[si, g + 1], nz_j[si, g + 2], nz_j[si, g + 3]
+                w0, w1, w2, w3 = nz_w[si, g], nz_w[si, g + 1], nz_w[si, g + 2], nz_w[si, g + 3]
+                for l in range(L):
+                    x1, x2, x3 = W[X1S + l], W[X2S + l], W[X3S + l]
+                    x1 += w0 * kk[j0, 0, l]
+                    x2 += w0 * kk[j0, 1, l]
+                    x3 += w0 * kk[j0, 2, l]
+                    x1 += w1 * kk[j1, 0, l]
+                    x2 += w1 * kk[j1, 1, l]
+                    x3 += w1 * kk[j1, 2, l]
+                    x1 += w2 * kk[j2, 0, l]
+                    x2 += w2 * kk[j2, 1, l]
+                    x3 += w2 * kk[j2, 2, l]
+                    x1 += w3 * kk[j3, 0, l]
+                    x2 += w3 * kk[j3, 1, l]
+                    x3 += w3 * kk[j3, 2, l]
+                    W[X1S + l], W[X2S + l], W[X3S + l] = x1, x2, x3
             nbig = 0
             for l in range(L):
                 delta = W[X2S + l] - W[Y1 + l]

@@ -495,6 +495,38 @@ def simulate(b: Batch) -> Trajectories:
                         uas, lyap_out)
 
 
+# the kernel compiles once per (lookup term or not) x (options or not); warmup compiles the
+# three the suite runs (both together compile on first use)
+SPECIALISATIONS = 3
+
+
+def kernel_cached() -> bool:
+    """Whether numba's on-disk cache holds every specialisation of the kernel for the
+    current source (False when it cannot tell: then warmup may announce a compilation
+    that turns out to be a cache load)."""
+    try:
+        return len(K.integrate._cache._cache_file._load_index()) >= SPECIALISATIONS
+    except Exception:  # noqa: BLE001 - numba internals; unknown means "not cached"
+        return False
+
+
+def warmup(notify=None) -> bool:
+    """Compile every specialisation of the kernel, or load it from numba's cache (about a
+    second). notify(message) is called first when a compilation is due (about a minute,
+    once per install and source change), so a caller can say so instead of a claim
+    stalling silently. Returns whether a compilation was due."""
+    due = not kernel_cached()
+    if due and notify is not None:
+        notify("compiling the simulation kernel (once; numba caches it) ...")
+    from analysis.params import paper
+    p = paper()
+    table = LookupTable(np.array([-1.0, 1.0]), np.array([-1.0, 1.0]), np.zeros((2, 2)))
+    for extra in ({}, {"actuator_limit": 1.0}, {"lookup": table, "switch_radius": 0.0}):
+        simulate(batch(p, t_final=0.02, **extra))
+    K.gaussian3(np.uint64(0), 0, 0)
+    return due
+
+
 def measurement_noise(b: Batch, samples) -> np.ndarray:
     """The noise the kernel adds to (x1, x2, x3) at control samples `samples` (ints),
     shape (B, len(samples), 3): noise_std times the counter-based normals of

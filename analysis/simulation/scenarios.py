@@ -61,25 +61,51 @@ def with_envelopes(b: S.Batch, readings) -> S.Batch:
 
 
 def montecarlo_batches(params: Params, size: int = 10_000, chunk: int = 1_000,
-                       seed: int = MC_SEED):
+                       seed: int = MC_SEED, steps: dict | None = None):
     """`size` trajectories split over MC_PARTS, in batches of at most `chunk`; disturbances
-    `random_mix` with sup |theta| <= params.disturbance.bound; each part's step scaled to
-    the parameters' sigma (`scaled_step`). Yields (part name, Batch). The batches save
-    only the first and last state: the bounds are monitored in the kernel every
-    MC_SAVE_DT (monitor_every), so memory stays flat whatever the size."""
+    `random_mix` with sup |theta| <= params.disturbance.bound; each part's step from
+    `steps` (part name -> dt, e.g. from `montecarlo_steps`), default the part's step
+    scaled to the parameters' sigma (`scaled_step`). Yields (part name, Batch). The
+    batches save only the first and last state: the bounds are monitored in the kernel
+    every MC_SAVE_DT (monitor_every), so memory stays flat whatever the size."""
     rng = np.random.default_rng(seed)
     for name, box, share, part_dt, horizon in MC_PARTS:
-        dt = scaled_step(part_dt, params.controller.sigma)
+        dt = scaled_step(part_dt, params.controller.sigma) if steps is None else steps[name]
         t_final = params.simulation.t_final if horizon is None else horizon
         total = int(round(share * size))
-        steps = int(round(t_final / dt))
+        nsteps = int(round(t_final / dt))
         for start in range(0, total, chunk):
             n = min(chunk, total - start)
             x0 = initial_states(rng, n, box, params)
             dist = random_mix(rng, n, params.disturbance.bound, t_final, dt)
             yield name, S.batch(params, x0=x0, disturbance=dist, dt=dt, t_final=t_final,
-                                save_every=steps, t_tail=0.5 * t_final,
+                                save_every=nsteps, t_tail=0.5 * t_final,
                                 monitor_every=int(round(MC_SAVE_DT / dt)))
+
+
+MAX_HALVINGS = 4  # at most 16x the scaled step's work before the estimate is reported as is
+
+
+def montecarlo_steps(params: Params, size: int = 10_000, chunk: int = 1_000,
+                     seed: int = MC_SEED, tol: float = S.STATE_TOL) -> dict:
+    """Each part's step: `scaled_step`, halved (at most MAX_HALVINGS times) while the
+    `accuracy` estimate on the part's first batch exceeds tol, so the step follows the
+    closed loop's own time scale where sigma alone does not predict it (the transients of
+    the same starting box sharpen faster than 1/sigma). Returns {part: {"dt", "estimate",
+    "runs_used", "halvings"}}; at the defaults the scaled step passes at once."""
+    out = {}
+    for name, _, _, part_dt, _ in MC_PARTS:
+        dt = scaled_step(part_dt, params.controller.sigma)
+        for halvings in range(MAX_HALVINGS + 1):
+            steps = {n: dt for n, *_ in MC_PARTS}
+            first = next(b for part, b in montecarlo_batches(params, size, chunk, seed, steps)
+                         if part == name)
+            est, used = accuracy(first)
+            if est <= tol or halvings == MAX_HALVINGS:
+                break
+            dt /= 2
+        out[name] = {"dt": dt, "estimate": est, "runs_used": used, "halvings": halvings}
+    return out
 
 
 def run_and_summarise(b: S.Batch, readings) -> C.Summary:

@@ -84,16 +84,19 @@ def montecarlo(ctx) -> MonteCarlo:
         chunk = 1_000
         rd, parts, names, acc = None, [], [], {}
         sim = ctx.params.simulation
-        batches = SC.montecarlo_batches(ctx.params, sim.mc_size, chunk, seed=sim.mc_seed)
+        steps = SC.montecarlo_steps(ctx.params, sim.mc_size, chunk, seed=sim.mc_seed)
+        batches = SC.montecarlo_batches(ctx.params, sim.mc_size, chunk, seed=sim.mc_seed,
+                                        steps={k: v["dt"] for k, v in steps.items()})
         for name, b in ctx.progress(batches, "monte carlo", total=-(-sim.mc_size // chunk)):
             if rd is None or len(rd[0].sigma) != b.size:
                 rd = readings(ctx, b.sigma)
             parts.append(SC.run_and_summarise(b, rd))
             names += [name] * b.size
             if name not in acc:
-                est, used = SC.accuracy(b)
-                acc[name] = {"dt": b.dt, "t_final": b.t_final, "estimate": est,
-                             "runs_used": used, "tolerance": C.STATE_TOL}
+                st = steps[name]
+                acc[name] = {"dt": b.dt, "t_final": b.t_final, "estimate": st["estimate"],
+                             "runs_used": st["runs_used"], "tolerance": C.STATE_TOL,
+                             "step_halvings": st["halvings"]}
         return MonteCarlo(C.Summary.concatenate(parts), np.array(names), acc)
     return ctx.memo("sim.montecarlo", compute)
 
