@@ -89,22 +89,8 @@ def _fma_loop(reps, out):
         for _ in range(reps):
             for i in range(512):
                 x = a[i]
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
-                x = x * 0.9999999 + 1e-7
+                for _ in range(16):  # unrolled: the chain is straight-line code
+                    x = x * 0.9999999 + 1e-7
                 a[i] = x
         out[c] = a.sum()
 

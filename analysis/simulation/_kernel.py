@@ -109,6 +109,27 @@ def gaussian3(seed, traj, sample):
             r2 * math.cos(2.0 * math.pi * u4))
 
 
+@njit(cache=True, inline="always", fastmath=FAST, error_model="numpy")
+def _rotated_pitch(W, out_s, out_c, new, old):
+    """(sin, cos) of the pitches W[new] into W[out_s], W[out_c], rotated from (W[S2],
+    W[C2]), the sine and cosine of W[old], by the increment's Taylor series; libm, in a
+    scalar pass, for the lanes whose increment exceeds TAYLOR_MAX. Inlined, so the row
+    offsets are constants and the lane loop vectorises."""
+    nbig = 0
+    for l in range(LANES):
+        delta = W[new + l] - W[old + l]
+        sd, cd = _taylor_sc(delta)
+        a_s, a_c = W[S2 + l], W[C2 + l]
+        W[out_s + l], W[out_c + l] = a_s * cd + a_c * sd, a_c * cd - a_s * sd
+        big = abs(delta) > TAYLOR_MAX
+        W[FLAG + l] = 1.0 if big else 0.0
+        nbig += 1 if big else 0
+    if nbig > 0:
+        for l in range(LANES):
+            if W[FLAG + l] != 0.0:
+                W[out_s + l], W[out_c + l] = math.sin(W[new + l]), math.cos(W[new + l])
+
+
 @njit(cache=True, inline="always")
 def _top(n):
     """The largest power of 2 <= max(n - 2, 1): the first step of `_cell`'s search."""
@@ -311,22 +332,11 @@ def _chunk(first, used, x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_v
                     ph = sin_freq[row[l], q] * t + sin_phase[row[l], q]
                     sk[q, l], cs[q, l] = math.sin(ph), math.cos(ph)
         else:
-            nbig = 0
+            _rotated_pitch(W, S2, C2, Y1, X2P)
             for l in range(L):
-                delta = W[Y1 + l] - W[X2P + l]
-                sd, cd = _taylor_sc(delta)
-                a_s, a_c = W[S2 + l], W[C2 + l]
-                W[S2 + l], W[C2 + l] = a_s * cd + a_c * sd, a_c * cd - a_s * sd
-                big = abs(delta) > TAYLOR_MAX
-                W[FLAG + l] = 1.0 if big else 0.0
-                nbig += 1 if big else 0
                 a_y, a_yc = W[YS + l], W[YC + l]
                 W[YS + l] = a_y * W[RFC + l] + a_yc * W[RFS + l]
                 W[YC + l] = a_yc * W[RFC + l] - a_y * W[RFS + l]
-            if nbig > 0:
-                for l in range(L):
-                    if W[FLAG + l] != 0.0:
-                        W[S2 + l], W[C2 + l] = math.sin(W[Y1 + l]), math.cos(W[Y1 + l])
             for q in range(nk):
                 for l in range(L):
                     a_s, a_c = sk[q, l], cs[q, l]
@@ -512,19 +522,7 @@ def _chunk(first, used, x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_v
                     x2 += w3 * kk[j3, 1, l]
                     x3 += w3 * kk[j3, 2, l]
                     W[X1S + l], W[X2S + l], W[X3S + l] = x1, x2, x3
-            nbig = 0
-            for l in range(L):
-                delta = W[X2S + l] - W[Y1 + l]
-                sd, cd = _taylor_sc(delta)
-                s2, c2 = W[S2 + l], W[C2 + l]
-                W[SS + l], W[CC + l] = s2 * cd + c2 * sd, c2 * cd - s2 * sd
-                big = abs(delta) > TAYLOR_MAX
-                W[FLAG + l] = 1.0 if big else 0.0
-                nbig += 1 if big else 0
-            if nbig > 0:
-                for l in range(L):
-                    if W[FLAG + l] != 0.0:
-                        W[SS + l], W[CC + l] = math.sin(W[X2S + l]), math.cos(W[X2S + l])
+            _rotated_pitch(W, SS, CC, X2S, Y1)
             for l in range(L):
                 W[DST + l] = W[DPC + l]
             for q in range(nk):
