@@ -8,7 +8,8 @@ exits as outcomes), and `measures` reads Theorem 4's dynamic bounds (41), (46), 
 """
 from analysis.simulation.core import (DEFAULT_DT, MONITORS, REASONS, Batch, Exit, LookupTable,
                                       Trajectories, batch, closed_loop_rhs, control_law,
-                                      measurement_noise, reference_solution, simulate)
+                                      kernel_cached, measurement_noise, reference_solution,
+                                      simulate, warmup)
 from analysis.simulation.disturbances import Disturbances, of_params, random_mix, sinusoids
 from analysis.simulation.measures import STATE_TOL, BoundConstants, Summary, summarise
 from analysis.simulation.scenarios import (MC_PARTS, accuracy, depth_limits, montecarlo_batches,
@@ -16,7 +17,7 @@ from analysis.simulation.scenarios import (MC_PARTS, accuracy, depth_limits, mon
 
 __all__ = ["DEFAULT_DT", "MC_PARTS", "MONITORS", "REASONS", "STATE_TOL", "Batch", "BoundConstants",
            "Disturbances", "Exit", "LookupTable", "Summary", "Trajectories", "accuracy", "batch",
-           "closed_loop_rhs", "control_law", "depth_limits", "measurement_noise",
+           "closed_loop_rhs", "control_law", "depth_limits", "kernel_cached", "measurement_noise",
            "montecarlo_batches", "of_params", "random_mix",
-           "reference_solution", "roa_map", "run_and_summarise", "simulate", "sinusoids",
+           "reference_solution", "roa_map", "run_and_summarise", "simulate", "sinusoids", "warmup",
            "summarise"]

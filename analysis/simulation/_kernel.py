@@ -110,6 +110,20 @@ def gaussian3(seed, traj, sample):
 
 
 @njit(cache=True, inline="always", fastmath=FAST, error_model="numpy")
+def _law(W, l, x1, x3, s2, c2, ys, yc):
+    """Eq. (21) for the vehicle (with (64b)-(64f)) in lane l at the (measured) state
+    (x1, x2, x3) with s2, c2 = sin x2, cos x2 and ys, yc = y_t, y_t'/w: v - L_f^3 h over
+    L_g L_f^2 h, with the model's coefficients and the gains n_i / sigma^(4-i)."""
+    c, w = W[C_ + l], W[FREQ + l]
+    e1 = x1 - ys
+    e2 = -c * s2 - w * yc
+    e3 = -c * x3 * c2 + w * w * ys
+    lf3 = c * x3 * x3 * s2 - c * c2 * (x3 * W[IA + l] + s2 * W[IB + l])
+    v = -w * w * w * yc - W[G1 + l] * e1 - W[G2 + l] * e2 - W[G3 + l] * e3
+    return (v - lf3) / (W[CK + l] * c2)
+
+
+@njit(cache=True, inline="always", fastmath=FAST, error_model="numpy")
 def _rotated_pitch(W, out_s, out_c, new, old):
     """(sin, cos) of the pitches W[new] into W[out_s], W[out_c], rotated from (W[S2],
     W[C2]), the sine and cosine of W[old], by the increment's Taylor series; libm, in a
@@ -413,12 +427,7 @@ def _chunk(first, used, x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_v
             W[FUZZY + l] = 1.0 if fz else 0.0
             W[MON0 + MON_SWITCH * L + l] = t if switch else W[MON0 + MON_SWITCH * L + l]
             # (21) at the measured state; the lookup term of (56) once switched on
-            f1 = xm0 - ys
-            f2 = -c * sm - fr * yc
-            f3 = -c * xm2 * cm + fr * fr * ys
-            lf3 = c * xm2 * xm2 * sm - c * cm * (xm2 * W[IA + l] + sm * W[IB + l])
-            v = -fr * fr * fr * yc - W[G1 + l] * f1 - W[G2 + l] * f2 - W[G3 + l] * f3
-            u = (v - lf3) / (W[CK + l] * cm)
+            u = _law(W, l, xm0, xm2, sm, cm, ys, yc)
             if table is not None:
                 u = u + W[TERM + l] if fz else u
             ok = abs(c2) >= cos_min and abs(cm) >= cos_min
@@ -544,7 +553,6 @@ def _chunk(first, used, x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_v
             ch_s = tab_c[si] * h
             b_s = tab_b[si]
             for l in range(L):  # stage si: the control at the stage state, exit tests
-                c, fr = W[C_ + l], W[FREQ + l]
                 ys, yc = W[YS + l], W[YC + l]
                 yss = ys * st_c[si, l] + yc * st_s[si, l]
                 ycs = yc * st_c[si, l] - ys * st_s[si, l]
@@ -555,12 +563,7 @@ def _chunk(first, used, x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_v
                     sn = W[SS + l] * W[NCC + l] + W[CC + l] * W[NSC + l]
                     cn = W[CC + l] * W[NCC + l] - W[SS + l] * W[NSC + l]
                     pitch_bad = pitch_bad or abs(cn) < cos_min
-                f1 = x1 - yss
-                f2 = -c * sn - fr * ycs
-                f3 = -c * x3 * cn + fr * fr * yss
-                lf3 = c * x3 * x3 * sn - c * cn * (x3 * W[IA + l] + sn * W[IB + l])
-                v = -fr * fr * fr * ycs - W[G1 + l] * f1 - W[G2 + l] * f2 - W[G3 + l] * f3
-                u = (v - lf3) / (W[CK + l] * cn)
+                u = _law(W, l, x1, x3, sn, cn, yss, ycs)
                 if table is not None:
                     u = u + W[TERM + l] if W[FUZZY + l] != 0.0 else u
                 if opts is not None:  # sampled data: the command held from its sample
@@ -589,18 +592,9 @@ def _chunk(first, used, x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_v
                 W[ACC2 + l] += b_s * k2
                 W[ACC3 + l] += b_s * k3
                 W[ACC4 + l] += b_s * k4
-        nbig = 0
-        for l in range(L):
-            dz = h * W[ACC1 + l]
-            sd, cd = _taylor_sc(dz)
-            W[CC + l] = W[C2 + l] * cd - W[S2 + l] * sd
-            big = abs(dz) > TAYLOR_MAX
-            W[FLAG + l] = 1.0 if big else 0.0
-            nbig += 1 if big else 0
-        if nbig > 0:
-            for l in range(L):
-                if W[FLAG + l] != 0.0:
-                    W[CC + l] = math.cos(W[Y1 + l] + h * W[ACC1 + l])
+        for l in range(L):  # the pitch at the step's end, for its exit test
+            W[X2S + l] = W[Y1 + l] + h * W[ACC1 + l]
+        _rotated_pitch(W, SS, CC, X2S, Y1)
         n_fail = 0
         for l in range(L):
             z0, z1, z2 = W[Y0 + l] + h * W[ACC0 + l], W[Y1 + l] + h * W[ACC1 + l], W[Y2 + l] + h * W[ACC2 + l]
