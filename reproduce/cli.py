@@ -60,6 +60,8 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--out", metavar="DIR", help="output folder (default sweep-out/<spec stem>/)")
     sw.add_argument("--scheduler", metavar="ADDRESS", help="an existing dask scheduler")
     sw.add_argument("--workers", metavar="N", type=int, help="local workers (default: one per core)")
+    sub.add_parser("warmup", help="compile the simulation kernel now (otherwise the first "
+                                  "simulating command does, once)")
     listing = sub.add_parser("list", help="list the claims (id, equations, module)")
     listing.add_argument("--equation", metavar="EQ",
                          help="only the claims that check this equation, e.g. 47 or 64b "
@@ -78,6 +80,7 @@ def _all(args) -> None:
     why = None if args.force else budget.refusal(params)
     if why:
         raise ParameterError(why)
+    _warm()   # after every input check: a bad input is refused before any compiling
     result = build_all(args.params, out)
     if args.params is None and args.out is None and SOURCE_TREE:
         update_readme(result.records)
@@ -86,7 +89,11 @@ def _all(args) -> None:
 
 
 def _claim(args) -> None:
+    from analysis.params import load
+    from claims import get
     from reproduce.build import one_claim
+    get(args.id), load(args.params)   # unknown id or bad parameters: refused before compiling
+    _warm()
     record = one_claim(args.id, args.params)
     print(f"{record.id} ({', '.join(record.equations)}): {record.status.value}")
     print(record.finding)
@@ -104,6 +111,10 @@ def _audit(args) -> int:
     from reproduce._progress import progress
     from reproduce.summary import audit
     path = None if args.file in ("-", "paper") else args.file
+    if args.simulate:
+        from analysis.params import load
+        load(path)
+        _warm()
     text, code = audit(path, args.simulate, args.json, progress=progress)
     print(text)
     return code
@@ -122,6 +133,17 @@ def _sweep(args) -> None:
           f"{r.cached} cached, {r.errors} with errors), {len(r.figures)} figures")
 
 
+def _warmup(args) -> None:
+    due = _warm()
+    print("simulation kernel " + ("compiled" if due else "loaded from numba's cache"))
+
+
+def _warm() -> bool:
+    """Compile (or load) the simulation kernel up front, saying so on stderr when due."""
+    from analysis.simulation.core import warmup
+    return warmup(notify=lambda message: print(message, file=sys.stderr, flush=True))
+
+
 def _list(args) -> None:
     from claims import all_claims, by_equation
     claims = all_claims() if args.equation is None else by_equation(args.equation)
@@ -132,7 +154,7 @@ def _list(args) -> None:
 
 
 COMMANDS = {"all": _all, "claim": _claim, "system": _system, "audit": _audit,
-            "compare": _compare, "sweep": _sweep, "list": _list}
+            "compare": _compare, "sweep": _sweep, "warmup": _warmup, "list": _list}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -23,3 +23,11 @@ def fresh_report(request, tmp_path_factory):
     from claims import shared_context
     from reproduce.build import build_all
     return build_all(None, tmp_path_factory.mktemp("report") / "report", ctx=shared_context(None))
+
+
+def pytest_sessionstart(session):
+    """Compile the simulation kernel before the first test, saying so when it is due,
+    so no test's time hides a one-off numba compilation."""
+    from analysis.simulation.core import warmup
+    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+    warmup(notify=(lambda m: reporter.write_line(m)) if reporter else None)
