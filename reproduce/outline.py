@@ -31,20 +31,32 @@ class Section:
 
 
 SECTIONS = (
+    ("section-1", "Section 1: introduction (what linear control and backstepping cannot do)",
+     lambda n: False),
     ("section-2-1", "Section 2.1: the feedback-linearization controller, Theorem 4 and its proof",
      lambda n: n <= 55),
     ("section-2-2", "Section 2.2: the fuzzy controller (Table 1, (56))", lambda n: 55 < n <= 56),
     ("section-3", "Section 3: the unmanned underwater vehicle ((57)-(64))", lambda n: 56 < n <= 64),
-    ("section-4", "Section 4 and beyond: the conclusion", lambda n: n > 64),
+    ("section-4", "Section 4: conclusion", lambda n: n > 64),
 )
 SYSTEMS = ("systems", "Theorem 4 on the suite's other systems (with zero dynamics)")
 TABLE_1 = 55.5   # Table 1 is printed between (55) and (56)
 
 
+DEFINITIONS = 20.5   # Definitions 2 and 3 are printed with (20a)-(20c)
+TEXT_PLACES = {"introduction": "section-1", "conclusion": "section-4"}
+
+
 def equation_key(equation: str) -> tuple[float, str]:
-    """'22a' -> (22, 'a'); 'Table 1' -> (55.5, ''); unknown forms sort last."""
-    if equation.lower().startswith("table"):
+    """'22a' -> (22, 'a'); 'Table 1' -> (55.5, ''); 'Definition 2' -> (20.5, '');
+    'Introduction' -> (0, ''); other forms ('Conclusion') sort last."""
+    low = equation.lower()
+    if low.startswith("table"):
         return (TABLE_1, "")
+    if low.startswith("definition"):
+        return (DEFINITIONS, "")
+    if low == "introduction":
+        return (0.0, "")
     m = re.fullmatch(r"(\d+)([a-z]*)", equation)
     return (float(m.group(1)), m.group(2)) if m else (float("inf"), equation)
 
@@ -52,6 +64,9 @@ def equation_key(equation: str) -> tuple[float, str]:
 def section_of(record) -> str:
     if record.kind is Kind.SYSTEM:
         return SYSTEMS[0]
+    for e in record.equations:   # a claim about the paper's prose sits where the prose is
+        if e.lower() in TEXT_PLACES:
+            return TEXT_PLACES[e.lower()]
     latest = max(equation_key(e)[0] for e in record.equations)
     return next(anchor for anchor, _, inside in SECTIONS if inside(latest))
 
