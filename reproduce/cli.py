@@ -10,6 +10,7 @@ import argparse
 import json
 import signal
 import sys
+import warnings
 from pathlib import Path
 
 from analysis.params import ParameterError
@@ -92,9 +93,8 @@ def _claim(args) -> None:
     from analysis.params import load
     from claims import get
     from reproduce.build import one_claim
-    get(args.id), load(args.params)   # unknown id or bad parameters: refused before compiling
-    _warm()
-    record = one_claim(args.id, args.params)
+    get(args.id), load(args.params)   # unknown id or bad parameters: refused first
+    record = one_claim(args.id, args.params)   # a simulating claim announces a compile
     print(f"{record.id} ({', '.join(record.equations)}): {record.status.value}")
     print(record.finding)
     print(json.dumps({"printed": record.printed, "recomputed": record.recomputed,
@@ -157,8 +157,21 @@ COMMANDS = {"all": _all, "claim": _claim, "system": _system, "audit": _audit,
             "compare": _compare, "sweep": _sweep, "warmup": _warmup, "list": _list}
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """The kernel's compile notice as one line on stderr; other warnings as Python shows them."""
+    from analysis.simulation.core import KernelCompiling
+    if issubclass(category, KernelCompiling):
+        print(f"reproduce: {message}", file=sys.stderr, flush=True)
+    else:
+        _PYTHON_SHOWWARNING(message, category, filename, lineno, file, line)
+
+
+_PYTHON_SHOWWARNING = warnings.showwarning
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    warnings.showwarning = _show_warning   # the documented hook for how warnings print
     try:
         previous = signal.signal(signal.SIGTERM, _on_sigterm)
     except ValueError:   # not the main thread: leave SIGTERM to the caller

@@ -64,7 +64,9 @@ stops being finite (reasons in REASONS).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
+import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -468,7 +470,11 @@ def _table(b: Batch):
 
 
 def simulate(b: Batch) -> Trajectories:
-    """Integrate every trajectory of `b` (b.method, step b.dt); see the module docstring."""
+    """Integrate every trajectory of `b` (b.method, step b.dt); see the module docstring.
+
+    The first call of a process whose kernel is not in numba's cache warns
+    (KernelCompiling) before compiling, so a caller can say why it waits."""
+    announce_compile()
     n, nsave = b.size, b.nsteps // b.save_every + 1
     d = b.disturbance
     env = np.ascontiguousarray(b.envelopes if b.envelopes.size else np.zeros((n, 0, 4)))
@@ -500,6 +506,18 @@ def simulate(b: Batch) -> Trajectories:
 SPECIALISATIONS = 3
 
 
+class KernelCompiling(UserWarning):
+    """The kernel is about to be compiled (about a minute, once per install and source)."""
+
+
+@functools.lru_cache(maxsize=1)
+def announce_compile() -> None:
+    """Warn once per process, before the first simulation, when numba must compile."""
+    if not kernel_cached():
+        warnings.warn("compiling the simulation kernel (once; numba caches it) ...",
+                      KernelCompiling, stacklevel=3)
+
+
 def kernel_cached() -> bool:
     """Whether numba's on-disk cache holds every specialisation of the kernel for the
     current source (False when it cannot tell: then warmup may announce a compilation
@@ -521,8 +539,10 @@ def warmup(notify=None) -> bool:
     from analysis.params import paper
     p = paper()
     table = LookupTable(np.array([-1.0, 1.0]), np.array([-1.0, 1.0]), np.zeros((2, 2)))
-    for extra in ({}, {"actuator_limit": 1.0}, {"lookup": table, "switch_radius": 0.0}):
-        simulate(batch(p, t_final=0.02, **extra))
+    with warnings.catch_warnings():   # announced above, through notify
+        warnings.simplefilter("ignore", KernelCompiling)
+        for extra in ({}, {"actuator_limit": 1.0}, {"lookup": table, "switch_radius": 0.0}):
+            simulate(batch(p, t_final=0.02, **extra))
     K.gaussian3(np.uint64(0), 0, 0)
     return due
 
