@@ -3,13 +3,15 @@
 Data flows one way: `scenarios` builds a `Batch` (initial states x disturbances x
 parameter sets, `core.batch`; disturbances from `disturbances`), `core.simulate` runs
 it once in the compiled kernel (`_kernel`, fixed-step RK4 or DOP853 weights, domain
-exits as outcomes), and `measures` reads Theorem 4's dynamic bounds (41), (46), (47),
-(49), (55) off the trajectories (`Summary`). Claims turn summaries into verdicts.
+exits as outcomes) into `trajectories.Trajectories`, and `measures` reads Theorem 4's
+dynamic bounds (41), (46), (47), (49), (55) off the trajectories (`Summary`). Claims turn summaries into verdicts.
+`reference` is the same closed loop as scalar Python (solve_ivp), the kernel's check.
 """
-from analysis.simulation.core import (DEFAULT_DT, MONITORS, REASONS, Batch, Exit, LookupTable,
-                                      Trajectories, batch, closed_loop_rhs, control_law,
-                                      kernel_cached, measurement_noise, reference_solution,
+from analysis.simulation.core import (DEFAULT_DT, Batch, LookupTable, batch, kernel_cached,
                                       simulate, warmup)
+from analysis.simulation.reference import (closed_loop_rhs, control_law, measurement_noise,
+                                           reference_solution)
+from analysis.simulation.trajectories import MONITORS, REASONS, Exit, Trajectories
 from analysis.simulation.disturbances import Disturbances, of_params, random_mix, sinusoids
 from analysis.simulation.measures import STATE_TOL, BoundConstants, Summary, summarise
 from analysis.simulation.scenarios import (MC_PARTS, accuracy, depth_limits, montecarlo_batches,

@@ -12,22 +12,12 @@ API (stable; other modules build on it)
   cores, cached). Monitors are updated at every step end; the (41), (46), (55) monitors
   of `Batch.lyapunov` readings every `monitor_every` steps, so a batch that needs no
   figure saves only its first and last state (`save_every = nsteps`).
-- `Trajectories`: times, states, control u (= the stern-plane command delta_q,
-  rad), disturbance theta, the tracking errors e (9) and e_bar (11), V of (37)
-  and dV/dt for any P, the integrals of (49), running monitors, and an `exit`
-  outcome per trajectory (reason, time, state). Samples after an exit hold the
-  last accepted state and are masked by `valid`: no NaN or inf is ever returned.
-- `reference_solution(batch, i)`: one trajectory by scipy's solve_ivp (DOP853)
-  on the same right-hand side written as scalar Python (`closed_loop_rhs`), for
-  accuracy checks and the benchmark's baseline.
+- `Trajectories` (`trajectories.py`): times, states, control, disturbance, the errors
+  e (9), e_bar (11), V of (37), the integrals of (49), monitors and an `exit` per
+  trajectory; `reference_solution(batch, i)` (`reference.py`): one trajectory by
+  solve_ivp (DOP853) on the scalar Python right-hand side, for accuracy checks.
 
-The composite controller (56) (for the fuzzy worker): option A was chosen. The
-kernel adds u_table(e1, de1) to (21), where u_table is bilinear interpolation on a
-2-D grid (`LookupTable`, clamped at the grid's edges) and de1 = L_f h - y_t' is
-the exact derivative of e1 (the disturbance does not enter (61a)). The term is
-switched on from the first step end t1 with ||e_bar(t1)|| <= switch_radius
-(per trajectory; negative = never), and stays on; `monitor("switch_time")` is t1
-(-1 if never). Build the table from the Mamdani rule base (Table 1) outside.
+The composite controller (56): see `LookupTable`.
 
 Practical-implementation options (per trajectory, broadcast like the other inputs;
 each None = off, and off leaves every output bit for bit as without it):
@@ -55,30 +45,24 @@ each None = off, and off leaves every output bit for bit as without it):
 and `max_abs_rate` (max |delta_n - delta_{n-1}| / dt over step ends: a zero-order-hold
 jump without a rate limit counts as jump / dt). The controller's singular set is where
 the *measured* |cos x2| < cos_min; the true x2 is checked as before.
-
-Domain exits are outcomes: a trajectory stops at the last accepted step t_n when,
-within the step to t_n + dt, |cos x2| < cos_min or cos x2 changes sign (the
-controller's singular set cos x2 = 0 of (64b)), |u| > u_max, or u or the state
-stops being finite (reasons in REASONS).
+Domain exits are outcomes (see `trajectories.py`).
 """
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
-from functools import cached_property
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
+from analysis.params import ParameterError, Params
 from analysis.simulation import _kernel as K
 from analysis.simulation.disturbances import Disturbances, of_params
-from analysis.params import ParameterError, Params
+# what moved to trajectories and reference keeps its address here (re-exported)
+from analysis.simulation.reference import (  # noqa: F401
+    closed_loop_rhs, control_law, measurement_noise, reference_solution)
+from analysis.simulation.trajectories import MONITORS, REASONS, Exit, Trajectories  # noqa: F401
 
-REASONS = ("completed", "pitch_singular", "control_bound", "nonfinite")
 N_LY = K.N_LY  # rows of one Lyapunov reading (measures.lyapunov_rows)
-MONITORS = ("sup_theta", "max_abs_e1", "tail_max_abs_e1", "tail_max_ebar", "max_abs_u",
-            "max_abs_x2", "switch_time", "max_abs_u_applied", "rms_u", "max_abs_rate")
 
 # ||e_bar_simulated - e_bar_exact|| <= STATE_TOL at the default step: the kernel's
 # max |dx| against DOP853 (rtol = atol = 1e-12) is < 1e-6 per state
@@ -113,7 +97,16 @@ for _tableau in METHODS.values():
 
 @dataclass(frozen=True)
 class LookupTable:
-    """u_table(e1, de1) of (56), bilinear on a grid; values shape (len(grid_e), len(grid_de))."""
+    """u_table(e1, de1) of (56), bilinear on a grid; values shape (len(grid_e), len(grid_de)).
+
+    The composite controller (56): option A was chosen. The
+    kernel adds u_table(e1, de1) to (21), where u_table is bilinear interpolation on a
+    2-D grid (`LookupTable`, clamped at the grid's edges) and de1 = L_f h - y_t' is
+    the exact derivative of e1 (the disturbance does not enter (61a)). The term is
+    switched on from the first step end t1 with ||e_bar(t1)|| <= switch_radius
+    (per trajectory; negative = never), and stays on; `monitor("switch_time")` is t1
+    (-1 if never). Build the table from the Mamdani rule base (Table 1) outside.
+    """
     grid_e: np.ndarray
     grid_de: np.ndarray
     values: np.ndarray
@@ -334,109 +327,6 @@ def batch(params: Params, *, x0=None, sigma=None, gains=None, disturbance=None,
                  method=method, noise_seed=noise_seed, monitor_every=monitor_every, **rows)
 
 
-@dataclass(frozen=True)
-class Exit:
-    """How one trajectory ended: reason in REASONS, at time t with (finite) state x."""
-    reason: str
-    time: float
-    state: tuple[float, float, float]
-
-
-@dataclass(frozen=True)
-class Trajectories:
-    """Outputs of `simulate`; S = nsteps // save_every + 1 samples.
-
-    times : (S,); x : (B, S, 3); u : (B, S) control (rad; 0 at a sample where the state
-        is already outside the domain); theta : (B, S)
-    valid : (B, S) True up to the exit time; reason : (B,) index into REASONS
-    t_exit : (B,); x_exit : (B, 3); integrals : (B, 2) = (int e1^2, int theta^2) to t_exit
-    monitors : (B, len(MONITORS)) evaluated at every step; envelope_ratio : (B, J)
-    u_applied : (B, S) the applied stern-plane angle (= u without actuator options)
-    lyapunov_monitors : (B, R, 4) per reading of batch.lyapunov, over the monitor samples
-        (every monitor_every steps): max V / rhs(46), max dV/dt - rhs(41), max |dV/dt| +
-        |rhs(41)|, max ||e_bar|| / rhs(55) before the first entry into B_r
-    """
-    batch: Batch
-    times: np.ndarray
-    x: np.ndarray
-    u: np.ndarray
-    theta: np.ndarray
-    valid: np.ndarray
-    reason: np.ndarray
-    t_exit: np.ndarray
-    x_exit: np.ndarray
-    integrals: np.ndarray
-    monitors: np.ndarray
-    envelope_ratio: np.ndarray
-    u_applied: np.ndarray
-    lyapunov_monitors: np.ndarray
-
-    @property
-    def completed(self) -> np.ndarray:
-        return self.reason == 0
-
-    def exit(self, i: int) -> Exit:
-        return Exit(REASONS[int(self.reason[i])], float(self.t_exit[i]),
-                    tuple(float(v) for v in self.x_exit[i]))
-
-    def monitor(self, name: str) -> np.ndarray:
-        """A running monitor by name (see MONITORS), shape (B,)."""
-        return self.monitors[:, MONITORS.index(name)]
-
-    def _reference(self):
-        amp, w = self.batch.ref[:, :1], self.batch.ref[:, 1:]
-        s, c = amp * np.sin(w * self.times), amp * np.cos(w * self.times)
-        return s, w * c, -w**2 * s, -w**3 * c
-
-    def errors(self) -> np.ndarray:
-        """e of (9)-(10): xi - (y_t, y_t', y_t''), shape (B, S, 3) (computed once)."""
-        return self._errors
-
-    @cached_property
-    def _errors(self) -> np.ndarray:
-        c = self.batch.model[:, :1]
-        x1, x2, x3 = np.moveaxis(self.x, -1, 0)
-        y0, y1, y2, _ = self._reference()
-        return np.stack([x1 - y0, -c * np.sin(x2) - y1, -c * x3 * np.cos(x2) - y2], axis=-1)
-
-    def ebar(self) -> np.ndarray:
-        """e_bar of (11): e_i sigma^(i-1), shape (B, S, 3) (computed once)."""
-        return self._ebar
-
-    @cached_property
-    def _ebar(self) -> np.ndarray:
-        s = self.batch.sigma[:, None, None]
-        return self.errors() * np.concatenate([np.ones_like(s), s, s**2], axis=-1)
-
-    def ebar_dot(self) -> np.ndarray:
-        """d e_bar / dt from the plant's state derivative (61) with the saved applied angle and
-        theta, (B, S, 3); e_bar's coordinates (9) are the controller's (model coefficients)."""
-        return self._ebar_dot
-
-    @cached_property
-    def _ebar_dot(self) -> np.ndarray:
-        c = self.batch.model[:, :1]
-        cp, a, b, k = (self.batch.true_plant[:, i:i + 1] for i in range(4))
-        x1, x2, x3 = np.moveaxis(self.x, -1, 0)
-        _, y1, y2, y3 = self._reference()
-        x3dot = x3 / a + np.sin(x2) / b + k * self.u_applied + self.theta
-        e = np.stack([-cp * np.sin(x2) - y1, -c * np.cos(x2) * x3 - y2,
-                      -c * np.cos(x2) * x3dot + c * x3**2 * np.sin(x2) - y3], axis=-1)
-        s = self.batch.sigma[:, None, None]
-        return e * np.concatenate([np.ones_like(s), s, s**2], axis=-1)
-
-    def lyapunov(self, P, delta) -> tuple[np.ndarray, np.ndarray]:
-        """V = sigma delta e_bar^T P e_bar (37) and dV/dt along the trajectory, each (B, S).
-
-        P : (3, 3) or (B, 3, 3); delta : scalar or (B,).
-        """
-        P = np.broadcast_to(np.asarray(P, float), (self.batch.size, 3, 3))
-        sd = (self.batch.sigma * np.broadcast_to(delta, (self.batch.size,)))[:, None]
-        eb = self.ebar()
-        pe = np.einsum("bij,bsj->bsi", P, eb)
-        return sd * np.sum(eb * pe, axis=-1), 2 * sd * np.sum(self.ebar_dot() * pe, axis=-1)
-
-
 def _actuator(b: Batch) -> np.ndarray:
     """(B, 3) = (limit, rate, initial) for the kernel: inf = none, NaN = the clipped command."""
     n = b.size
@@ -525,67 +415,3 @@ def warmup(notify=None) -> bool:
         simulate(batch(p, t_final=0.02, **extra))
     K.gaussian3(np.uint64(0), 0, 0)
     return due
-
-
-def measurement_noise(b: Batch, samples) -> np.ndarray:
-    """The noise the kernel adds to (x1, x2, x3) at control samples `samples` (ints),
-    shape (B, len(samples), 3): noise_std times the counter-based normals of
-    (noise_seed, trajectory row, sample index)."""
-    samples = np.asarray(samples, dtype=np.int64)
-    std = np.zeros((b.size, 3)) if b.noise_std is None else np.asarray(b.noise_std, float)
-    g = np.array([[K.gaussian3(np.uint64(b.noise_seed), i, int(k)) for k in samples]
-                  for i in range(b.size)]).reshape(b.size, len(samples), 3)
-    return g * std[:, None, :]
-
-
-def control_law(b: Batch, i: int):
-    """u(t, x) of (21) for trajectory i as the controller computes it from a (measured)
-    state x, scalar Python, before any actuator limit (no lookup term)."""
-    c, a, bb, k = (float(v) for v in b.model[i])
-    n1, n2, n3, sig = (float(v) for v in b.ctrl[i])
-    amp, w = (float(v) for v in b.ref[i])
-    g1, g2, g3, w3 = n1 / sig**3, n2 / sig**2, n3 / sig, w**3
-
-    def u(t, x):
-        s2, c2 = math.sin(x[1]), math.cos(x[1])
-        ys, yc = amp * math.sin(w * t), amp * math.cos(w * t)
-        e1, e2, e3 = x[0] - ys, -c * s2 - w * yc, -c * x[2] * c2 + w * w * ys
-        lf3 = c * x[2] ** 2 * s2 - c * c2 * (x[2] / a + s2 / bb)
-        return (-lf3 - w3 * yc - g1 * e1 - g2 * e2 - g3 * e3) / (-c * k * c2)
-    return u
-
-
-def closed_loop_rhs(b: Batch, i: int):
-    """f(t, x) of (61) under (21) for trajectory i, scalar Python (no lookup term), for
-    solve_ivp: the reference of the accuracy tests and the benchmark's baseline. The
-    plant's coefficients and the actuator limit are honoured; the other options raise."""
-    if any(getattr(b, f) is not None for f in ("actuator_rate", "sample_period", "noise_std")):
-        raise ParameterError("closed_loop_rhs covers plant and actuator_limit only (a rate limit, "
-                             "sampled data and noise are not an ODE in x alone)")
-    cp, ap, bp, kp = (float(v) for v in b.true_plant[i])
-    lim = math.inf if b.actuator_limit is None else float(b.actuator_limit[i])
-    control = control_law(b, i)
-    d = b.disturbance
-    terms = [(float(A), float(f), float(p)) for A, f, p in
-             zip(d.sin_amp[i], d.sin_freq[i], d.sin_phase[i]) if A != 0.0]
-    width = float(d.pc_width[i])
-    values = [float(v) for v in d.pc_values[i]]
-
-    def rhs(t, x):
-        s2 = math.sin(x[1])
-        u = min(max(control(t, x), -lim), lim)
-        theta = sum(A * math.sin(f * t + p) for A, f, p in terms)
-        if width > 0:
-            theta += values[min(int(t / width), len(values) - 1)]
-        return [-cp * s2, x[2], x[2] / ap + s2 / bp + kp * u + theta]
-    return rhs
-
-
-def reference_solution(b: Batch, i: int, *, rtol=1e-12, atol=1e-12):
-    """Trajectory i by solve_ivp (DOP853) at the batch's sample times; x shape (S, 3)."""
-    times = b.t0 + np.arange(b.nsteps // b.save_every + 1) * (b.dt * b.save_every)
-    sol = solve_ivp(closed_loop_rhs(b, i), (b.t0, b.t0 + b.t_final), b.x0[i], method="DOP853",
-                    t_eval=times, rtol=rtol, atol=atol)
-    if not sol.success:
-        raise RuntimeError(f"solve_ivp failed on trajectory {i}: {sol.message}")
-    return sol.y.T

@@ -26,7 +26,8 @@ from analysis.symbolic import bounds
 from analysis.symbolic.constants import resolve_delta, vehicle_constants
 from analysis.params import Params
 from analysis.simulation import _kernel as K
-from analysis.simulation.core import STATE_TOL, Batch, Trajectories
+from analysis.simulation.core import STATE_TOL, Batch
+from analysis.simulation.trajectories import Trajectories
 
 
 @dataclass(frozen=True)

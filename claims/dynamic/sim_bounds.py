@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from analysis.simulation.measures import STATE_TOL
-from analysis.simulation.core import REASONS
+from analysis.simulation.trajectories import REASONS
 from analysis.simulation.measures import Summary
 from analysis.simulation.scenarios import MC_PARTS, MC_SAVE_DT
 from claims import Status, Verdict, claim
