@@ -233,28 +233,28 @@ def _list(value: Any, key: str, length: int | None = None) -> list:
     return value
 
 
-def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
-    """Build a SystemSpec from TOML text (see the module docstring for the layout)."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SystemFileError(f"{origin} is not valid TOML: {str(exc)[:MAX_QUOTE]}") from None
-    _check_schema(data)
-    head = _table(data, "system")
+def _states(head: dict) -> tuple[list, tuple]:
+    """system.states: the names, and their real symbols."""
     state_names = _list(head.get("states"), "system.states")
     if not state_names or not all(isinstance(s, str) and s.isidentifier() for s in state_names):
         raise SystemFileError(f"system.states must be a list of names, got {_quote(state_names)}")
     if len(set(state_names)) != len(state_names):
         raise SystemFileError(f"system.states has a repeated name: {_quote(state_names)}")
-    states = tuple(sp.Symbol(s, real=True) for s in state_names)
-    n = len(states)
+    return state_names, tuple(sp.Symbol(s, real=True) for s in state_names)
+
+
+def _constants(data: dict, state_names: list) -> dict:
+    """[constants]: name -> exact number; a name may not clash with a state or function."""
     consts = {}
     for name, value in data.get("constants", {}).items():
         if name in state_names or name in FUNCTIONS or not name.isidentifier():
             raise SystemFileError(f"constants.{name}: name clashes with a state or function")
         consts[name] = _number(value, f"constants.{name}")
-    names = {**dict(zip(state_names, states)), **consts}
+    return consts
 
+
+def _dynamics(data: dict, head: dict, names: dict, n: int):
+    """[dynamics] f, g, the disturbance directions q (one column each) and system.output h."""
     dyn = _table(data, "dynamics")
     f = [parse(e, f"dynamics.f[{i}]", names) for i, e in enumerate(_list(dyn.get("f"), "dynamics.f", n))]
     g = [parse(e, f"dynamics.g[{i}]", names) for i, e in enumerate(_list(dyn.get("g"), "dynamics.g", n))]
@@ -267,9 +267,12 @@ def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
     q = [[parse(e, f"dynamics.q[{j}][{i}]", names)
           for i, e in enumerate(_list(col, f"dynamics.q[{j}]", n))] for j, col in enumerate(qcols)]
     h = parse(head.get("output"), "system.output", names)
+    return f, g, q, h
 
+
+def _theta_bound(data: dict, p: int) -> tuple:
+    """[disturbance]: per direction, the bound theta_d + theta_u (each >= 0, default 0)."""
     dist = data.get("disturbance", {})
-    p = len(q)
     td = _list(dist.get("theta_d_bound", [0] * p), "disturbance.theta_d_bound", p)
     tu = _list(dist.get("theta_u_bound", [0] * p), "disturbance.theta_u_bound", p)
     theta_bound = tuple(_number(a, f"disturbance.theta_d_bound[{i}]")
@@ -277,7 +280,11 @@ def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
                         for i, (a, b) in enumerate(zip(td, tu)))
     if any(b < 0 for b in theta_bound):
         raise SystemFileError("disturbance bounds must be >= 0")
+    return theta_bound
 
+
+def _controller(data: dict) -> tuple[tuple, sp.Rational]:
+    """[controller]: the gains and sigma (inside SIGMA_RANGE)."""
     ctl = _table(data, "controller")
     gains = tuple(_number(v, f"controller.gains[{i}]")
                   for i, v in enumerate(_list(ctl.get("gains"), "controller.gains")))
@@ -285,7 +292,11 @@ def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
     if not SIGMA_RANGE[0] <= sigma <= SIGMA_RANGE[1]:
         raise SystemFileError(f"controller.sigma must be in [{SIGMA_RANGE[0]:g}, {SIGMA_RANGE[1]:g}] "
                               f"(the checks' time scale), got {float(sigma):g}")
+    return gains, sigma
 
+
+def _domain(data: dict, state_names: list, names: dict) -> tuple:
+    """[domain]: (state symbol, lo, hi) per bounded state."""
     domain = []
     for name, bounds in data.get("domain", {}).items():
         if name not in state_names:
@@ -294,7 +305,11 @@ def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
         if not lo < hi:
             raise SystemFileError(f"domain.{name} must be [lo, hi] with lo < hi, got {_quote(bounds)}")
         domain.append((names[name], lo, hi))
+    return tuple(domain)
 
+
+def _zero_dynamics(data: dict, state_names: list, names: dict, consts: dict):
+    """[zero_dynamics]: the coordinates eta and the manifold (each state in eta), or None."""
     zd = data.get("zero_dynamics", {})
     eta = manifold = None
     if "eta" in zd:
@@ -309,13 +324,33 @@ def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
         enames = {str(s): s for s in eta_symbols(len(eta))}
         manifold = tuple(parse(table[s], f"zero_dynamics.manifold.{s}", {**consts, **enames})
                          for s in state_names)
+    return eta, manifold
 
+
+def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
+    """Build a SystemSpec from TOML text (see the module docstring for the layout)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SystemFileError(f"{origin} is not valid TOML: {str(exc)[:MAX_QUOTE]}") from None
+    _check_schema(data)
+    head = _table(data, "system")
+    state_names, states = _states(head)
+    n = len(states)
+    consts = _constants(data, state_names)
+    names = {**dict(zip(state_names, states)), **consts}
+    f, g, q, h = _dynamics(data, head, names, n)
+    p = len(q)
+    theta_bound = _theta_bound(data, p)
+    gains, sigma = _controller(data)
+    domain = _domain(data, state_names, names)
+    eta, manifold = _zero_dynamics(data, state_names, names, consts)
     system = System(name=str(head.get("name", origin)), states=states,
                     f=sp.ImmutableMatrix(f), g=sp.ImmutableMatrix(g), h=h,
                     q=sp.ImmutableMatrix(n, p, lambda i, j: q[j][i]))
     return SystemSpec(name=system.name, source=str(head.get("source", "")), system=system,
                       constants=tuple(consts.items()), theta_bound=theta_bound, gains=gains,
-                      sigma=sigma, domain=tuple(domain), eta=eta, manifold=manifold,
+                      sigma=sigma, domain=domain, eta=eta, manifold=manifold,
                       origin=origin)
 
 
