@@ -205,3 +205,19 @@ def worst(summary_array, mask):
     idx = np.nonzero(mask)[0]
     k = int(idx[np.argmax(summary_array[idx])])
     return float(summary_array[k]), k
+
+
+def montecarlo_or_none(ctx):
+    """The Monte Carlo, or None where Theorem 4 does not apply (its bounds, which the Monte
+    Carlo evaluates, are undefined); the simulations that need no bound still run."""
+    try:
+        return montecarlo(ctx)
+    except Inapplicable:
+        return None
+
+
+def applies_note(ctx) -> str:
+    failing = design(ctx).failing()
+    return ("" if not failing else "Theorem 4 does not apply (" + "; ".join(
+        f"{h.label} fails: {h.detail}" for h in failing) + "), so this reports what the "
+        "simulation shows: ")
