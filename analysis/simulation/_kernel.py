@@ -220,7 +220,13 @@ def _chunk(first, used, x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_v
            nsteps, save_every, mon_every, t_tail, cos_min, u_max, tol, xs, us, uas, ds,
            integ, reason, t_exit, x_exit, n_valid, mon, env_ratio, lyap_out):
     """Trajectories first .. first + used - 1 as the lanes 0 .. used - 1 of one chunk
-    (lanes >= used repeat the first trajectory, dead from the start)."""
+    (lanes >= used repeat the first trajectory, dead from the start).
+
+    One function on purpose: the per-lane state, the RK stages and the monitors must stay
+    locals of one loop body for LLVM to keep them in vector registers across a step, and
+    the kernel stays one module because numba's on-disk cache checks only the file that
+    defines a function: a helper moved to another module could change without the
+    compiled kernel noticing."""
     L = LANES
     nj = env.shape[1]
     nr = lyap.shape[1]
