@@ -69,7 +69,8 @@ def _certified(rec) -> dict:
             "pitch_extent_deg": ev.get("pitch_extent_deg"),
             "simulated_depth_interval_m": ev.get("simulated_depth_interval_m"),
             "certified_over_simulated": ev.get("certified_over_simulated"),
-            "certificate": ev.get("certificate"), "per_sigma": ev.get("per_sigma")}
+            "certificate": ev.get("certificate"), "per_sigma": ev.get("per_sigma"),
+            "finding": ev.get("finding")}
 
 
 def _simulated(by_id) -> dict:
@@ -162,7 +163,8 @@ def _lines(params, d: Design, k, b, certified, simulated, practical, verdict, by
                f"globally: {rd.status.value if rd else 'refuted'}, claims reldeg-3, diffeo-5-8)")
     if not d.applies:
         return out + ["", "Guaranteed constants and bounds: none (a hypothesis fails)",
-                      *_region_lines(certified, simulated), "", f"Verdict: {verdict}"]
+                      *_region_lines(certified, simulated, hurwitz=d.hurwitz), "",
+                      f"Verdict: {verdict}"]
     out += ["", "Guaranteed constants"]
     out.append(f"  N1 = {_num(d.N1)} (units of theta^2), N2 = {_num(d.N2)} (dimensionless), "
                f"omega1 = {_num(d.omega1, 's')}, omega2 = {_num(d.omega2, 's')}")
@@ -189,9 +191,13 @@ def _lines(params, d: Design, k, b, certified, simulated, practical, verdict, by
     return out
 
 
-def _region_lines(certified, simulated) -> list[str]:
+def _region_lines(certified, simulated, hurwitz: bool = True) -> list[str]:
+    """The certified and simulated level-start regions; with A_pvc not Hurwitz no linear
+    threshold (the linear loop (34b) then diverges from every start)."""
     out = ["", "Regions (level start x0 = (e1, 0, 0))"]
-    if certified.get("available"):
+    if certified.get("available") and not certified.get("depth_interval_m"):
+        out.append(f"  certified: none ({certified.get('finding') or certified.get('status')})")
+    elif certified.get("available"):
         out.append(f"  certified: e1(0) in {_interval(certified['depth_interval_m'], 'm')}, pitch extent "
                    f"{_num(certified.get('pitch_extent_deg'), 'deg', 3)}; certificate "
                    f"{certified.get('certificate')}; certified/simulated "
@@ -202,6 +208,9 @@ def _region_lines(certified, simulated) -> list[str]:
         out.append("  certified region: not computed in this build")
     if simulated.get("depth_interval_m"):
         out.append(f"  simulated: e1(0) in {_interval(simulated['depth_interval_m'], 'm')} ({simulated['source']})")
+    elif simulated and not hurwitz:
+        out.append("  linear (34b): no threshold (A_pvc is not Hurwitz: the linear loop diverges "
+                   "from every start off the reference)")
     elif simulated:
         out.append(f"  linear (34b): e1(0) below {_num(simulated.get('depth_upper_m'), 'm', 3)} ({simulated['source']})")
     return out

@@ -82,6 +82,16 @@ def test_summary_of_an_inapplicable_design_is_strict_json_and_says_why():
     assert (s.applies, "(14) A_pvc Hurwitz fails" in s.verdict) == (False, True)
 
 
+def test_summary_of_an_unstable_design_claims_no_region():
+    from claims import Context, get, run
+    params = paper().replace({"controller": {"gains": [2.0, 0.5, 1.0]}})
+    ctx = Context(params)
+    records = [run(get(i), ctx, contain=True) for i in ("region-certified", "no-small-pitch")]
+    text = design_summary(records, params).to_text()
+    assert ("certified: none (not applicable" in text, "no threshold" in text,
+            "below" in text.split("Regions")[1]) == (True, True, False)
+
+
 def test_summary_fits_one_screen():
     assert len(design_summary([], paper()).to_text().splitlines()) <= 40
 
