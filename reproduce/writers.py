@@ -7,15 +7,13 @@ from __future__ import annotations
 
 import json
 
-from claims import Status
-from reproduce.summary import design_summary
 from reproduce import evidence as E
 from reproduce import outline
 from reproduce.notation import unicode
 from reproduce.paths import figure_href
+from reproduce.summary import design_summary
 from reproduce.provenance import toml_text
 
-STATUS_ORDER = [s.value for s in Status]
 VOLATILE_START, VOLATILE_END = "<!-- volatile:start -->", "<!-- volatile:end -->"
 
 
@@ -23,13 +21,6 @@ def claims_json(records, params, provenance) -> str:
     doc = {"claims": [r.to_json() for r in records], "parameters": params.to_dict(),
            "provenance": provenance}
     return json.dumps(doc, indent=2, sort_keys=False, allow_nan=False) + "\n"
-
-
-def summary(records) -> dict[str, int]:
-    counts = {s: 0 for s in STATUS_ORDER}
-    for r in records:
-        counts[r.status.value] += 1
-    return counts
 
 
 def _cell(text: str) -> str:

@@ -77,7 +77,7 @@ def quadratic_form_at_origin(cl: ClosedLoop, expr: sp.Expr) -> sp.Matrix:
     x = J^{-1} S^{-1} (e_bar, eta) to first order, S = diag(sigma^{i-1}, 1); shape (n+p, n+p).
     """
     system = cl.nf.spec.system
-    xs, n = system.states, system.n
+    xs = system.states
     at0 = {x: 0 for x in xs}
     jac0 = cl.nf.jacobian.subs(at0)
     scale = sp.diag(*([cl.sigma ** i for i in range(cl.nf.r)] + [1] * cl.nf.n_eta))

@@ -32,6 +32,7 @@ import difflib
 import io
 import keyword
 import math
+import operator
 import tokenize
 import tomllib
 from dataclasses import dataclass
@@ -95,6 +96,10 @@ def _check_schema(data: dict) -> None:
                 raise SystemFileError(f"unknown key {table}.{key}{_nearest(key, keys)}")
 
 
+_ARITHMETIC = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
+               ast.Div: operator.truediv}
+
+
 def _constant_exponent(node: ast.AST, key: str, text: str) -> None:
     """An exponent must be a small constant: numbers and + - * / only, |value| <= MAX_EXPONENT."""
     def value(n):
@@ -103,22 +108,21 @@ def _constant_exponent(node: ast.AST, key: str, text: str) -> None:
         if isinstance(n, ast.UnaryOp) and isinstance(n.op, (ast.USub, ast.UAdd)):
             v = value(n.operand)
             return -v if isinstance(n.op, ast.USub) else v
-        if isinstance(n, ast.BinOp) and isinstance(n.op, (ast.Add, ast.Sub, ast.Mult, ast.Div)):
+        if isinstance(n, ast.BinOp) and type(n.op) in _ARITHMETIC:
             a, b = value(n.left), value(n.right)
             if isinstance(n.op, ast.Div) and b == 0:
                 raise SystemFileError(f"{key}: division by zero in an exponent of {_quote(text)}")
-            return {ast.Add: a + b, ast.Sub: a - b, ast.Mult: a * b}.get(type(n.op), a / b if b else 0.0)
+            return _ARITHMETIC[type(n.op)](a, b)
         raise SystemFileError(f"{key}: an exponent must be a constant number in {_quote(text)}")
     if not abs(value(node)) <= MAX_EXPONENT:
         raise SystemFileError(f"{key}: exponent beyond +-{MAX_EXPONENT} in {_quote(text)}")
 
 
 def _check_shape(text: str, key: str) -> None:
-    """Size, exponents and literals of `text`, on Python's own parse tree (no evaluation)."""
-    if len(text) > MAX_EXPR_CHARS:
-        raise SystemFileError(f"{key}: expression longer than {MAX_EXPR_CHARS} characters")
+    """Exponents and literals of `text` (already size-checked and tokenised by `parse`), on
+    Python's own parse tree (no evaluation)."""
     try:
-        tree = ast.parse(text.replace("^", "**"), mode="eval")
+        tree = ast.parse(text, mode="eval")
     except SyntaxError as exc:
         raise SystemFileError(f"{key}: cannot parse {_quote(text)}: {exc.msg}") from None
     for node in ast.walk(tree):

@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from analysis.certify import certified_region
 from analysis.simulation import scenarios as SC
 from analysis.symbolic.lyapunov import hurwitz_minors

@@ -4,7 +4,6 @@ import sympy as sp
 from analysis.symbolic.diffeo import analyse, verify_inverse
 from analysis.symbolic.lie import error_dynamics_residual, relative_degree, xi_map
 from analysis.symbolic.model import exact, vehicle
-from analysis.symbolic.printed import parse
 from claims import Status, Verdict, claim
 
 

@@ -3,7 +3,6 @@ import sympy as sp
 
 from analysis.symbolic.lyapunov import companion, eigen_bounds, hurwitz_minors, is_positive_definite, lyapunov_exact
 from analysis.symbolic.model import exact
-from analysis.symbolic.printed import agrees
 from claims import Status, Verdict, claim
 from claims._audit import GAINS, comparable, design, not_comparable, printed_comparison
 
@@ -40,8 +39,8 @@ def hurwitz(ctx, printed=A_PRINTED):
                  if stable else f"not Hurwitz: Hurwitz minors {[str(m) for m in minors]}, "
                                 f"spectral abscissa {abscissa:.4g} >= 0")
                 + ("" if matches else "; A_pvc differs from the printed (62)" if against_print
-                   else f"; the printed (62) is for the paper's gains (parameters differ from the "
-                        f"paper's; printed value not comparable)"),
+                   else "; the printed (62) is for the paper's gains (parameters differ from the "
+                        "paper's; printed value not comparable)"),
         evidence={"exact": True, "eigenvalues_re_im": [[v.real, v.imag] for v in eig],
                   "matches_printed_62": matches,
                   "printed_comparison": printed_comparison(ctx, GAINS, matches)})

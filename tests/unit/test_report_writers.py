@@ -64,13 +64,10 @@ def test_table_1_is_a_grid_with_its_lost_cell_marked():
     assert (len(grid.cells), grid.lost) == (7, (3, 6))
 
 
-def test_the_page_builds_without_the_design_summary_module():
-    try:
-        import reproduce.summary  # noqa: F401
-    except ImportError:
-        assert page._design_summary_section([], paper()) == ""
-    else:
-        pytest.skip("reproduce.summary exists: its section is rendered")
+def test_the_page_carries_the_design_summary_of_its_parameters():
+    bad = paper().replace({"controller": {"gains": [2.0, 0.5, 1.0]}})
+    assert ("guarantee applies" in page._design_summary_section([], paper()),
+            "does NOT apply" in page._design_summary_section([], bad)) == (True, True)
 
 
 FIGURES = all_figures()
