@@ -90,10 +90,7 @@ def _all(args) -> None:
 
 
 def _claim(args) -> None:
-    from analysis.params import load
-    from claims import get
     from reproduce.build import one_claim
-    get(args.id), load(args.params)   # unknown id or bad parameters: refused first
     record = one_claim(args.id, args.params)   # a simulating claim announces a compile
     print(f"{record.id} ({', '.join(record.equations)}): {record.status.value}")
     print(record.finding)
