@@ -9,6 +9,7 @@ from enum import Enum
 from typing import Any, Callable
 
 from analysis.params import Params
+from claims._places import where_in_paper
 
 
 class Status(str, Enum):
@@ -49,25 +50,6 @@ class Inapplicable(Exception):
     def __init__(self, reason: str, hypotheses=()):
         super().__init__(reason)
         self.hypotheses = [dict(h) for h in hypotheses]
-
-
-# Where the paper states each equation (Section 2.1 up to the proof of Theorem 4, which
-# ends at (55); Section 2.2 the fuzzy controller; Section 3 the vehicle, (57)-(64)).
-_PLACES = ((1, 20, "Section 2.1"), (21, 23, "Section 2.1, Theorem 4"),
-           (24, 55, "Section 2.1, proof of Theorem 4"), (56, 56, "Section 2.2"),
-           (57, 64, "Section 3"))
-
-
-def where_in_paper(equations) -> str:
-    """'Section 3, (62); Section 2.1, (14)': each equation's place, in the claim's order."""
-    places: dict[str, list[str]] = {}
-    for eq in equations:
-        digits = "".join(ch for ch in eq if ch.isdigit())
-        place = ("Section 2.2" if eq.lower().startswith("table") else
-                 next((p for lo, hi, p in _PLACES if digits and lo <= int(digits) <= hi), None))
-        if place:
-            places.setdefault(place, []).append(eq if eq.lower().startswith("table") else f"({eq})")
-    return "; ".join(f"{p}, {', '.join(eqs)}" for p, eqs in places.items())
 
 
 @dataclass(frozen=True)

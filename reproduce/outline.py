@@ -10,10 +10,10 @@ registry's own order (by module file name) is left as it is.
 """
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
 from claims import Kind, Status
+from claims._places import TEXT, equation_key, place
 
 STATUSES = tuple(s.value for s in Status)
 KINDS = ((Kind.PAPER, "the paper's claims"), (Kind.FINDING, "the suite's findings (not claimed by the paper)"),
@@ -31,50 +31,31 @@ class Section:
 
 
 SECTIONS = (
-    ("section-1", "Section 1: introduction (what linear control and backstepping cannot do)",
-     lambda n: False),
-    ("section-2-1", "Section 2.1: the feedback-linearization controller, Theorem 4 and its proof",
-     lambda n: n <= 55),
-    ("section-2-2", "Section 2.2: the fuzzy controller (Table 1, (56))", lambda n: 55 < n <= 56),
-    ("section-3", "Section 3: the unmanned underwater vehicle ((57)-(64))", lambda n: 56 < n <= 64),
-    ("section-4", "Section 4: conclusion", lambda n: n > 64),
+    ("section-1", "Section 1: introduction (what linear control and backstepping cannot do)"),
+    ("section-2-1", "Section 2.1: the feedback-linearization controller, Theorem 4 and its proof"),
+    ("section-2-2", "Section 2.2: the fuzzy controller (Table 1, (56))"),
+    ("section-3", "Section 3: the unmanned underwater vehicle ((57)-(64))"),
+    ("section-4", "Section 4: conclusion"),
 )
 SYSTEMS = ("systems", "Theorem 4 on the suite's other systems (with zero dynamics)")
-TABLE_1 = 55.5   # Table 1 is printed between (55) and (56)
-
-
-DEFINITIONS = 20.5   # Definitions 2 and 3 are printed with (20a)-(20c)
-TEXT_PLACES = {"introduction": "section-1", "conclusion": "section-4"}
-
-
-def equation_key(equation: str) -> tuple[float, str]:
-    """'22a' -> (22, 'a'); 'Table 1' -> (55.5, ''); 'Definition 2' -> (20.5, '');
-    'Introduction' -> (0, ''); other forms ('Conclusion') sort last."""
-    low = equation.lower()
-    if low.startswith("table"):
-        return (TABLE_1, "")
-    if low.startswith("definition"):
-        return (DEFINITIONS, "")
-    if low == "introduction":
-        return (0.0, "")
-    m = re.fullmatch(r"(\d+)([a-z]*)", equation)
-    return (float(m.group(1)), m.group(2)) if m else (float("inf"), equation)
 
 
 def section_of(record) -> str:
+    """The section's anchor: a claim about the paper's prose sits where the prose is,
+    any other in the section of its latest equation (claims._places)."""
     if record.kind is Kind.SYSTEM:
         return SYSTEMS[0]
-    for e in record.equations:   # a claim about the paper's prose sits where the prose is
-        if e.lower() in TEXT_PLACES:
-            return TEXT_PLACES[e.lower()]
-    latest = max(equation_key(e)[0] for e in record.equations)
-    return next(anchor for anchor, _, inside in SECTIONS if inside(latest))
+    for e in record.equations:
+        if e.lower() in TEXT:
+            return TEXT[e.lower()][0]
+    found = place(max(record.equations, key=lambda e: equation_key(e)[0]))
+    return found[0] if found else SECTIONS[-1][0]
 
 
 def sections(records) -> list[Section]:
     """The non-empty sections in paper order, each with its records in reading order."""
     out = []
-    for anchor, title, _ in (*SECTIONS, (*SYSTEMS, None)):
+    for anchor, title in (*SECTIONS, SYSTEMS):
         mine = [r for r in records if section_of(r) == anchor]
         if anchor != SYSTEMS[0]:
             mine.sort(key=lambda r: equation_key(r.equations[0]))
