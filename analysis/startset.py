@@ -1,0 +1,154 @@
+"""Sets of starts on a line: which initial values of one coordinate have a property.
+
+"The level starts that track", "... that stay in the controller's domain", "... whose
+command stays within the actuator limit", "... inside the certified ellipsoid" are each a
+subset of a line of starts. None of them is assumed to be an interval around 0: the set is
+found as it is, by a scan fine enough to see every change of the property and a bisection
+of each change, and returned as a union of closed intervals (possibly empty, possibly not
+containing 0, possibly touching the ends of the scanned range).
+
+`start_set(ok, lo, hi, n, tol)` takes a batch predicate `ok(x: ndarray (m,)) -> bool
+ndarray (m,)` so one call of `ok` evaluates many starts at once (the kernel's batches).
+The scan resolution (hi - lo) / (n - 1) is recorded: a band of the property narrower than
+one scan step can be missed, which the evidence says. Each edge is bisected to `tol`; the
+accuracy check re-evaluates the predicate just inside and just outside each refined edge
+and records whether both agree with the set (`edges_verified`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+Predicate = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class StartSet:
+    """A union of disjoint closed intervals [(a1, b1), (a2, b2), ...], a1 <= b1 < a2 ...,
+    found by scanning [lo, hi] at `n` points and bisecting each edge to `tol`.
+
+    `open_lo` / `open_hi`: the set reaches the end of the scanned range, so its true extent
+    may go beyond it (one-sided within the scan)."""
+    intervals: tuple[tuple[float, float], ...]
+    lo: float
+    hi: float
+    n: int
+    tol: float
+    edges_verified: bool = True
+    evaluations: int = 0
+    unit: str = ""
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def resolution(self) -> float:
+        """Scan step: a band narrower than this may be missed."""
+        return (self.hi - self.lo) / max(self.n - 1, 1)
+
+    @property
+    def empty(self) -> bool:
+        return not self.intervals
+
+    @property
+    def open_lo(self) -> bool:
+        return bool(self.intervals) and self.intervals[0][0] <= self.lo
+
+    @property
+    def open_hi(self) -> bool:
+        return bool(self.intervals) and self.intervals[-1][1] >= self.hi
+
+    def contains(self, x: float) -> bool:
+        return any(a <= x <= b for a, b in self.intervals)
+
+    @property
+    def measure(self) -> float:
+        return float(sum(b - a for a, b in self.intervals))
+
+    def interval_around(self, x: float = 0.0) -> tuple[float, float] | None:
+        """The component containing x, or None: never an invented [0, 0]."""
+        for a, b in self.intervals:
+            if a <= x <= b:
+                return (a, b)
+        return None
+
+    def intersect(self, other: "StartSet") -> tuple[tuple[float, float], ...]:
+        out = []
+        for a, b in self.intervals:
+            for c, d in other.intervals:
+                lo, hi = max(a, c), min(b, d)
+                if lo <= hi:
+                    out.append((lo, hi))
+        return tuple(out)
+
+    def to_json(self) -> dict:
+        return {"intervals": [list(iv) for iv in self.intervals], "empty": self.empty,
+                "scan": {"lo": self.lo, "hi": self.hi, "points": self.n,
+                         "resolution": self.resolution},
+                "edge_tolerance": self.tol, "edges_verified": self.edges_verified,
+                "reaches_scan_lo": self.open_lo, "reaches_scan_hi": self.open_hi,
+                "unit": self.unit, "notes": list(self.notes)}
+
+
+def intervals_of(xs: np.ndarray, ok: np.ndarray) -> list[tuple[int, int]]:
+    """Index runs [i, j] of consecutive True in ok (xs ascending)."""
+    runs, start = [], None
+    for i, v in enumerate(np.asarray(ok, bool)):
+        if v and start is None:
+            start = i
+        if not v and start is not None:
+            runs.append((start, i - 1))
+            start = None
+    if start is not None:
+        runs.append((start, len(ok) - 1))
+    return runs
+
+
+def _bisect(ok: Predicate, inside: float, outside: float, tol: float,
+            batch: int = 8) -> tuple[float, float, int]:
+    """Shrink [inside, outside] (ok(inside) True, ok(outside) False) to width <= tol,
+    `batch` interior points per predicate call. Returns (inside, outside, calls)."""
+    evals = 0
+    while abs(outside - inside) > tol:
+        pts = np.linspace(inside, outside, batch + 2)[1:-1]
+        vals = np.asarray(ok(pts), bool)
+        evals += len(pts)
+        # first False walking from inside; values after it do not matter for this edge
+        first_false = int(np.argmin(vals)) if not vals.all() else len(vals)
+        inside = pts[first_false - 1] if first_false > 0 else inside
+        outside = pts[first_false] if first_false < len(vals) else outside
+    return float(inside), float(outside), evals
+
+
+def start_set(ok: Predicate, lo: float, hi: float, n: int = 201, tol: float = 1e-5,
+              unit: str = "") -> StartSet:
+    """The set of x in [lo, hi] with ok(x), as a union of closed intervals.
+
+    Scan n points, then bisect every change of ok between neighbours to `tol` (edges
+    reported at the last point found inside). The accuracy check evaluates each edge +-
+    tol/2 away from the reported value and requires inside-True, outside-False."""
+    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi and n >= 2 and tol > 0):
+        raise ValueError(f"start_set needs finite lo < hi, n >= 2, tol > 0; got {lo}, {hi}, {n}, {tol}")
+    xs = np.linspace(lo, hi, n)
+    vals = np.asarray(ok(xs), bool)
+    evals = n
+    intervals, verified = [], True
+    probes, expect = [], []
+    for i, j in intervals_of(xs, vals):
+        a, b = float(xs[i]), float(xs[j])
+        if i > 0:
+            a, out, k = _bisect(ok, a, float(xs[i - 1]), tol)
+            evals += k
+            probes += [a, out]
+            expect += [True, False]
+        if j < n - 1:
+            b, out, k = _bisect(ok, b, float(xs[j + 1]), tol)
+            evals += k
+            probes += [b, out]
+            expect += [True, False]
+        intervals.append((a, b))
+    if probes:
+        got = np.asarray(ok(np.asarray(probes)), bool)
+        evals += len(probes)
+        verified = bool(np.array_equal(got, np.asarray(expect)))
+    return StartSet(tuple(intervals), float(lo), float(hi), int(n), float(tol), verified, evals, unit)
