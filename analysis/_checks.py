@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from analysis._reader import quote
+
 DELTA_RULES = ("reproduce_m11", "maximise_N2")
 
 
@@ -21,28 +23,28 @@ class ParameterError(ValueError):
 
 def _finite(key: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(f"{key} must be a number, got {value!r}")
+        raise ParameterError(f"{key} must be a number, got {quote(value)}")
     try:
         value = float(value)
     except OverflowError:
         raise ParameterError(f"{key} must be a number below 1e308 in size, got an integer "
                              f"of {len(str(abs(value)))} digits") from None
     if not math.isfinite(value):
-        raise ParameterError(f"{key} must be finite, got {value!r}")
+        raise ParameterError(f"{key} must be finite, got {quote(value)}")
     return value
 
 
 def _positive(key: str, value: Any) -> float:
     value = _finite(key, value)
     if value <= 0:
-        raise ParameterError(f"{key} must be > 0, got {value!r}")
+        raise ParameterError(f"{key} must be > 0, got {quote(value)}")
     return value
 
 
 def _nonnegative(key: str, value: Any) -> float:
     value = _finite(key, value)
     if value < 0:
-        raise ParameterError(f"{key} must be >= 0, got {value!r}")
+        raise ParameterError(f"{key} must be >= 0, got {quote(value)}")
     return value
 
 
@@ -63,7 +65,7 @@ def _bounded(base, lo: float, hi: float, why: str):
         value = base(key, value)
         if value != 0 and not lo <= abs(value) <= hi:
             raise ParameterError(f"{key} must satisfy {lo:g} <= |value| <= {hi:g} ({why}), "
-                                 f"got {value!r}")
+                                 f"got {quote(value)}")
         return value
     return check
 
@@ -89,10 +91,10 @@ _sigma = _bounded(_positive, 0.01, 10.0, "RK4 at dt = 0.01 s is stable for the p
 def _vector(length: int, element=_finite):
     def check(key: str, value: Any) -> tuple[float, ...]:
         if not isinstance(value, (list, tuple)):
-            raise ParameterError(f"{key} must be a list of {length} numbers, got {value!r}")
+            raise ParameterError(f"{key} must be a list of {length} numbers, got {quote(value)}")
         if len(value) != length:
             raise ParameterError(
-                f"{key} must have {length} entries, got {len(value)}: {list(value)!r}")
+                f"{key} must have {length} entries, got {len(value)}: {quote(list(value))}")
         return tuple(element(f"{key}[{i}]", v) for i, v in enumerate(value))
     return check
 
@@ -103,7 +105,7 @@ def _list_of(element, longest: int = 20):
     def check(key: str, value: Any) -> tuple[float, ...]:
         if not isinstance(value, (list, tuple)) or not 2 <= len(value) <= longest:
             raise ParameterError(f"{key} must be a list of 2 to {longest} numbers, got "
-                                 f"{value!r}"[:200])
+                                 f"{quote(value)}")
         return tuple(element(f"{key}[{i}]", v) for i, v in enumerate(value))
     return check
 
@@ -119,7 +121,7 @@ def _multiple_of(step: float):
         value = _positive(key, value)
         if abs(value / step - round(value / step)) > 1e-9 * (value / step):
             raise ParameterError(f"{key} must be a whole multiple of {step:g} s (the step of the "
-                                 f"practice runs), got {value!r}")
+                                 f"practice runs), got {quote(value)}")
         return value
     return check
 
@@ -133,14 +135,14 @@ def _period(step: float):
 def _fraction(key: str, value: Any) -> float:
     value = _finite(key, value)
     if not 0 <= value < 1:
-        raise ParameterError(f"{key} must be in [0, 1), got {value!r}")
+        raise ParameterError(f"{key} must be in [0, 1), got {quote(value)}")
     return value
 
 
 def _delta(key: str, value: Any) -> float | str:
     if isinstance(value, str):
         if value not in DELTA_RULES:
-            raise ParameterError(f"{key} must be > 0 or one of {DELTA_RULES}, got {value!r}")
+            raise ParameterError(f"{key} must be > 0 or one of {DELTA_RULES}, got {quote(value)}")
         return value
     return _size(key, value)
 
@@ -151,7 +153,7 @@ def _whole(lo: int, hi: int, why: str = ""):
             shown = value if not isinstance(value, int) or abs(value) < 10**30 else \
                 f"an integer of {len(str(abs(value)))} digits"
             raise ParameterError(f"{key} must be a whole number in [{lo}, {hi}]"
-                                 f"{f' ({why})' if why else ''}, got {shown!r}")
+                                 f"{f' ({why})' if why else ''}, got {quote(shown)}")
         return value
     return check
 
@@ -165,17 +167,17 @@ _seed = _whole(0, 2**64 - 1)
 
 def _sign(key: str, value: Any) -> int:
     if isinstance(value, bool) or value not in (1, -1):
-        raise ParameterError(f"{key} must be 1 or -1, got {value!r}")
+        raise ParameterError(f"{key} must be 1 or -1, got {quote(value)}")
     return int(value)
 
 
 def _pitch(key: str, value: Any) -> float:
     value = _positive(key, value)
     if value >= math.pi / 2:
-        raise ParameterError(f"{key} must be < pi/2 (cos x2 = 0 is singular), got {value!r}")
+        raise ParameterError(f"{key} must be < pi/2 (cos x2 = 0 is singular), got {quote(value)}")
     if value < 0.01:
         raise ParameterError(f"{key} must be >= 0.01 rad (a narrower domain leaves no room "
-                             f"for the reference), got {value!r}")
+                             f"for the reference), got {quote(value)}")
     return value
 
 
@@ -191,14 +193,14 @@ def _t_final(key: str, value: Any) -> float:
     value = _positive(key, value)
     if value != round(value) or not T_FINAL_MIN <= value <= T_FINAL_MAX:
         raise ParameterError(f"{key} must be a whole number of seconds in [{T_FINAL_MIN}, {T_FINAL_MAX}] "
-                             f"(the runs step at 0.01-0.001 s and sample every 1 s), got {value!r}")
+                             f"(the runs step at 0.01-0.001 s and sample every 1 s), got {quote(value)}")
     return value
 
 
 def _cos_min(key: str, value: Any) -> float:
     value = _positive(key, value)
     if not 1e-12 <= value < 1:
-        raise ParameterError(f"{key} must be in [1e-12, 1) (a cosine), got {value!r}")
+        raise ParameterError(f"{key} must be in [1e-12, 1) (a cosine), got {quote(value)}")
     return value
 
 
@@ -206,12 +208,12 @@ def _u_max(key: str, value: Any) -> float:
     value = _positive(key, value)
     if not 1 <= value <= 1e12:
         raise ParameterError(f"{key} must be in [1, 1e12] (a blow-up guard on |u| in rad, "
-                             f"not the actuator limit), got {value!r}")
+                             f"not the actuator limit), got {quote(value)}")
     return value
 
 
 def _actuator(key: str, value: Any) -> float:
     value = _positive(key, value)
     if value > 90:
-        raise ParameterError(f"{key} must be in (0, 90] degrees, got {value!r}")
+        raise ParameterError(f"{key} must be in (0, 90] degrees, got {quote(value)}")
     return value

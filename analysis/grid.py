@@ -14,7 +14,13 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from analysis._reader import quote
 from analysis.params import ParameterError
+
+# The most values one axis may hold: a list, a range or a sample longer than this is refused
+# before numpy allocates it (10^6 floats is 8 MB; a sweep of that many points is refused
+# anyway by reproduce's point limit unless forced).
+MAX_AXIS = 1_000_000
 
 
 class GridError(ParameterError):
@@ -59,13 +65,16 @@ class Point:
 
 def _number(field: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise GridError(f"{field} must be a finite number, got {value!r}")
+        raise GridError(f"{field} must be a finite number, got {quote(value)}")
     return float(value)
 
 
-def _whole(field: str, value: Any, least: int) -> int:
+def _whole(field: str, value: Any, least: int, most: int | None = None) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < least:
-        raise GridError(f"{field} must be a whole number >= {least}, got {value!r}")
+        raise GridError(f"{field} must be a whole number >= {least}, got {quote(value)}")
+    if most is not None and value > most:
+        raise GridError(f"{field} must be at most {most} (values of one axis; a sweep's "
+                        f"points are the product of its axes), got {quote(value)}")
     return value
 
 
@@ -85,6 +94,8 @@ def coordinates(field: str, spec: Any) -> tuple[float, ...]:
     if isinstance(spec, list):
         if not spec:
             raise GridError(f"{field} must list at least one value")
+        if len(spec) > MAX_AXIS:
+            raise GridError(f"{field} must list at most {MAX_AXIS} values, got {len(spec)}")
         out = tuple(_number(f"{field}[{i}]", v) for i, v in enumerate(spec))
     elif isinstance(spec, Mapping) and "start" in spec:
         _only(field, spec, {"start", "stop", "num", "log"})
@@ -92,12 +103,12 @@ def coordinates(field: str, spec: Any) -> tuple[float, ...]:
             if k not in spec:
                 raise GridError(f"missing key {field}.{k}")
         start, stop = _number(f"{field}.start", spec["start"]), _number(f"{field}.stop", spec["stop"])
-        num = _whole(f"{field}.num", spec["num"], 1)
+        num = _whole(f"{field}.num", spec["num"], 1, MAX_AXIS)
         log = spec.get("log", False)
         if not isinstance(log, bool):
-            raise GridError(f"{field}.log must be true or false, got {log!r}")
+            raise GridError(f"{field}.log must be true or false, got {quote(log)}")
         if log and (start <= 0 or stop <= 0):
-            raise GridError(f"{field}: a log range needs start, stop > 0, got {start!r}, {stop!r}")
+            raise GridError(f"{field}: a log range needs start, stop > 0, got {quote(start)}, {quote(stop)}")
         values = np.geomspace(start, stop, num) if log else np.linspace(start, stop, num)
         # 12 significant digits: 0.15, not linspace's 0.15000000000000002, in tables and keys
         out = tuple(float(f"{v:.12g}") for v in values)
@@ -108,16 +119,16 @@ def coordinates(field: str, spec: Any) -> tuple[float, ...]:
                 raise GridError(f"missing key {field}.{k}")
         low, high = _number(f"{field}.low", spec["low"]), _number(f"{field}.high", spec["high"])
         if not high > low:
-            raise GridError(f"{field}.high must be > low, got low {low!r}, high {high!r}")
-        count = _whole(f"{field}.count", spec["count"], 1)
+            raise GridError(f"{field}.high must be > low, got low {quote(low)}, high {quote(high)}")
+        count = _whole(f"{field}.count", spec["count"], 1, MAX_AXIS)
         seed = _whole(f"{field}.seed", spec["seed"], 0)
         rng = np.random.Generator(np.random.PCG64(seed))
         out = tuple(float(v) for v in np.sort(rng.uniform(low, high, count)))
     else:
         raise GridError(f"{field} must be a list of values, {{start, stop, num}} or "
-                        f"{{low, high, count, seed}}, got {spec!r}")
+                        f"{{low, high, count, seed}}, got {quote(spec)}")
     if len(set(out)) != len(out):
-        raise GridError(f"{field} repeats a value: {list(out)!r}")
+        raise GridError(f"{field} repeats a value: {quote(list(out))}")
     return out
 
 
@@ -131,16 +142,21 @@ def axis(section: str, key: str, spec: Any, base_value: Any) -> Axis:
         return Axis(section, key, coords, coords)
     if not isinstance(spec, Mapping) or "scale" not in spec:
         raise GridError(f"{field} is a vector: vary it as {{scale = <list or range>, "
-                        f"direction = [{len(base_value)} numbers]}}, got {spec!r}")
+                        f"direction = [{len(base_value)} numbers]}}, got {quote(spec)}")
     _only(field, spec, {"scale", "direction"})
     coords = coordinates(f"{field}.scale", spec["scale"])
     direction = spec.get("direction", list(base_value))
     if not isinstance(direction, list) or len(direction) != len(base_value):
         raise GridError(f"{field}.direction must be a list of {len(base_value)} numbers, "
-                        f"got {direction!r}")
+                        f"got {quote(direction)}")
     direction = tuple(_number(f"{field}.direction[{i}]", v) for i, v in enumerate(direction))
     values = tuple(tuple(c * d for d in direction) for c in coords)
     return Axis(section, key, coords, values, direction)
+
+
+def size(axes: tuple[Axis, ...]) -> int:
+    """How many points `points(axes)` would build (the product of the axes' lengths)."""
+    return math.prod(len(a.coords) for a in axes)
 
 
 def points(axes: tuple[Axis, ...]) -> tuple[Point, ...]:

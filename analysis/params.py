@@ -8,9 +8,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
-import stat
-import tomllib
 from dataclasses import dataclass, fields
 from importlib import resources
 from pathlib import Path
@@ -24,8 +21,8 @@ from analysis._checks import (  # noqa: F401
     _nonnegative, _nonzero, _period, _pitch, _positive, _seed, _sigma, _sign, _size, _state,
     _t_final, _u_max, _vector, _whole)
 
-# A parameter file is a few hundred bytes; 1 MiB refuses /dev/zero-like input early.
-MAX_FILE_BYTES = 1 << 20
+from analysis._reader import MAX_FILE_BYTES, parse_toml, quote  # noqa: F401
+from analysis._reader import read_text as _reader_text
 
 
 @dataclass(frozen=True)
@@ -150,18 +147,32 @@ _SCHEMA: dict[str, tuple[type, dict[str, Any]]] = {
 }
 
 
-def _consistent(p: "Params") -> None:
-    """Checks across keys, so that no claim is judged vacuously or on an undefined value."""
-    x2 = p.simulation.initial_state[1]
-    if abs(x2) > p.domain.pitch_max:
+def _consistent(p: "Params", given: frozenset[str] = frozenset()) -> None:
+    """Checks across keys, so that no claim is judged vacuously or on an undefined value.
+    Each message names the key the user set (`given`, dotted): a pitch_max that leaves no
+    room for the default cos_min is refused as domain.pitch_max, not as simulation.cos_min."""
+    x2, pitch = p.simulation.initial_state[1], p.domain.pitch_max
+    if abs(x2) > pitch:
+        if "domain.pitch_max" in given and "simulation.initial_state" not in given:
+            raise ParameterError(f"domain.pitch_max must be >= |simulation.initial_state[1]| "
+                                 f"= {abs(x2)!r} (the start must lie in the domain), got {pitch!r}")
         raise ParameterError(f"simulation.initial_state[1] (pitch) must satisfy |x2| <= "
-                             f"domain.pitch_max = {p.domain.pitch_max!r}, got {x2!r}")
-    if p.simulation.cos_min >= math.cos(p.domain.pitch_max):
+                             f"domain.pitch_max = {pitch!r}, got {x2!r}")
+    cos_min = p.simulation.cos_min
+    if cos_min >= math.cos(pitch):
+        if "domain.pitch_max" in given and "simulation.cos_min" not in given:
+            raise ParameterError(f"domain.pitch_max must be < acos(simulation.cos_min) = "
+                                 f"{math.acos(cos_min)!r} (runs stop where cos x2 < cos_min = "
+                                 f"{cos_min:g}, inside the domain otherwise), got {pitch!r}")
         raise ParameterError(f"simulation.cos_min must be < cos(domain.pitch_max) = "
-                             f"{math.cos(p.domain.pitch_max):.6g} (else runs stop inside the "
-                             f"domain), got {p.simulation.cos_min!r}")
+                             f"{math.cos(pitch):.6g} (else runs stop inside the "
+                             f"domain), got {cos_min!r}")
     rate = abs(p.reference.amplitude * p.reference.frequency)
     if rate >= abs(p.model.depth_coef):
+        if "model.depth_coef" in given and not {"reference.amplitude", "reference.frequency"} & given:
+            raise ParameterError(f"model.depth_coef must satisfy |depth_coef| > reference.amplitude "
+                                 f"* reference.frequency = {rate!r} (|x1'| <= |depth_coef|), "
+                                 f"got {p.model.depth_coef!r}")
         raise ParameterError(f"reference.amplitude * reference.frequency must be below "
                              f"|model.depth_coef| = {abs(p.model.depth_coef)!r} (|x1'| <= "
                              f"|depth_coef|, so no faster reference can be tracked), got {rate!r}")
@@ -195,7 +206,9 @@ class Params:
 
     def replace(self, overrides: Mapping[str, Mapping[str, Any]]) -> "Params":
         """A new validated set with `overrides` ({section: {key: value}}) applied."""
-        return from_mapping(_merge(self.to_dict(), overrides))
+        given = frozenset(f"{s}.{k}" for s, t in overrides.items() if isinstance(t, Mapping)
+                          for k in t) if isinstance(overrides, Mapping) else frozenset()
+        return from_mapping(_merge(self.to_dict(), overrides), given)
 
 
 def _plain(value: Any) -> Any:
@@ -204,14 +217,14 @@ def _plain(value: Any) -> Any:
 
 def _merge(base: dict, overrides: Mapping) -> dict:
     if not isinstance(overrides, Mapping):
-        raise ParameterError(f"parameter file must be a table of sections, got {overrides!r}")
+        raise ParameterError(f"parameter file must be a table of sections, got {quote(overrides)}")
     merged = {k: dict(v) for k, v in base.items()}
     for section, table in overrides.items():
         if section not in _SCHEMA:
             raise ParameterError(
                 f"unknown section [{section}]; expected one of {sorted(_SCHEMA)}")
         if not isinstance(table, Mapping):
-            raise ParameterError(f"[{section}] must be a table of keys, got {table!r}")
+            raise ParameterError(f"[{section}] must be a table of keys, got {quote(table)}")
         for key, value in table.items():
             if key not in _SCHEMA[section][1]:
                 raise ParameterError(
@@ -220,8 +233,10 @@ def _merge(base: dict, overrides: Mapping) -> dict:
     return merged
 
 
-def from_mapping(data: Mapping[str, Mapping[str, Any]]) -> Params:
-    """Validate a complete mapping {section: {key: value}} into Params."""
+def from_mapping(data: Mapping[str, Mapping[str, Any]],
+                 given: frozenset[str] = frozenset()) -> Params:
+    """Validate a complete mapping {section: {key: value}} into Params (`given`: the dotted
+    keys the user set, which the cross-key messages name)."""
     built = {}
     for section, (cls, checks) in _SCHEMA.items():
         table = data.get(section)
@@ -237,15 +252,12 @@ def from_mapping(data: Mapping[str, Mapping[str, Any]]) -> Params:
             values[key] = check(f"{section}.{key}", table[key])
         built[section] = cls(**values)
     params = Params(**built)
-    _consistent(params)
+    _consistent(params, given)
     return params
 
 
 def _read_toml(text: str, origin: str) -> dict:
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"{origin} is not valid TOML: {str(exc).splitlines()[0]}") from None
+    return parse_toml(text, origin, ParameterError, expected="a parameter file (TOML)")
 
 
 def paper() -> Params:
@@ -256,26 +268,8 @@ def paper() -> Params:
 
 def read_text(path: str | Path, what: str = "parameter file",
               error: type[ValueError] = ParameterError) -> str:
-    """The UTF-8 text of the regular file at `path`, at most MAX_FILE_BYTES.
-
-    Opened non-blocking and checked with fstat before reading, so a FIFO, a device
-    (/dev/zero) or a directory is refused instead of blocking or filling memory."""
-    try:
-        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
-    except OSError as exc:
-        raise error(f"cannot read {what} {path}: {exc.strerror}") from None
-    if not stat.S_ISREG(os.fstat(fd).st_mode):
-        os.close(fd)
-        raise error(f"{what} {path} is not a regular file (FIFOs, devices and "
-                    f"directories are refused)")
-    with os.fdopen(fd, "rb") as f:
-        data = f.read(MAX_FILE_BYTES + 1)
-    if len(data) > MAX_FILE_BYTES:
-        raise error(f"{what} {path} is larger than {MAX_FILE_BYTES} bytes")
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise error(f"{what} {path} is not UTF-8 text (invalid byte at offset {exc.start})") from None
+    """The UTF-8 text of the regular file at `path` (analysis._reader.read_text)."""
+    return _reader_text(path, what, error)
 
 
 def load(path: str | Path | None) -> Params:

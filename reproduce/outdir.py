@@ -1,36 +1,57 @@
-"""The output folder of `reproduce all`: which folders it may replace, and how.
+"""The output folders of `reproduce all` and `reproduce sweep`: which folders they may
+replace, and how (docs/safety.md says it for users).
 
-Safety: `--out` never deletes what this suite did not write. A folder is replaced only
-if it is missing, empty, or a previous report (it holds the MARKER file every build
-writes). `.`, the repository root, a home directory, their ancestors, site-packages
-and symlinks are refused, as are paths that are files or lie under a file. `check`
-runs before any claim is computed.
+A manifest, not a marker: every folder the suite writes holds a manifest file (MARKER for
+a report, SWEEP.marker for a sweep) listing every file it wrote with its size and sha256.
+A folder is replaced only if it is missing, empty, or holds exactly what its manifest
+lists: an added file, a changed file, a link, a FIFO or an empty folder the manifest does
+not account for refuses the run with one line naming the first such path (sorted order).
+`.`, the repository root, a home directory, their ancestors, site-packages, symlinks,
+mount points, files and paths under a file are refused too. `check` runs before anything
+is computed; `replace` checks again immediately before the swap, and once more on what
+the swap took out, so a file written into the folder during the run is never deleted.
 
-Atomicity: a report is built in the sibling staging folder `.<name>.staging-<pid>`
-and swapped in. On Linux the swap is one `renameat2(RENAME_EXCHANGE)`: at every
-instant `out` holds the old or the new complete report. Elsewhere (or if the
-filesystem refuses it) the swap is two renames, `out -> .<name>.old-<pid>` and
-staging -> `out`; between them the old report is complete at `.<name>.old-<pid>`,
-and `recover` (run by the next build) renames it back if `out` is missing.
-Staging and old folders left by a killed run (their pid is gone) are removed then.
+Atomicity: a report is built in the sibling staging folder `.<name>.staging-<pid>` and
+swapped in. On Linux the swap is one `renameat2(RENAME_EXCHANGE)`: at every instant `out`
+holds the old or the new complete report. Elsewhere (or if the filesystem refuses it) the
+swap is two renames, `out -> .<name>.old-<pid>` and staging -> `out`; between them the old
+report is complete at `.<name>.old-<pid>`, and `recover` (run by the next build) renames
+it back if `out` is missing. Staging and old folders are recognised by a marker of their
+own (STAGING_MARKER, OLD_MARKER, naming the pid) or by a manifest that verifies exactly,
+never by name alone, and are removed only file by file: what a manifest lists and
+verifies is deleted, anything else is left where it is. A replaced folder keeps its mode
+and group.
 """
 from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import hashlib
+import json
 import os
 import pwd
 import re
 import shutil
 import site
+import stat
 import sysconfig
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
 MARKER = ".reproduce-report"
-MARKER_TEXT = ("Written by `reproduce all` (uuv-diving-verification). reproduce replaces "
+STAGING_MARKER = ".reproduce-staging"
+OLD_MARKER = ".reproduce-old"
+MANIFEST_BYTES = 1 << 20   # a report's manifest is a few KiB
+WRITTEN_BY = ("Written by reproduce (uuv-diving-verification): every file it wrote, with "
+              "size and sha256. reproduce replaces this folder only while it holds exactly "
+              "these files.")
+# the marker of the first pass (no manifest): such a folder is replaced only if it holds
+# nothing but the names a report is made of
+LEGACY_TEXT = ("Written by `reproduce all` (uuv-diving-verification). reproduce replaces "
                "this folder only while this file is in it.\n")
+_LEGACY_NAMES = re.compile(r"^(claims\.json|report\.md|index\.html|figures|figures/[^/]+\.svg)$")
 # test hooks: seconds to sleep before the swap / between the two renames of the fallback,
 # and a switch forcing the two-rename fallback (tests/unit/test_outdir.py kills a child there)
 PAUSE_BEFORE_SWAP = "REPRODUCE_TEST_PAUSE_BEFORE_SWAP"
@@ -40,6 +61,21 @@ NO_EXCHANGE = "REPRODUCE_NO_RENAME_EXCHANGE"
 
 class OutDirError(ValueError):
     """`--out` names a folder reproduce must not replace (the message says why)."""
+
+
+@dataclass(frozen=True)
+class Kind:
+    """What writes a folder: its manifest's file name, its name in messages, and the
+    top-level folders that are its own but not in the manifest (a sweep's point cache,
+    whose entries the cache verifies itself)."""
+    marker: str
+    what: str
+    unlisted: tuple[str, ...] = ()
+
+
+REPORT = Kind(MARKER, "a report of this suite")
+SWEEP = Kind(".reproduce-sweep", "a sweep output of this suite", (".sweep-cache",))
+_OWN = (MARKER, SWEEP.marker, STAGING_MARKER, OLD_MARKER)
 
 
 def _protected(root: Path) -> dict[Path, str]:
@@ -66,12 +102,129 @@ def _within(path: Path, folder: Path) -> bool:
     return path == folder or folder in path.parents
 
 
-def is_report(folder: Path) -> bool:
-    """Whether `folder` is a report written by this suite (it holds the marker)."""
-    return (folder / MARKER).is_file()
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
 
 
-def check(out: str | Path, root: Path) -> Path:
+def _entries(folder: Path, kind: Kind, skip: tuple[str, ...]):
+    """(relative posix path, lstat) of everything under `folder`, sorted, not following
+    links, without the top-level files named in `skip`; `kind.unlisted` folders are
+    yielded, not entered."""
+    stack = [""]
+    while stack:
+        rel = stack.pop()
+        with os.scandir(folder / rel if rel else folder) as it:
+            names = sorted(e.name for e in it)
+        below = []
+        for name in names:
+            path = f"{rel}/{name}" if rel else name
+            if not rel and name in skip:
+                continue
+            st = os.lstat(folder / path)
+            yield path, st
+            if stat.S_ISDIR(st.st_mode) and not (not rel and name in kind.unlisted):
+                below.append(path)
+        stack.extend(reversed(below))
+
+
+def listing(folder: Path, kind: Kind = REPORT) -> dict[str, list]:
+    """{relative path: [size, sha256]} of every regular file under `folder` (the
+    manifest `write_manifest` records)."""
+    return {rel: [st.st_size, _sha256(folder / rel)] for rel, st in _entries(folder, kind, _OWN)
+            if stat.S_ISREG(st.st_mode)}
+
+
+def write_manifest(folder: Path, kind: Kind = REPORT) -> None:
+    """Record what `folder` holds now as its manifest (deterministic: a rebuild of the same
+    report writes the same bytes)."""
+    text = json.dumps({"written_by": WRITTEN_BY, "files": listing(folder, kind)},
+                      indent=1, sort_keys=True) + "\n"
+    (folder / kind.marker).write_text(text)
+
+
+def _manifest(folder: Path, kind: Kind) -> dict[str, list] | None | str:
+    """The manifest's file list; "legacy" for the first pass's marker; None when there is
+    none (or it is not a regular file, or unreadable)."""
+    path = folder / kind.marker
+    try:
+        st = os.lstat(path)
+        if not stat.S_ISREG(st.st_mode) or st.st_size > MANIFEST_BYTES:
+            return None
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError):
+        return None
+    if kind is REPORT and text == LEGACY_TEXT:
+        return "legacy"
+    try:
+        files = json.loads(text)["files"]
+    except (ValueError, KeyError, TypeError):
+        return None
+    return files if isinstance(files, dict) else None
+
+
+def is_report(folder: Path, kind: Kind = REPORT) -> bool:
+    """Whether `folder` holds a manifest of this suite (whether it verifies: `foreign`)."""
+    return _manifest(Path(folder), kind) is not None
+
+
+def foreign(folder: Path, kind: Kind = REPORT, also: tuple[str, ...] = ()) -> str | None:
+    """Why `folder` is not exactly what the suite wrote there (naming the first path that
+    is not), or None when it is: missing, empty, or exactly its manifest (`also`: other
+    top-level files of the suite expected there, the marker of an old folder)."""
+    folder = Path(folder)
+    if not folder.exists() or not any(folder.iterdir()):
+        return None
+    files = _manifest(folder, kind)
+    if files is None and all(p.name in kind.unlisted and p.is_dir() and not p.is_symlink()
+                             for p in folder.iterdir()):
+        return None   # only what the run itself started (a sweep's cache, before its tables)
+    if files is None:
+        return f"is a non-empty folder that is not {kind.what} (no {kind.marker} manifest)"
+    listed = set(files) if files != "legacy" else set()
+    dirs = {str(Path(p).parent) for p in listed} | {d for p in listed
+                                                    for d in map(str, Path(p).parents)}
+    for rel, st in _entries(folder, kind, (kind.marker, *also)):
+        mode = st.st_mode
+        if stat.S_ISLNK(mode):
+            return f"holds {rel}, a symbolic link, which reproduce never writes"
+        if stat.S_ISDIR(mode):
+            if rel in kind.unlisted or rel in dirs or (files == "legacy" and _LEGACY_NAMES.match(rel)):
+                continue
+            return f"holds the folder {rel}, which reproduce did not write"
+        if not stat.S_ISREG(mode):
+            return f"holds {rel}, which is not a regular file and not written by reproduce"
+        if files == "legacy":
+            if not _LEGACY_NAMES.match(rel):
+                return f"holds {rel}, which reproduce did not write"
+            continue
+        if rel not in listed:
+            return f"holds {rel}, which reproduce did not write (not in its manifest)"
+        size, digest = files[rel] if isinstance(files[rel], list) and len(files[rel]) == 2 else (None, None)
+        if st.st_size != size or _sha256(folder / rel) != digest:
+            return f"holds {rel}, changed since reproduce wrote it"
+    return None
+
+
+def _refusal(out, why: str) -> OutDirError:
+    return OutDirError(f"--out {out} {why}; move that out of the folder, or give another --out")
+
+
+def guard(out: Path, kind: Kind = REPORT, shown=None) -> None:
+    """OutDirError unless `out` holds exactly what its manifest lists (or nothing)."""
+    why = foreign(out, kind)
+    if why:
+        raise _refusal(shown if shown is not None else out, why)
+
+
+def _suggest(out) -> str:
+    return os.path.join(str(out), "report")
+
+
+def check(out: str | Path, root: Path, kind: Kind = REPORT) -> Path:
     """The absolute folder `out` resolves to, if reproduce may write (and replace) it;
     else OutDirError naming the reason. Touches nothing."""
     given = Path(os.path.abspath(out))
@@ -81,7 +234,7 @@ def check(out: str | Path, root: Path) -> Path:
     for place, why in _protected(root).items():
         if _within(place, target):
             what = why if place == target else f"an ancestor of {why} ({place})"
-            raise OutDirError(f"--out {out} is {what}; give a folder of its own, e.g. {out}/report")
+            raise OutDirError(f"--out {out} is {what}; give a folder of its own, e.g. {_suggest(out)}")
     for folder in _site_packages():
         if _within(target, folder):
             raise OutDirError(f"--out {out} is inside site-packages ({folder}); give a folder "
@@ -90,9 +243,13 @@ def check(out: str | Path, root: Path) -> Path:
     if not existing.is_dir():
         where = "is a file" if existing == target else f"is under the file {existing}"
         raise OutDirError(f"--out {out} {where}, not a folder")
-    if existing == target and any(target.iterdir()) and not is_report(target):
-        raise OutDirError(f"--out {out} is a non-empty folder that is not a report of this suite "
-                          f"(no {MARKER} file); give an empty or new folder")
+    if existing == target and os.path.ismount(target):
+        raise OutDirError(f"--out {out} is a mount point, which cannot be swapped by a rename; "
+                          f"give a folder inside it, e.g. {_suggest(out)}")
+    if existing == target:
+        why = foreign(target, kind)
+        if why:
+            raise _refusal(out, why)
     if not os.access(existing, os.W_OK | os.X_OK):
         raise OutDirError(f"--out {out}: {existing} is not writable")
     return target
@@ -119,20 +276,76 @@ def _leftovers(out: Path, kind: str) -> list[tuple[Path, int]]:
     return [(p, pid) for p, pid in found if not _alive(pid)]
 
 
+def _own_marker(folder: Path, name: str, pid: int) -> bool:
+    """Whether `folder` holds the marker `name` written by process `pid`."""
+    try:
+        if not (folder / name).is_file() or (folder / name).is_symlink():
+            return False
+        return json.loads((folder / name).read_text()).get("pid") == pid
+    except (OSError, ValueError, AttributeError):
+        return False
+
+
+def _mark(folder: Path, name: str, out: Path) -> None:
+    (folder / name).write_text(json.dumps({"pid": os.getpid(), "out": out.name}) + "\n")
+
+
+def discard(folder: Path, kind: Kind = REPORT) -> bool:
+    """Remove from `folder` exactly the files its manifest lists and that still verify,
+    the suite's markers, then the folders left empty; anything else stays. True when the
+    folder is gone."""
+    files = _manifest(folder, kind)
+    if isinstance(files, dict):
+        for rel, entry in files.items():
+            path = folder / rel
+            try:
+                st = os.lstat(path)
+                if (stat.S_ISREG(st.st_mode) and isinstance(entry, list)
+                        and [st.st_size, _sha256(path)] == entry):
+                    path.unlink()
+            except OSError:
+                continue
+    elif files == "legacy" and foreign(folder, kind) is None:
+        shutil.rmtree(folder, ignore_errors=True)
+        return not folder.exists()
+    for name in _OWN:
+        if (folder / name).is_file() and not (folder / name).is_symlink():
+            (folder / name).unlink()
+    for here, subdirs, _ in os.walk(folder, topdown=False):
+        for d in subdirs:
+            try:
+                os.rmdir(Path(here) / d)
+            except OSError:
+                pass
+    try:
+        folder.rmdir()
+    except OSError:
+        return False
+    return True
+
+
 def recover(out: Path) -> list[str]:
     """Undo what a killed run left beside `out`: restore a complete old report if `out`
-    is missing, then remove stale staging and old folders. Returns what it did."""
+    is missing, then remove stale staging and old folders that carry a marker of their own
+    (or a manifest that verifies). Folders matching the names without it are left alone.
+    Returns what it did."""
     done = []
-    for old, _ in _leftovers(out, "old"):
-        if not out.exists() and is_report(old):
+    for old, pid in _leftovers(out, "old"):
+        intact = is_report(old) and foreign(old, also=(OLD_MARKER,)) is None
+        if not (_own_marker(old, OLD_MARKER, pid) or intact):
+            continue
+        if not out.exists() and intact:
+            (old / OLD_MARKER).unlink(missing_ok=True)
             old.rename(out)
             done.append(f"restored {out} from {old.name}")
-        else:
-            shutil.rmtree(old, ignore_errors=True)
+        elif discard(old):
             done.append(f"removed {old.name}")
-    for staging, _ in _leftovers(out, "staging"):
-        shutil.rmtree(staging, ignore_errors=True)
-        done.append(f"removed {staging.name}")
+    for staging, pid in _leftovers(out, "staging"):
+        if _own_marker(staging, STAGING_MARKER, pid):
+            shutil.rmtree(staging, ignore_errors=True)   # created and filled by that run alone
+            done.append(f"removed {staging.name}")
+        elif is_report(staging) and foreign(staging) is None and discard(staging):
+            done.append(f"removed {staging.name}")
     return done
 
 
@@ -152,7 +365,7 @@ def _exchange(a: Path, b: Path) -> bool:
     err = ctypes.get_errno()
     if err in (22, 38, 95):   # EINVAL, ENOSYS, EOPNOTSUPP: the filesystem cannot exchange
         return False
-    raise OSError(err, os.strerror(err), str(a))
+    raise OSError(err, os.strerror(err), str(b))
 
 
 def _pause(name: str) -> None:
@@ -161,34 +374,71 @@ def _pause(name: str) -> None:
         time.sleep(float(seconds))
 
 
+def _adopt(out: Path, staging: Path) -> None:
+    """Give the staging folder the mode and group of the folder it replaces."""
+    st = os.stat(out)
+    os.chmod(staging, stat.S_IMODE(st.st_mode))
+    try:
+        os.chown(staging, -1, st.st_gid)
+    except OSError:   # not a member of that group: the mode is still kept
+        pass
+
+
+def _swap(out: Path, staging: Path, old: Path) -> None:
+    """Put the complete staging folder at `out`; what was at `out` ends up at `staging`
+    (exchange) or `old` (fallback), is verified once more and only then discarded."""
+    if out.exists() and _exchange(staging, out):
+        why = foreign(staging)
+        if why:   # a file appeared between the last check and the exchange: undo
+            _exchange(staging, out)
+            raise _refusal(out, why)
+        discard(staging)
+        return
+    if out.exists():
+        out.rename(old)
+        why = foreign(old)
+        if why:
+            old.rename(out)
+            raise _refusal(out, why)
+        _mark(old, OLD_MARKER, out)
+        _pause(PAUSE_BETWEEN_RENAMES)
+    staging.rename(out)
+    if old.exists():
+        discard(old)
+
+
 def replace(out: Path, write: Callable[[Path], None]) -> Path:
-    """Build with `write(staging)` in a sibling staging folder, mark it, swap it in at
-    `out` (see the module docstring) and remove the old report. `out` must have passed
-    `check`. On any exception (KeyboardInterrupt included) the staging folder is removed
-    and the old report is left, or put back, at `out`."""
+    """Build with `write(staging)` in a sibling staging folder, record its manifest, check
+    `out` again, swap the staging folder in at `out` (see the module docstring) and discard
+    the old report. `out` must have passed `check`. On any exception (KeyboardInterrupt
+    included) the staging folder is removed and the old report is left, or put back, at
+    `out`."""
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     recover(out)
     pid = os.getpid()
     staging = out.parent / f".{out.name}.staging-{pid}"
     old = out.parent / f".{out.name}.old-{pid}"
-    shutil.rmtree(staging, ignore_errors=True)
+    if staging.exists() or staging.is_symlink():
+        raise OutDirError(f"{staging} exists and is not this run's; move it away")
     staging.mkdir()
     try:
+        _mark(staging, STAGING_MARKER, out)
         write(staging)
-        (staging / MARKER).write_text(MARKER_TEXT)
+        write_manifest(staging)
+        (staging / STAGING_MARKER).unlink()
         _pause(PAUSE_BEFORE_SWAP)
-        if out.exists() and _exchange(staging, out):
-            shutil.rmtree(staging)          # it now holds the old report
-            return out
+        guard(out)   # again, immediately before the swap: a file added during the run stays
         if out.exists():
-            out.rename(old)
-            _pause(PAUSE_BETWEEN_RENAMES)
-        staging.rename(out)
-        shutil.rmtree(old, ignore_errors=True)
+            _adopt(out, staging)
+        _swap(out, staging, old)
     except BaseException:
         if not out.exists() and old.exists():
+            (old / OLD_MARKER).unlink(missing_ok=True)
             old.rename(out)
-        shutil.rmtree(staging, ignore_errors=True)
+        if (staging / STAGING_MARKER).is_file():
+            shutil.rmtree(staging, ignore_errors=True)   # still being written: all this run's
+        elif staging.exists():
+            discard(staging)   # only what a manifest lists and verifies
         raise
     return out

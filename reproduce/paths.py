@@ -62,12 +62,17 @@ SWEEP_OUT = Path("sweep-out")   # default parent of a sweep's output, relative t
 
 @dataclass(frozen=True)
 class SweepLayout:
-    """What `reproduce sweep` writes under its --out (default sweep-out/<spec stem>/)."""
+    """What `reproduce sweep` writes under its --out (default sweep-out/<spec stem>-<path hash>/)."""
     out: Path
 
     @classmethod
     def default(cls, spec: Path) -> "SweepLayout":
-        return cls(SWEEP_OUT / Path(spec).stem)
+        """sweep-out/<spec stem>-<8 hex digits of the spec's absolute path>/: two specs of
+        the same name in different folders never share (and replace) one output."""
+        import hashlib
+        import os
+        where = hashlib.sha256(os.fsencode(os.path.abspath(spec))).hexdigest()[:8]
+        return cls(SWEEP_OUT / f"{Path(spec).stem}-{where}")
 
     @property
     def parquet(self) -> Path:

@@ -34,7 +34,6 @@ import keyword
 import math
 import operator
 import tokenize
-import tomllib
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -43,7 +42,7 @@ from typing import Any
 import sympy as sp
 from sympy.parsing.sympy_parser import auto_number, parse_expr, rationalize
 
-from analysis.params import read_text
+from analysis._reader import MAX_QUOTE, parse_toml, quote, read_text
 from analysis.symbolic.model import System, exact
 
 FUNCTIONS = {"sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "atan": sp.atan, "exp": sp.exp,
@@ -55,7 +54,6 @@ _PARSER_GLOBALS = {"Integer": sp.Integer, "Float": sp.Float, "Rational": sp.Rati
 
 MAX_EXPR_CHARS = 2000   # longer than any system of this class needs; bounds parse time
 MAX_EXPONENT = 64       # x**64 is far beyond the polynomial degrees SOS handles here
-MAX_QUOTE = 80          # characters of user input echoed in an error message
 SIGMA_RANGE = (1e-3, 1e3)   # e_bar_i = sigma^(i-1) e_i, (21) scales by sigma^-r: beyond
                             # this the checks' horizons (seconds) miss the loop's time scale
 SCHEMA = {
@@ -74,9 +72,8 @@ class SystemFileError(ValueError):
 
 
 def _quote(value: Any) -> str:
-    """repr(value), shortened to MAX_QUOTE characters."""
-    text = repr(value)
-    return text if len(text) <= MAX_QUOTE else text[:MAX_QUOTE - 5] + "...'" + f" ({len(text)} chars)"
+    """repr(value), shortened to MAX_QUOTE characters (analysis._reader.quote)."""
+    return quote(value, MAX_QUOTE)
 
 
 def _nearest(name: str, known) -> str:
@@ -333,10 +330,7 @@ def _zero_dynamics(data: dict, state_names: list, names: dict, consts: dict):
 
 def from_toml(text: str, origin: str = "<string>") -> SystemSpec:
     """Build a SystemSpec from TOML text (see the module docstring for the layout)."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SystemFileError(f"{origin} is not valid TOML: {str(exc)[:MAX_QUOTE]}") from None
+    data = parse_toml(text, origin, SystemFileError, expected="a system file (TOML)")
     _check_schema(data)
     head = _table(data, "system")
     state_names, states = _states(head)

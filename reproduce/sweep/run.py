@@ -141,15 +141,22 @@ def compute(spec: Spec, cache: Cache, *, scheduler=None, workers=None, measure=e
 def run_sweep(spec: Spec, out: Path | None = None, *, scheduler: str | None = None,
               workers: int | None = None, measure=evaluate_point,
               progress=terminal_progress) -> SweepResult:
-    """Compute the sweep and write, under `out` only (default sweep-out/<spec stem>/):
-    sweep.parquet, sweep.csv, sweep.json (the spec and counts), figures/*.png and the
-    point cache .sweep-cache/. Nothing outside `out` is written or deleted."""
+    """Compute the sweep and write, under `out` only (default sweep-out/<spec stem>-<path
+    hash>/): sweep.parquet, sweep.csv, sweep.json (the spec and counts), figures/*.png, the
+    point cache .sweep-cache/ and the manifest (reproduce.outdir.SWEEP). `out` is checked
+    like a report folder (OutDirError) before anything is computed and again before the
+    tables are written: a folder holding anything the manifest does not list is refused.
+    Nothing outside `out` is written or deleted."""
+    from reproduce import outdir
+    from reproduce.paths import ROOT
     from reproduce.sweep import charts
-    layout = SweepLayout(Path(out)) if out is not None else SweepLayout.default(spec.path)
+    shown = out if out is not None else SweepLayout.default(spec.path).out
+    layout = SweepLayout(outdir.check(shown, ROOT, outdir.SWEEP))
     rows, computed = compute(spec, Cache(layout.cache), scheduler=scheduler, workers=workers,
                              measure=measure, progress=progress)
     errors = sum(r.get("error") is not None for r in rows)
     layout.out.mkdir(parents=True, exist_ok=True)
+    outdir.guard(layout.out, outdir.SWEEP, shown)   # again: a file added during the run stays
     tables.write_parquet(rows, layout.parquet)
     tables.write_csv(rows, layout.csv)
     figures = charts.write_all(rows, spec, layout)
@@ -157,4 +164,5 @@ def run_sweep(spec: Spec, out: Path | None = None, *, scheduler: str | None = No
                 "cached": len(rows) - computed, "errors": errors, "figures": list(figures),
                 "packages": tables.versions()}
     tables.write_text(layout.manifest, json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+    outdir.write_manifest(layout.out, outdir.SWEEP)
     return SweepResult(layout, tuple(rows), computed, len(rows) - computed, errors, tuple(figures))

@@ -13,16 +13,21 @@ Layout (every key optional but `vary`):
 """
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
 from analysis import grid
+from analysis._reader import quote, read_toml
 from analysis.params import ParameterError, Params, load
 from reproduce.sweep.point import DEFAULT_CLAIMS
 
 TOP_LEVEL = ("params", "claims", "chart", "base", "vary")
+# Points of one sweep: without --force at most MAX_POINTS (each point is an audit, seconds
+# to minutes: 10^4 points is hours on a few cores); with --force at most MAX_POINTS_FORCED
+# (every point's Params is built up front; 10^6 of them is ~GBs before any task runs).
+MAX_POINTS = 10_000
+MAX_POINTS_FORCED = 1_000_000
 
 
 class SpecError(ParameterError):
@@ -57,14 +62,14 @@ def _claims(path: Path, value: Any) -> tuple[str, ...]:
     if value is None:
         return DEFAULT_CLAIMS
     if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
-        _fail(path, f"claims must be a non-empty list of claim ids, got {value!r}")
+        _fail(path, f"claims must be a non-empty list of claim ids, got {quote(value)}")
     for i, cid in enumerate(value):
         try:
             get(cid)
         except KeyError:
-            _fail(path, f"claims[{i}]: no claim {cid!r} (`reproduce list` shows the ids)")
+            _fail(path, f"claims[{i}]: no claim {quote(cid)} (`reproduce list` shows the ids)")
     if len(set(value)) != len(value):
-        _fail(path, f"claims repeats an id: {value!r}")
+        _fail(path, f"claims repeats an id: {quote(value)}")
     return tuple(value)
 
 
@@ -78,14 +83,14 @@ def _axes(path: Path, vary: Any, base: Params) -> tuple[grid.Axis, ...]:
         if section not in known:
             _fail(path, f"unknown section vary.{section}; expected one of {sorted(known)}")
         if not isinstance(table, Mapping):
-            _fail(path, f"vary.{section} must be a table of keys, got {table!r}")
+            _fail(path, f"vary.{section} must be a table of keys, got {quote(table)}")
         for key, spec in table.items():
             if key not in known[section]:
                 _fail(path, f"unknown key vary.{section}.{key}; expected one of "
                             f"{sorted(known[section])}")
             value = getattr(getattr(base, section), key)
             if isinstance(value, str):
-                _fail(path, f"vary.{section}.{key} is not a number here ({value!r}): "
+                _fail(path, f"vary.{section}.{key} is not a number here ({quote(value)}): "
                             "set a number in the base parameters to sweep it")
             try:
                 axes.append(grid.axis(section, key, spec, value))
@@ -100,28 +105,35 @@ def _chart(path: Path, value: Any, axes: tuple[grid.Axis, ...]) -> tuple[str, ..
         return tuple(names[:2])
     if (not isinstance(value, list) or not 1 <= len(value) <= 2
             or not all(isinstance(v, str) for v in value)):
-        _fail(path, f"chart must list one or two swept axes (x, y), got {value!r}")
+        _fail(path, f"chart must list one or two swept axes (x, y), got {quote(value)}")
     for i, name in enumerate(value):
         if name not in names:
-            _fail(path, f"chart[{i}]: {name!r} is not a swept axis; swept: {names}")
+            _fail(path, f"chart[{i}]: {quote(name)} is not a swept axis; swept: {names}")
     return tuple(value)
 
 
-def load_spec(path: str | Path) -> Spec:
-    """Validate the whole sweep (every point's parameters too) before anything runs."""
+def _count(path: Path, axes: tuple[grid.Axis, ...], force: bool) -> None:
+    """Refuse a sweep with too many points before a single point is built."""
+    n = grid.size(axes)
+    if n > MAX_POINTS_FORCED:
+        _fail(path, f"vary spans {n} points, more than {MAX_POINTS_FORCED} (even with --force); "
+                    f"sweep fewer values or split the spec")
+    if n > MAX_POINTS and not force:
+        _fail(path, f"vary spans {n} points, more than {MAX_POINTS} (each point is an audit); "
+                    f"--force runs it anyway")
+
+
+def load_spec(path: str | Path, force: bool = False) -> Spec:
+    """Validate the whole sweep (every point's parameters too) before anything runs; more
+    than MAX_POINTS points is refused unless `force`."""
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except OSError as exc:
-        _fail(path, f"cannot read it: {exc.strerror}")
-    except tomllib.TOMLDecodeError as exc:
-        _fail(path, f"not valid TOML: {exc}")
+    data = read_toml(path, "sweep spec", SpecError)
     unknown = sorted(set(data) - set(TOP_LEVEL))
     if unknown:
         _fail(path, f"unknown key {unknown[0]}; expected {list(TOP_LEVEL)}")
     params_file = data.get("params")
     if params_file is not None and not isinstance(params_file, str):
-        _fail(path, f"params must be a file name, got {params_file!r}")
+        _fail(path, f"params must be a file name, got {quote(params_file)}")
     try:
         base = load(None if params_file is None else path.parent / params_file)
     except ParameterError as exc:
@@ -132,6 +144,7 @@ def load_spec(path: str | Path) -> Spec:
         _fail(path, f"base: {exc}")
     claim_ids = _claims(path, data.get("claims"))
     axes = _axes(path, data.get("vary"), base)
+    _count(path, axes, force)
     points = grid.points(axes)
     built = []
     for p in points:

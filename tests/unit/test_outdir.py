@@ -78,8 +78,8 @@ def test_check_accepts_new_empty_or_previous_report(tmp_path, prepare):
     if prepare != "missing":
         out.mkdir()
     if prepare == "previous-report":
-        (out / outdir.MARKER).write_text(outdir.MARKER_TEXT)
         (out / "claims.json").write_text("{}")
+        outdir.write_manifest(out)
     assert outdir.check(out, ROOT) == out.resolve()
 
 
@@ -166,12 +166,27 @@ def test_kill_between_the_fallback_renames_is_recovered_by_the_next_run(tmp_path
         == (("old", True), "old", ["out"])
 
 
+def _staging_of(tmp, pid, marked=True):
+    folder = tmp / f".out.staging-{pid}"
+    folder.mkdir()
+    (folder / "claims.json").write_text("half")
+    if marked:
+        (folder / outdir.STAGING_MARKER).write_text(f'{{"pid": {pid}, "out": "out"}}\n')
+    return folder
+
+
 def test_recover_keeps_the_folders_of_a_live_run(tmp_path):
     out = tmp_path / "out"
-    (tmp_path / f".out.staging-{os.getpid()}").mkdir()
-    (tmp_path / f".out.staging-{_dead_pid()}").mkdir()
+    _staging_of(tmp_path, os.getpid())
+    _staging_of(tmp_path, _dead_pid())
     outdir.recover(out)
     assert sorted(p.name for p in tmp_path.iterdir()) == [f".out.staging-{os.getpid()}"]
+
+
+def test_recover_leaves_a_folder_that_only_has_the_name_of_a_staging_folder(tmp_path):
+    folder = _staging_of(tmp_path, _dead_pid(), marked=False)
+    outdir.recover(tmp_path / "out")
+    assert (folder / "claims.json").read_text() == "half"
 
 
 SIGNALLED = textwrap.dedent("""
