@@ -36,15 +36,17 @@ _TOKENS = re.compile(r'"""(?:\\.|[^\\])*?"""|\'\'\'.*?\'\'\'|"(?:\\.|[^"\\\n])*"
 
 def quote(value: Any, limit: int = MAX_QUOTE) -> str:
     """repr(value), shortened to `limit` characters (saying how long it was)."""
-    text = repr(value)
-    if len(text) <= limit:
-        return text
-    return f"{text[:max(limit - 25, 10)]}... ({len(text)} chars)"
+    return shorten(repr(value), limit)
+
+
+def shorten(text: str, limit: int = MAX_QUOTE) -> str:
+    """`text` itself, or its first characters and its length when longer than `limit`."""
+    return text if len(text) <= limit else f"{text[:max(limit - 25, 10)]}... ({len(text)} chars)"
 
 
 def read_text(path: str | Path, what: str, error: type[Exception]) -> str:
     """The UTF-8 text of the regular file at `path` (see the module docstring)."""
-    shown = quote(str(path))
+    shown = shorten(str(path), 200)
     try:
         fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
     except OSError as exc:
@@ -61,12 +63,23 @@ def read_text(path: str | Path, what: str, error: type[Exception]) -> str:
         os.close(fd)
     if len(data) > MAX_FILE_BYTES:
         raise error(f"{what} {shown} is larger than {MAX_FILE_BYTES} bytes")
-    if data[:2] in (b"\xff\xfe", b"\xfe\xff"):
-        raise error(f"{what} {shown} is UTF-16 text; save it as UTF-8")
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
+        if _utf16(data):
+            raise error(f"{what} {shown} is UTF-16 text, not UTF-8; save it as UTF-8") from None
         raise error(f"{what} {shown} is not UTF-8 text (invalid byte at offset {exc.start})") from None
+
+
+def _utf16(data: bytes) -> bool:
+    """Whether `data` is UTF-16 text with a byte-order mark (what some editors save)."""
+    if data[:2] not in (b"\xff\xfe", b"\xfe\xff"):
+        return False
+    try:
+        data.decode("utf-16")
+    except UnicodeDecodeError:
+        return False
+    return True
 
 
 def text_depth(text: str) -> int:
@@ -115,7 +128,7 @@ def _json_instead(text: str) -> str | None:
 def parse_toml(text: str, origin: str, error: type[Exception], expected: str = "TOML") -> dict:
     """tomllib.loads with the depth limit first; a decode error is one line, saying what
     was given when it is recognisably something else (JSON, a claims.json)."""
-    shown = quote(origin)
+    shown = shorten(origin, 200)
     if text_depth(text) > MAX_DEPTH:
         raise error(f"{shown} nests arrays or tables more than {MAX_DEPTH} levels deep")
     try:

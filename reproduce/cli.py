@@ -1,8 +1,15 @@
 """`reproduce`: a thin command line over reproduce.build.
 
-Exit codes: 0 done (`audit`: the guarantee applies), 1 (`audit` only) the guarantee does not
-apply, 2 bad input (one line on stderr: parameters, files, --out, a run
-too large without --force), 130 interrupted (SIGINT), 143 terminated (SIGTERM).
+Exit codes: 0 done (`audit`: the guarantee applies), 1 `audit`: the guarantee does not
+apply; any other command: the run failed writing its output (disk full, file too large,
+busy, permission: one line naming the path, the previous output left as it was), 2 bad
+input (one line on stderr: parameters, files, --out, --scheduler, a run too large without
+--force), 130 interrupted (SIGINT), 143 terminated (SIGTERM). docs/safety.md has the
+limits and thresholds.
+
+This module imports only the standard library at load time: the signal handlers are in
+place before numpy, scipy, numba or dask are imported, so Ctrl-C or SIGTERM during
+start-up ends with the same one line.
 """
 from __future__ import annotations
 
@@ -13,10 +20,7 @@ import sys
 import warnings
 from pathlib import Path
 
-from analysis.params import ParameterError
-from analysis.systems import SystemFileError
-from reproduce.outdir import OutDirError
-from reproduce.paths import SOURCE_TREE, default_out
+FORCE_HELP = "run even if the estimate exceeds an hour or the available memory (docs/safety.md)"
 
 
 class Terminated(KeyboardInterrupt):
@@ -36,11 +40,11 @@ def _parser() -> argparse.ArgumentParser:
     everything.add_argument("--out", metavar="DIR", type=Path, default=None,
                             help="output folder (default report/, or audit/<params-stem>/ with "
                                  "--params; in the checkout, else the current directory)")
-    everything.add_argument("--force", action="store_true",
-                            help="run even if the estimate exceeds an hour or the memory")
+    everything.add_argument("--force", action="store_true", help=FORCE_HELP)
     one = sub.add_parser("claim", help="run one claim and print its evidence")
     one.add_argument("id")
     one.add_argument("--params", metavar="FILE")
+    one.add_argument("--force", action="store_true", help=FORCE_HELP)
     system = sub.add_parser("system", help="check Theorem 4's zero-dynamics hypotheses on your system file")
     system.add_argument("file", help="TOML system file (layout: analysis/systems/files.py, examples: analysis/systems/*.toml)")
     system.add_argument("--params", metavar="FILE", help="for the reference of the tracking check")
@@ -50,6 +54,7 @@ def _parser() -> argparse.ArgumentParser:
     audit.add_argument("--simulate", action="store_true",
                        help="also run the simulations (Monte Carlo: simulated region, actuator demand)")
     audit.add_argument("--json", action="store_true", help="print the summary as JSON")
+    audit.add_argument("--force", action="store_true", help=FORCE_HELP)
     comp = sub.add_parser("compare", help="records whose status or headline numbers differ "
                                           "between two parameter files (- or paper: the paper's)")
     comp.add_argument("a")
@@ -58,9 +63,12 @@ def _parser() -> argparse.ArgumentParser:
                       help="every claim, including the Monte Carlo, the fuzzy sweep and the systems")
     sw = sub.add_parser("sweep", help="design charts: the claims over a grid of parameters (dask)")
     sw.add_argument("spec", help="sweep spec TOML (layout: reproduce/sweep/spec.py, examples/)")
-    sw.add_argument("--out", metavar="DIR", help="output folder (default sweep-out/<spec stem>/)")
-    sw.add_argument("--scheduler", metavar="ADDRESS", help="an existing dask scheduler")
+    sw.add_argument("--out", metavar="DIR",
+                    help="output folder (default sweep-out/<spec stem>-<hash of its path>/)")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="an existing dask scheduler (tcp://HOST:PORT)")
     sw.add_argument("--workers", metavar="N", type=int, help="local workers (default: one per core)")
+    sw.add_argument("--force", action="store_true",
+                    help="run more than the point limit or beyond the estimate (docs/safety.md)")
     sub.add_parser("warmup", help="compile the simulation kernel now (otherwise the first "
                                   "simulating command does, once)")
     listing = sub.add_parser("list", help="list the claims (id, equations, module)")
@@ -70,18 +78,33 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _budget(estimate, what: str, lower: str, force: bool) -> None:
+    """Refuse (one line, exit 2) beyond the thresholds unless --force; otherwise say the
+    estimate on stderr when the run is long."""
+    from analysis.params import ParameterError
+    from reproduce import budget
+    why = None if force else budget.refuse(estimate, what, lower)
+    if why:
+        raise ParameterError(why)
+    if estimate.seconds > budget.NOTICE_SECONDS:
+        print(f"reproduce: {what} will take {estimate.line()} (estimate)", file=sys.stderr, flush=True)
+
+
+def _keys(params) -> str:
+    sim = params.simulation
+    return f"simulation.mc_size = {sim.mc_size} or t_final = {sim.t_final:g}"
+
+
 def _all(args) -> None:
     from analysis.params import load
     from reproduce import budget, outdir
-    from reproduce.build import build_all, update_readme
-    from reproduce.paths import ROOT
-    from claims._registry import count_by_kind, counts_line
+    from reproduce.paths import ROOT, SOURCE_TREE, default_out
     out = outdir.check(args.out or default_out(args.params), ROOT)
     params = load(args.params)
-    why = None if args.force else budget.refusal(params)
-    if why:
-        raise ParameterError(why)
+    _budget(budget.estimate(params), "this run", _keys(params), args.force)
     _warm()   # after every input check: a bad input is refused before any compiling
+    from claims._registry import count_by_kind, counts_line
+    from reproduce.build import build_all, update_readme
     result = build_all(args.params, out)
     if args.params is None and args.out is None and SOURCE_TREE:
         update_readme(result.records)
@@ -90,6 +113,11 @@ def _all(args) -> None:
 
 
 def _claim(args) -> None:
+    from analysis.params import load
+    from claims import get
+    from reproduce import budget
+    params, claim = load(args.params), get(args.id)
+    _budget(budget.for_claims(params, [claim]), f"claim {args.id}", _keys(params), args.force)
     from reproduce.build import one_claim
     record = one_claim(args.id, args.params)   # a simulating claim announces a compile
     print(f"{record.id} ({', '.join(record.equations)}): {record.status.value}")
@@ -106,12 +134,17 @@ def _system(args) -> None:
 def _audit(args) -> int:
     """Exit 0 when Theorem 4's guarantee applies to the file's parameters, 1 when not."""
     from reproduce._progress import progress
-    from reproduce.summary import audit
     path = None if args.file in ("-", "paper") else args.file
     if args.simulate:
         from analysis.params import load
-        load(path)
+        from claims import get
+        from reproduce import budget
+        from reproduce.summary import AUDIT_CLAIMS, SIMULATED_CLAIMS
+        params = load(path)
+        claims = [get(c) for c in dict.fromkeys(AUDIT_CLAIMS + SIMULATED_CLAIMS)]
+        _budget(budget.for_claims(params, claims), "audit --simulate", _keys(params), args.force)
         _warm()
+    from reproduce.summary import audit
     text, code = audit(path, args.simulate, args.json, progress=progress)
     print(text)
     return code
@@ -125,7 +158,8 @@ def _compare(args) -> None:
 
 def _sweep(args) -> None:
     from reproduce.sweep import sweep
-    r = sweep(args.spec, args.out, scheduler=args.scheduler, workers=args.workers)
+    r = sweep(args.spec, args.out, scheduler=args.scheduler, workers=args.workers,
+              force=args.force, notify=lambda m: print(f"reproduce: {m}", file=sys.stderr, flush=True))
     print(f"wrote {r.layout.out}: {len(r.rows)} points ({r.computed} computed, "
           f"{r.cached} cached, {r.errors} with errors), {len(r.figures)} figures")
 
@@ -135,10 +169,19 @@ def _warmup(args) -> None:
     print("simulation kernel " + ("compiled" if due else "loaded from numba's cache"))
 
 
+_ANNOUNCED: list[str] = []   # the compile notice, once per process however many ask
+
+
+def _announce(message: str) -> None:
+    if not _ANNOUNCED:
+        _ANNOUNCED.append(message)
+        print(f"reproduce: {message}", file=sys.stderr, flush=True)
+
+
 def _warm() -> bool:
     """Compile (or load) the simulation kernel up front, saying so on stderr when due."""
     from analysis.simulation.core import warmup
-    return warmup(notify=lambda message: print(message, file=sys.stderr, flush=True))
+    return warmup(notify=_announce)
 
 
 def _list(args) -> None:
@@ -153,38 +196,79 @@ def _list(args) -> None:
 COMMANDS = {"all": _all, "claim": _claim, "system": _system, "audit": _audit,
             "compare": _compare, "sweep": _sweep, "warmup": _warmup, "list": _list}
 
+_WARNED: set[str] = set()
+
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):
-    """The kernel's compile notice as one line on stderr; other warnings as Python shows them."""
-    from analysis.simulation.core import KernelCompiling
-    if issubclass(category, KernelCompiling):
-        print(f"reproduce: {message}", file=sys.stderr, flush=True)
-    else:
-        _PYTHON_SHOWWARNING(message, category, filename, lineno, file, line)
+    """Every warning as one line on stderr, once per message, without the source line
+    Python appends (a user's parameters must not make the suite print its own code); the
+    kernel's compile notice once per process."""
+    compiling = sys.modules.get("analysis.simulation.core")
+    if compiling is not None and issubclass(category, compiling.KernelCompiling):
+        _announce(str(message))
+        return
+    text = f"reproduce: warning: {category.__name__}: {str(message).splitlines()[0] if str(message) else ''}"
+    if text not in _WARNED:
+        _WARNED.add(text)
+        print(text[:300], file=file or sys.stderr, flush=True)
 
 
-_PYTHON_SHOWWARNING = warnings.showwarning
+# exceptions that are bad input (exit 2) or a failed write (exit 1), by module and name:
+# looked up in sys.modules, so this module imports none of them up front
+_BAD_INPUT = (("analysis._checks", "ParameterError"), ("analysis.systems.files", "SystemFileError"),
+              ("reproduce.outdir", "OutDirError"))
+MAX_MESSAGE = 400   # characters of one error line (every quote in it is capped at 80)
+
+
+def _is(exc: BaseException, names) -> bool:
+    return any(isinstance(exc, getattr(sys.modules[m], n)) for m, n in names if m in sys.modules)
+
+
+def _error(exc: BaseException) -> tuple[int, str] | None:
+    """(exit code, message) for an exception the CLI answers with one line, else None."""
+    if _is(exc, _BAD_INPUT):
+        return 2, str(exc)
+    if isinstance(exc, KeyError) and exc.args and isinstance(exc.args[0], str):
+        return 2, exc.args[0]
+    if isinstance(exc, OSError) and exc.errno is not None:
+        where = exc.filename if exc.filename is not None else "the output"
+        return 1, (f"cannot write {where}: {exc.strerror or exc} (the previous output, if any, "
+                   f"is left as it was)")
+    if isinstance(exc, TimeoutError):
+        return 2, f"timed out: {exc}"
+    return None
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
-    warnings.showwarning = _show_warning   # the documented hook for how warnings print
     try:
         previous = signal.signal(signal.SIGTERM, _on_sigterm)
     except ValueError:   # not the main thread: leave SIGTERM to the caller
         previous = None
+    if hasattr(signal, "SIGXFSZ"):
+        try:   # past RLIMIT_FSIZE a write fails with EFBIG (one line) instead of killing us
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        except ValueError:
+            pass
+    shown = warnings.showwarning
     try:
+        args = _parser().parse_args(argv)
+        warnings.showwarning = _show_warning   # the documented hook for how warnings print
         code = COMMANDS[args.command](args)
-    except (ParameterError, SystemFileError, OutDirError) as exc:
-        print(f"reproduce: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyError as exc:
-        print(f"reproduce: error: {exc.args[0]}", file=sys.stderr)
-        return 2
     except KeyboardInterrupt as exc:
         print("reproduce: interrupted", file=sys.stderr)
         return 143 if isinstance(exc, Terminated) else 130
+    except Exception as exc:
+        answer = _error(exc)
+        if answer is None:
+            raise
+        code, message = answer
+        line = " ".join(message.split())
+        if len(line) > MAX_MESSAGE:
+            line = line[:MAX_MESSAGE - 25] + f"... ({len(line)} chars)"
+        print(f"reproduce: error: {line}", file=sys.stderr)
+        return code
     finally:
+        warnings.showwarning = shown
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
     return code or 0

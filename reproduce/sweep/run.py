@@ -26,6 +26,10 @@ from reproduce.sweep.point import evaluate_point, parameter_columns
 from reproduce.sweep.spec import Spec
 
 
+WAIT_FOR_WORKERS = 60.0   # seconds for --workers N to join an existing scheduler
+CLOSE_SECONDS = 10        # seconds to close the client and a local cluster, also after Ctrl-C
+
+
 def warm_up() -> None:
     """Import the registry and run the compiled kernel once: numba compiles it (or loads
     it from its on-disk cache, `cache=True`) once per worker process, not once per point."""
@@ -73,10 +77,12 @@ def client_for(scheduler: str | None, workers: int | None):
     import logging
 
     from distributed import Client, LocalCluster
+
+    from reproduce.sweep.scheduler import CONNECT_SECONDS, probe
     if scheduler:
-        client, cluster = Client(scheduler), None
+        client, cluster = Client(probe(scheduler), timeout=f"{2 * CONNECT_SECONDS}s"), None
         if workers:
-            client.wait_for_workers(workers)
+            client.wait_for_workers(workers, timeout=WAIT_FOR_WORKERS)
     else:
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                                processes=True, dashboard_address=":0",
@@ -85,10 +91,21 @@ def client_for(scheduler: str | None, workers: int | None):
     try:
         client.register_plugin(WarmUp())
         yield client
+    except BaseException:
+        _quiet()   # interrupted: cancel and close without a screen of scheduler errors
+        raise
     finally:
-        client.close()
+        client.close(timeout=CLOSE_SECONDS)
         if cluster is not None:
-            cluster.close()
+            cluster.close(timeout=CLOSE_SECONDS)
+
+
+def _quiet() -> None:
+    """Silence distributed's loggers: after an interrupt, the closing cluster's complaints
+    (cancelled tasks, lost workers) are consequences, not news."""
+    import logging
+    for name in ("distributed", "tornado", "asyncio"):
+        logging.getLogger(name).setLevel(logging.CRITICAL + 1)
 
 
 @dataclass(frozen=True)
@@ -119,20 +136,29 @@ def compute(spec: Spec, cache: Cache, *, scheduler=None, workers=None, measure=e
     if todo:
         from distributed import as_completed
         with client_for(scheduler, workers) as client:
-            futures = {client.submit(run_point, measure, spec.params[idx[0]], spec.claims,
-                                     key=f"uuv-sweep-{key}"): key
-                       for key, idx in todo.items()}
-            label = f"sweep ({len(rows) - sum(map(len, todo.values()))} cached)"
-            for fut in progress(as_completed(futures), label, total=len(futures)):
-                key = futures[fut]
+            futures: dict = {}
+            try:
+                for key, idx in todo.items():
+                    futures[client.submit(run_point, measure, spec.params[idx[0]], spec.claims,
+                                          key=f"uuv-sweep-{key}")] = key
+                label = f"sweep ({len(rows) - sum(map(len, todo.values()))} cached)"
+                for fut in progress(as_completed(futures), label, total=len(futures)):
+                    key = futures[fut]
+                    try:
+                        row = fut.result()
+                    except Exception as exc:
+                        row = _failed(spec.params[todo[key][0]], exc)
+                    if row.get("error") is None:
+                        cache.put(key, row)
+                    for i in todo[key]:
+                        rows[i] = row
+            except BaseException:
+                _quiet()
                 try:
-                    row = fut.result()
-                except Exception as exc:
-                    row = _failed(spec.params[todo[key][0]], exc)
-                if row.get("error") is None:
-                    cache.put(key, row)
-                for i in todo[key]:
-                    rows[i] = row
+                    client.cancel(list(futures), force=True)
+                except Exception:   # the cluster is going away anyway
+                    pass
+                raise
     table = [{"point": i, **spec.points[i].coords, **row, "key": keys[i]}
              for i, row in enumerate(rows)]
     return table, sum(map(len, todo.values()))
