@@ -121,7 +121,7 @@ def _json_instead(text: str) -> str | None:
     except (ValueError, RecursionError):
         return None
     if isinstance(data, dict) and "claims" in data:
-        return "a claims.json report"
+        return "a claims.json report (what `reproduce all` writes)"
     return "JSON"
 
 
@@ -136,7 +136,7 @@ def parse_toml(text: str, origin: str, error: type[Exception], expected: str = "
     except tomllib.TOMLDecodeError as exc:
         got = _json_instead(text)
         if got:
-            raise error(f"{shown} is {got}, not {expected}") from None
+            raise error(f"{shown} is {got}; expected {expected}") from None
         raise error(f"{shown} is not valid TOML: {quote(str(exc).splitlines()[0], 120)}") from None
     except RecursionError:   # the text check above should make this unreachable
         raise error(f"{shown} nests too deeply to parse") from None

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import functools
 import hashlib
 import json
 import os
@@ -183,7 +184,9 @@ def foreign(folder: Path, kind: Kind = REPORT, also: tuple[str, ...] = ()) -> st
                              for p in folder.iterdir()):
         return None   # only what the run itself started (a sweep's cache, before its tables)
     if files is None:
-        return f"is a non-empty folder that is not {kind.what} (no {kind.marker} manifest)"
+        first = sorted(p.name for p in folder.iterdir())[0]
+        return (f"is a non-empty folder that is not {kind.what} (no {kind.marker} manifest; "
+                f"it holds {first}, which reproduce did not write)")
     listed = set(files) if files != "legacy" else set()
     dirs = {str(Path(p).parent) for p in listed} | {d for p in listed
                                                     for d in map(str, Path(p).parents)}
@@ -210,7 +213,9 @@ def foreign(folder: Path, kind: Kind = REPORT, also: tuple[str, ...] = ()) -> st
 
 
 def _refusal(out, why: str) -> OutDirError:
-    return OutDirError(f"--out {out} {why}; move that out of the folder, or give another --out")
+    hint = ("give an empty or new folder" if why.startswith("is a non-empty folder") else
+            "move that out of the folder, or give another --out")
+    return OutDirError(f"--out {out} {why}; {hint}")
 
 
 def guard(out: Path, kind: Kind = REPORT, shown=None) -> None:
@@ -349,17 +354,26 @@ def recover(out: Path) -> list[str]:
     return done
 
 
+@functools.lru_cache(maxsize=1)
+def _renameat2():
+    """libc's renameat2, or None (find_library runs ldconfig: once per process)."""
+    try:
+        fn = ctypes.CDLL(ctypes.util.find_library("c") or None, use_errno=True).renameat2
+    except (OSError, AttributeError):
+        return None
+    fn.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint]
+    return fn
+
+
 def _exchange(a: Path, b: Path) -> bool:
     """Atomically swap two existing paths (Linux renameat2 RENAME_EXCHANGE); False where
     unavailable, so the caller falls back to two renames."""
     if os.environ.get(NO_EXCHANGE):
         return False
-    try:
-        fn = ctypes.CDLL(ctypes.util.find_library("c") or None, use_errno=True).renameat2
-    except (OSError, AttributeError):
+    fn = _renameat2()
+    if fn is None:
         return False
     at_fdcwd, rename_exchange = -100, 2
-    fn.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint]
     if fn(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), rename_exchange) == 0:
         return True
     err = ctypes.get_errno()

@@ -24,6 +24,9 @@ def sweep(spec_path, out=None, *, scheduler=None, workers=None, force=False,
         raise SpecError(f"--workers must be in [1, {MAX_WORKERS}], got {workers}")
     if scheduler is not None and ("://" not in scheduler or scheduler.startswith("tcp://")):
         parse(scheduler)   # a malformed address: one line before the spec is even read
+    from reproduce import outdir
+    from reproduce.paths import ROOT, SweepLayout
+    outdir.check(out if out is not None else SweepLayout.default(spec_path).out, ROOT, outdir.SWEEP)
     spec = load_spec(spec_path, force=force)
     if scheduler is None:
         from claims import get

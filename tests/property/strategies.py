@@ -213,3 +213,18 @@ region_seeds = st.integers(0, 2**32 - 1)   # seeds of analysis.simulation.distur
 lqr_weights = st.tuples(*[st.floats(-2.0, 3.0).map(lambda v: 10.0 ** v)] * 4)
 ratio_fractions = st.floats(0.0, 1.0, allow_nan=False)
 # ------------------------------------------------------------------------------------
+
+
+# --- report folders (tests/property/test_outdir_keeps_files.py) ----------------------
+# What a user may put into a report folder: files (new, or over one the suite wrote),
+# symbolic links, empty folders, nested folders. Names mix the report's own names with
+# arbitrary ones, so collisions with what the suite wrote are drawn often.
+REPORT_NAMES = ["claims.json", "report.md", "index.html", "figures", ".reproduce-report",
+                "notes.txt", "mine.toml", ".hidden"]
+_name = st.one_of(st.sampled_from(REPORT_NAMES),
+                  st.text(st.characters(whitelist_categories=("Ll", "Lu", "Nd"),
+                                        whitelist_characters="._- "), min_size=1, max_size=12)
+                  .filter(lambda s: s not in (".", "..")))
+intrusion = st.tuples(st.sampled_from(["file", "link", "dir", "append"]),
+                      st.lists(_name, min_size=1, max_size=3), st.binary(max_size=64))
+intrusions = st.lists(intrusion, min_size=1, max_size=4)

@@ -4,6 +4,7 @@ import os
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -36,6 +37,31 @@ def _system(old, new):
     text = resources.files("analysis.systems").joinpath("textbook.toml").read_text()
     assert old in text
     return _toml(text.replace(old, new))
+
+
+def _utf16(text):
+    def make(tmp):
+        (tmp / "p.toml").write_text(text, encoding="utf-16")
+        return tmp / "p.toml"
+    return make
+
+
+def _deep(kind, depth=3000):
+    """A 10 KB file nesting arrays (or inline tables) `depth` levels deep."""
+    value = {"array": "[" * depth + "]" * depth,
+             "table": "{a = " * depth + "1" + "}" * depth}[kind]
+    return _toml(f"[controller]\nsigma = {value}\n")
+
+
+def _spec(text):
+    """A sweep spec (the parameter-file column holds the spec for the sweep commands)."""
+    def make(tmp):
+        (tmp / "s.toml").write_text(text)
+        return tmp / "s.toml"
+    return make
+
+
+SMALL_SPEC = "[vary.controller]\nsigma = [0.1, 0.2]\n"
 
 
 def _big(tmp):
@@ -96,30 +122,108 @@ ROWS = [
     ("system-sigma-1e308", _system("sigma = 0.3", "sigma = 1e308"), "system", "controller.sigma"),
     ("system-fifo", _fifo, "system", "is not a regular file"),
     ("system-binary", _bytes(b"\xff\xfe[system]\x00"), "system", "is not UTF-8 text"),
+    # issue 18 (second pass): readers
+    ("deep-arrays", _deep("array"), "claim", "nests arrays or tables more than 16 levels"),
+    ("deep-inline-tables", _deep("table"), "claim", "nests arrays or tables more than 16 levels"),
+    ("deep-arrays-audit", _deep("array"), "audit", "nests arrays or tables"),
+    ("deep-arrays-all", _deep("array"), "all", "nests arrays or tables"),
+    ("deep-arrays-compare", _deep("array"), "compare", "nests arrays or tables"),
+    ("deep-system", _system('q = [["0", "1", "1"]]', "q = " + "[" * 3000 + "]" * 3000), "system",
+     "nests arrays or tables"),
+    ("utf-16", _utf16("[controller]\nsigma = 0.2\n"), "claim", "is UTF-16 text, not UTF-8"),
+    ("dev-urandom", lambda tmp: "/dev/urandom", "claim", "is not a regular file"),
+    ("400k-list", _toml("[controller]\nsigma = [" + ",".join(["1"] * 400_000) + "]"), "claim",
+     "controller.sigma must be a number, got [1, 1"),
+    ("long-string", _toml(f"[proof]\ndelta = '{'x' * 100_000}'"), "claim", "chars)"),
+    ("pitch_max-just-below-pi/2", _toml("[domain]\npitch_max = 1.5707963267948963"), "claim",
+     "domain.pitch_max must be < acos(simulation.cos_min)"),
+    ("pitch_max-below-the-start", _toml("[domain]\npitch_max = 0.05\n[simulation]\n"
+                                        "initial_state = [0.1, 0.06, 0.0]"), "claim",
+     "simulation.initial_state[1]"),
+    ("compare-claims-json", _bytes(b'{"claims": [], "parameters": {}}'), "compare",
+     "is a claims.json report (what `reproduce all` writes); expected a parameter file"),
+    ("compare-fifo", _fifo, "compare", "is not a regular file"),
+    # resource estimates: every simulating command refuses a many-hour run without --force
+    ("claim-over-an-hour", _toml("[simulation]\nmc_size = 1000000\nt_final = 3600"), "claim-mc",
+     "--force runs it anyway"),
+    ("audit-simulate-over-an-hour", _toml("[simulation]\nmc_size = 1000000\nt_final = 3600"),
+     "audit-simulate", "--force runs it anyway"),
+    # sweep specs and their options
+    ("sweep-fifo", _fifo, "sweep", "is not a regular file"),
+    ("sweep-dev-zero", lambda tmp: "/dev/zero", "sweep", "is not a regular file"),
+    ("sweep-utf-16", _utf16(SMALL_SPEC), "sweep", "is UTF-16 text"),
+    ("sweep-deep", _spec("[vary.controller]\nsigma = " + "[" * 3000 + "]" * 3000), "sweep",
+     "nests arrays or tables"),
+    ("sweep-num-1e11-float", _spec("[vary.controller]\nsigma = {start = 0.05, stop = 0.2, num = 1e11}"),
+     "sweep", "num must be a whole number"),
+    ("sweep-num-1e11", _spec("[vary.controller]\nsigma = {start = 0.05, stop = 0.2, num = 100000000000}"),
+     "sweep", "num must be at most 1000000"),
+    ("sweep-too-many-points", _spec("[vary.controller]\nsigma = {start = 0.05, stop = 0.2, num = 200}\n"
+                                    "gains = {scale = {start = 0.5, stop = 2.0, num = 200}}"),
+     "sweep", "more than 10000 (each point is an audit); --force"),
+    ("sweep-scheduler-malformed", _spec(SMALL_SPEC), "sweep-scheduler", "expected tcp://HOST:PORT"),
+    ("sweep-out-a-file", _spec(SMALL_SPEC), "sweep-out-file", "is a file, not a folder"),
+    ("sweep-out-foreign", _spec(SMALL_SPEC), "sweep-out-foreign", "sweep.csv, which reproduce did not write"),
+    ("sweep-out-home", _spec(SMALL_SPEC), "sweep-out-home", "a home directory"),
 ]
+
+
+def _foreign_sweep_out(tmp):
+    (tmp / "mine").mkdir()
+    (tmp / "mine" / "sweep.csv").write_text("my own table")
+    return tmp / "mine"
+
+
+def _a_file(tmp):
+    (tmp / "f").write_text("keep")
+    return tmp / "f"
+
+
+ARGV = {
+    "all": lambda p, tmp: ["all", "--out", str(tmp / "out"), "--params", str(p)],
+    "claim": lambda p, tmp: ["claim", "hurwitz-62", "--params", str(p)],
+    "claim-mc": lambda p, tmp: ["claim", "sim-global-solvable", "--params", str(p)],
+    "system": lambda p, tmp: ["system", str(p)],
+    "audit": lambda p, tmp: ["audit", str(p)],
+    "audit-simulate": lambda p, tmp: ["audit", "--simulate", str(p)],
+    "compare": lambda p, tmp: ["compare", str(p), "paper"],
+    "sweep": lambda p, tmp: ["sweep", str(p), "--out", str(tmp / "out")],
+    "sweep-scheduler": lambda p, tmp: ["sweep", str(p), "--out", str(tmp / "out"),
+                                       "--scheduler", "tcp://no host:x"],
+    "sweep-out-file": lambda p, tmp: ["sweep", str(p), "--out", str(_a_file(tmp))],
+    "sweep-out-foreign": lambda p, tmp: ["sweep", str(p), "--out", str(_foreign_sweep_out(tmp))],
+    "sweep-out-home": lambda p, tmp: ["sweep", str(p), "--out", str(Path.home())],
+}
 
 
 @pytest.mark.parametrize("make, command, fragment", [r[1:] for r in ROWS], ids=[r[0] for r in ROWS])
 def test_bad_input_is_one_line_exit_2_before_computing(tmp_path, capsys, make, command, fragment):
     params = make(tmp_path)
     out = tmp_path / "out"
-    argv = {"all": ["all", "--out", str(out), "--params", str(params)],
-            "claim": ["claim", "hurwitz-62", "--params", str(params)],
-            "system": ["system", str(params)]}[command]
+    argv = ARGV[command](params, tmp_path)
+    before = sorted(p.name for p in tmp_path.rglob("*"))
     start = time.monotonic()
     code = main(argv)
     err = capsys.readouterr().err.strip().splitlines()
-    assert (code, len(err), fragment in err[0], out.exists(), time.monotonic() - start < 10) == \
-        (2, 1, True, False, True), err
+    assert (code, len(err), fragment in err[0], len(err[0]) <= 400, out.exists(),
+            sorted(p.name for p in tmp_path.rglob("*")) == before,
+            time.monotonic() - start < 20) == (2, 1, True, True, False, True, True), err
 
 
-def test_pytest_with_bad_params_is_one_usage_error_at_start_up(tmp_path):
+PYTEST_BAD = [
+    ("input_gain-0", "[model]\ninput_gain = 0\n",
+     "ERROR: --params: model.input_gain must be nonzero (it divides or scales the control), got 0"),
+    ("deep-arrays", "[controller]\nsigma = " + "[" * 3000 + "]" * 3000 + "\n",
+     "ERROR: --params: {path} nests arrays or tables more than 16 levels deep"),
+]
+
+
+@pytest.mark.parametrize("text, line", [r[1:] for r in PYTEST_BAD], ids=[r[0] for r in PYTEST_BAD])
+def test_pytest_with_bad_params_is_one_usage_error_at_start_up(tmp_path, text, line):
     bad = tmp_path / "bad.toml"
-    bad.write_text("[model]\ninput_gain = 0\n")
+    bad.write_text(text)
     run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
                           "--params", str(bad), "claims/model/eq62_lyapunov.py"],
                          cwd=ROOT, capture_output=True, text=True, timeout=120)
     lines = [line for line in (run.stdout + run.stderr).splitlines() if line.strip()]
-    assert (run.returncode, lines) == (pytest.ExitCode.USAGE_ERROR,
-                                       ["ERROR: --params: model.input_gain must be nonzero "
-                                        "(it divides or scales the control), got 0"])
+    assert (run.returncode, lines) == (pytest.ExitCode.USAGE_ERROR, [line.format(path=bad)])

@@ -1,7 +1,9 @@
 """--out safety and the atomic report swap (reproduce.outdir): nothing this suite did not
 write is ever deleted, and a kill at any point leaves a complete report."""
+import json
 import os
 import signal
+import stat
 import subprocess
 import sys
 import sysconfig
@@ -57,7 +59,34 @@ REFUSED = [
     ("symlink-to-root", _link_to(ROOT), "is a symlink"),
     ("site-packages", lambda tmp: Path(sysconfig.get_paths()["purelib"]) / "report",
      "inside site-packages"),
+    ("mount-point", lambda tmp: Path("/proc"), "is a mount point"),
+    ("copied-marker", lambda tmp: _with_marker(_foreign(tmp)), "keep.txt, which reproduce did not write"),
+    ("copied-old-marker", lambda tmp: _with_marker(_foreign(tmp), outdir.LEGACY_TEXT),
+     "keep.txt, which reproduce did not write"),
+    ("added-file", lambda tmp: _report_with(tmp, "notes.txt", "mine"), "notes.txt, which reproduce did not write"),
+    ("params-beside-report", lambda tmp: _report_with(tmp, "mine.toml", "[controller]"), "mine.toml"),
+    ("changed-file", lambda tmp: _report_with(tmp, "claims.json", "edited"), "claims.json, changed since"),
+    ("added-link", lambda tmp: _report_with(tmp, "link", None), "link, a symbolic link"),
+    ("added-empty-folder", lambda tmp: _report_with(tmp, "drafts", "dir"), "the folder drafts"),
 ]
+
+
+def _with_marker(folder, text=json.dumps({"files": {}})):
+    """A folder with a report's marker copied in: it does not list the folder's files."""
+    (folder / outdir.MARKER).write_text(text)
+    return folder
+
+
+def _report_with(tmp, name, content):
+    out = tmp / "rep"
+    outdir.replace(out, _writer("ours"))
+    if content is None:
+        (out / name).symlink_to(out / "claims.json")
+    elif content == "dir":
+        (out / name).mkdir()
+    else:
+        (out / name).write_text(content)
+    return out
 
 
 @pytest.mark.parametrize("make, fragment", [r[1:] for r in REFUSED], ids=[r[0] for r in REFUSED])
@@ -222,3 +251,69 @@ def test_an_audit_defaults_beside_the_committed_report():
     from reproduce.paths import default_out
     assert (default_out(None), default_out("some/where/mine.toml")) == \
         (ROOT / "report", ROOT / "audit" / "mine")
+
+
+def test_refusing_the_filesystem_root_suggests_a_real_folder(capsys):
+    main(["all", "--out", "/"])
+    assert "//report" not in capsys.readouterr().err
+
+
+def test_a_replaced_folder_keeps_its_mode_and_group(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    os.chmod(out, 0o750)
+    gid = os.stat(out).st_gid
+    outdir.replace(out, _writer("new"))
+    outdir.replace(out, _writer("newer"))
+    st = os.stat(out)
+    assert (stat.S_IMODE(st.st_mode), st.st_gid, (out / "claims.json").read_text()) == (0o750, gid, "newer")
+
+
+def test_two_specs_of_one_name_in_two_folders_default_to_two_outputs(tmp_path):
+    from reproduce.paths import SweepLayout
+    a, b = SweepLayout.default(tmp_path / "a" / "s.toml"), SweepLayout.default(tmp_path / "b" / "s.toml")
+    assert a.out != b.out and a.out.name.startswith("s-")
+
+
+def test_the_sweep_guard_refuses_a_users_table_and_accepts_its_own_output(tmp_path):
+    out = tmp_path / "sw"
+    (out / ".sweep-cache" / "ab").mkdir(parents=True)
+    (out / "sweep.csv").write_text("ours")
+    outdir.write_manifest(out, outdir.SWEEP)
+    ours = outdir.check(out, ROOT, outdir.SWEEP)
+    (out / "sweep.csv").write_text("the user's own table")
+    with pytest.raises(outdir.OutDirError, match="sweep.csv, changed since"):
+        outdir.check(out, ROOT, outdir.SWEEP)
+    assert ours == out.resolve()
+
+
+WRITE_DURING_RUN = textwrap.dedent("""
+    import sys, time
+    from pathlib import Path
+    from reproduce import cli, outdir
+    from reproduce.paths import ROOT
+    def slow(args):
+        out = outdir.check(Path(sys.argv[1]), ROOT)
+        def write(folder):
+            (folder / "claims.json").write_text("new")
+            print("computing", flush=True)
+            sys.stdin.readline()   # the parent writes into --out meanwhile
+        outdir.replace(out, write)
+    cli.COMMANDS["list"] = slow   # a long build without computing the claims
+    sys.exit(cli.main(["list"]))
+""")
+
+
+def test_a_file_written_into_out_during_the_run_survives_and_the_run_refuses(tmp_path):
+    out = tmp_path / "out"
+    outdir.replace(out, _writer("old"))
+    child = subprocess.Popen([sys.executable, "-c", WRITE_DURING_RUN, str(out)], cwd=ROOT,
+                             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True)
+    assert child.stdout.readline().strip() == "computing"
+    (out / "notes.txt").write_text("written while the run computed")
+    _, err = child.communicate("go\n", timeout=60)
+    assert (child.returncode, len(err.strip().splitlines()), "notes.txt" in err,
+            (out / "notes.txt").read_text(), (out / "claims.json").read_text(),
+            sorted(p.name for p in tmp_path.iterdir())) == \
+        (2, 1, True, "written while the run computed", "old", ["out"])
