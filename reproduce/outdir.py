@@ -446,7 +446,7 @@ def replace(out: Path, write: Callable[[Path], None]) -> Path:
         if out.exists():
             _adopt(out, staging)
         _swap(out, staging, old)
-    except BaseException:
+    except BaseException as exc:
         if not out.exists() and old.exists():
             (old / OLD_MARKER).unlink(missing_ok=True)
             old.rename(out)
@@ -454,5 +454,16 @@ def replace(out: Path, write: Callable[[Path], None]) -> Path:
             shutil.rmtree(staging, ignore_errors=True)   # still being written: all this run's
         elif staging.exists():
             discard(staging)   # only what a manifest lists and verifies
+        if isinstance(exc, OSError) and exc.errno is not None:
+            raise OSError(exc.errno, exc.strerror, _as_out(exc.filename, staging, out)) from None
         raise
     return out
+
+
+def _as_out(filename, staging: Path, out: Path) -> str:
+    """The path a failed write names for the user: under `out`, not the staging folder
+    (a write that fails after opening names no file: then `out` itself)."""
+    if filename is None:
+        return str(out)
+    text = os.fsdecode(filename)
+    return str(out) + text[len(str(staging)):] if text.startswith(str(staging)) else text
