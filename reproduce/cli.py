@@ -61,6 +61,7 @@ def _parser() -> argparse.ArgumentParser:
     comp.add_argument("b")
     comp.add_argument("--full", action="store_true",
                       help="every claim, including the Monte Carlo, the fuzzy sweep and the systems")
+    comp.add_argument("--force", action="store_true", help=FORCE_HELP)
     sw = sub.add_parser("sweep", help="design charts: the claims over a grid of parameters (dask)")
     sw.add_argument("spec", help="sweep spec TOML (layout: reproduce/sweep/spec.py, examples/)")
     sw.add_argument("--out", metavar="DIR",
@@ -152,7 +153,14 @@ def _audit(args) -> int:
 
 def _compare(args) -> None:
     from reproduce._progress import progress
-    from reproduce.compare import compare
+    from reproduce.compare import PAPER, compare
+    if args.full:   # every claim on both sides: twice the cost of `reproduce all` but the figures
+        from analysis.params import load
+        from reproduce import budget
+        sides = [load(None if x in PAPER else x) for x in (args.a, args.b)]
+        each = [budget.estimate(p) for p in sides]
+        total = budget.Estimate(sum(e.seconds for e in each), max(e.peak_bytes for e in each))
+        _budget(total, "compare --full", " or ".join(_keys(p) for p in sides), args.force)
     print(compare(args.a, args.b, args.full, progress=progress))
 
 

@@ -148,6 +148,8 @@ ROWS = [
      "--force runs it anyway"),
     ("audit-simulate-over-an-hour", _toml("[simulation]\nmc_size = 1000000\nt_final = 3600"),
      "audit-simulate", "--force runs it anyway"),
+    ("compare-full-over-an-hour", _toml("[simulation]\nmc_size = 1000000\nt_final = 3600"),
+     "compare-full", "--force runs it anyway"),
     # sweep specs and their options
     ("sweep-fifo", _fifo, "sweep", "is not a regular file"),
     ("sweep-dev-zero", lambda tmp: "/dev/zero", "sweep", "is not a regular file"),
@@ -187,6 +189,7 @@ ARGV = {
     "audit": lambda p, tmp: ["audit", str(p)],
     "audit-simulate": lambda p, tmp: ["audit", "--simulate", str(p)],
     "compare": lambda p, tmp: ["compare", str(p), "paper"],
+    "compare-full": lambda p, tmp: ["compare", "--full", str(p), "paper"],
     "sweep": lambda p, tmp: ["sweep", str(p), "--out", str(tmp / "out")],
     "sweep-scheduler": lambda p, tmp: ["sweep", str(p), "--out", str(tmp / "out"),
                                        "--scheduler", "tcp://no host:x"],

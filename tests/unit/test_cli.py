@@ -123,3 +123,26 @@ def test_every_record_says_what_it_speaks_about():
     kinds = {c.id: c.kind.value for c in all_claims()}
     assert (kinds["hurwitz-62"], kinds["finding-tightness"], kinds["zd-textbook-n2"]) == \
         ("paper", "finding", "system")
+
+
+def test_the_compile_notice_prints_once_however_many_ask(capsys, monkeypatch):
+    import warnings
+
+    from analysis.simulation.core import KernelCompiling
+    from reproduce import cli
+    monkeypatch.setattr(cli, "_ANNOUNCED", [])
+    cli._announce("compiling the simulation kernel (once; numba caches it) ...")
+    cli._show_warning(warnings.WarningMessage("compiling the simulation kernel (once; numba caches "
+                                              "it) ...", KernelCompiling, "x.py", 1).message,
+                      KernelCompiling, "x.py", 1)
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_a_warning_is_one_line_without_the_source_line(capsys, monkeypatch):
+    from reproduce import cli
+    monkeypatch.setattr(cli, "_WARNED", set())
+    for _ in range(3):
+        cli._show_warning(UserWarning("an ill-conditioned matrix"), UserWarning,
+                          __file__, 1, line="x = solve(a, b)  # the suite's own code")
+    assert capsys.readouterr().err.splitlines() == [
+        "reproduce: warning: UserWarning: an ill-conditioned matrix"]

@@ -175,3 +175,36 @@ def test_a_dask_scheduler_passes_the_probe():
         async with Scheduler(host="127.0.0.1", port=0, dashboard_address=":0") as s:
             return await asyncio.to_thread(scheduler.probe, s.address)
     assert asyncio.run(check()).startswith("tcp://127.0.0.1:")
+
+
+class _Client:
+    """Stands in for a dask Client whose third submission is interrupted (Ctrl-C)."""
+
+    def __init__(self):
+        self.submitted, self.cancelled = [], None
+
+    def submit(self, *args, key):
+        if len(self.submitted) == 2:
+            raise KeyboardInterrupt
+        self.submitted.append(key)
+        return key
+
+    def cancel(self, futures, force=False):
+        self.cancelled = list(futures)
+
+
+def test_a_sweep_interrupted_mid_submission_cancels_what_it_submitted(tmp_path, monkeypatch):
+    from contextlib import contextmanager
+
+    from reproduce.sweep import load_spec, run
+    from reproduce.sweep.cache import Cache
+    (tmp_path / "s.toml").write_text("[vary.controller]\nsigma = [0.1, 0.15, 0.2, 0.25]\n")
+    client = _Client()
+
+    @contextmanager
+    def fake(scheduler, workers):
+        yield client
+    monkeypatch.setattr(run, "client_for", fake)
+    with pytest.raises(KeyboardInterrupt):
+        run.compute(load_spec(tmp_path / "s.toml"), Cache(tmp_path / "cache"))
+    assert (len(client.submitted), client.cancelled) == (2, client.submitted)
