@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import fnmatch
 import functools
 import hashlib
 import json
@@ -42,6 +43,7 @@ from pathlib import Path
 from typing import Callable
 
 MARKER = ".reproduce-report"
+PENDING = "pending"   # a manifest entry being rewritten in place (write_manifest's `pending`)
 STAGING_MARKER = ".reproduce-staging"
 OLD_MARKER = ".reproduce-old"
 MANIFEST_BYTES = 1 << 20   # a report's manifest is a few KiB
@@ -76,7 +78,7 @@ class Kind:
 
 REPORT = Kind(MARKER, "a report of this suite")
 SWEEP = Kind(".reproduce-sweep", "a sweep output of this suite", (".sweep-cache",))
-_OWN = (MARKER, SWEEP.marker, STAGING_MARKER, OLD_MARKER)
+_OWN = (MARKER, SWEEP.marker, STAGING_MARKER, OLD_MARKER, f"{MARKER}.tmp", f"{SWEEP.marker}.tmp")
 
 
 def _protected(root: Path) -> dict[Path, str]:
@@ -139,12 +141,18 @@ def listing(folder: Path, kind: Kind = REPORT) -> dict[str, list]:
             if stat.S_ISREG(st.st_mode)}
 
 
-def write_manifest(folder: Path, kind: Kind = REPORT) -> None:
+def write_manifest(folder: Path, kind: Kind = REPORT, pending: tuple[str, ...] = ()) -> None:
     """Record what `folder` holds now as its manifest (deterministic: a rebuild of the same
-    report writes the same bytes)."""
-    text = json.dumps({"written_by": WRITTEN_BY, "files": listing(folder, kind)},
-                      indent=1, sort_keys=True) + "\n"
-    (folder / kind.marker).write_text(text)
+    report writes the same bytes). `pending`: glob patterns of files the caller is about
+    to (re)write in place (a sweep's tables), accepted whatever they hold until the next
+    manifest, so a run killed mid-write does not lock its own folder."""
+    entry = {"written_by": WRITTEN_BY, "files": listing(folder, kind)}
+    if pending:
+        entry["pending"] = list(pending)
+    text = json.dumps(entry, indent=1, sort_keys=True) + "\n"
+    tmp = folder / f"{kind.marker}.tmp"
+    tmp.write_text(text)
+    os.replace(tmp, folder / kind.marker)
 
 
 def _manifest(folder: Path, kind: Kind) -> dict[str, list] | None | str:
@@ -161,10 +169,16 @@ def _manifest(folder: Path, kind: Kind) -> dict[str, list] | None | str:
     if kind is REPORT and text == LEGACY_TEXT:
         return "legacy"
     try:
-        files = json.loads(text)["files"]
+        entry = json.loads(text)
+        files = entry["files"]
     except (ValueError, KeyError, TypeError):
         return None
-    return files if isinstance(files, dict) else None
+    if not isinstance(files, dict):
+        return None
+    pending = entry.get("pending", [])
+    if isinstance(pending, list) and all(isinstance(p, str) for p in pending):
+        files = {**files, **{p: PENDING for p in pending}}
+    return files
 
 
 def is_report(folder: Path, kind: Kind = REPORT) -> bool:
@@ -187,9 +201,9 @@ def foreign(folder: Path, kind: Kind = REPORT, also: tuple[str, ...] = ()) -> st
         first = sorted(p.name for p in folder.iterdir())[0]
         return (f"is a non-empty folder that is not {kind.what} (no {kind.marker} manifest; "
                 f"it holds {first}, which reproduce did not write)")
-    listed = set(files) if files != "legacy" else set()
-    dirs = {str(Path(p).parent) for p in listed} | {d for p in listed
-                                                    for d in map(str, Path(p).parents)}
+    listed = {p for p, e in files.items() if e is not PENDING} if files != "legacy" else set()
+    named = set(files) if files != "legacy" else set()   # listed and pending
+    dirs = {d for p in named for d in map(str, Path(p).parents)}
     for rel, st in _entries(folder, kind, (kind.marker, *also)):
         mode = st.st_mode
         if stat.S_ISLNK(mode):
@@ -203,6 +217,8 @@ def foreign(folder: Path, kind: Kind = REPORT, also: tuple[str, ...] = ()) -> st
         if files == "legacy":
             if not _LEGACY_NAMES.match(rel):
                 return f"holds {rel}, which reproduce did not write"
+            continue
+        if any(files[p] is PENDING and fnmatch.fnmatchcase(rel, p) for p in files):
             continue
         if rel not in listed:
             return f"holds {rel}, which reproduce did not write (not in its manifest)"

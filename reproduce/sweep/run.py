@@ -26,6 +26,9 @@ from reproduce.sweep.point import evaluate_point, parameter_columns
 from reproduce.sweep.spec import Spec
 
 
+# what a sweep rewrites in place under --out (and the temporary files of tables.write_bytes)
+WRITTEN = ("sweep.parquet", "sweep.csv", "sweep.json", "figures/*.png", ".sweep.*-*",
+           "figures/.*.png-*")
 WAIT_FOR_WORKERS = 60.0   # seconds for --workers N to join an existing scheduler
 CLOSE_SECONDS = 10        # seconds to close the client and a local cluster, also after Ctrl-C
 
@@ -183,6 +186,7 @@ def run_sweep(spec: Spec, out: Path | None = None, *, scheduler: str | None = No
     errors = sum(r.get("error") is not None for r in rows)
     layout.out.mkdir(parents=True, exist_ok=True)
     outdir.guard(layout.out, outdir.SWEEP, shown)   # again: a file added during the run stays
+    outdir.write_manifest(layout.out, outdir.SWEEP, pending=WRITTEN)
     tables.write_parquet(rows, layout.parquet)
     tables.write_csv(rows, layout.csv)
     figures = charts.write_all(rows, spec, layout)

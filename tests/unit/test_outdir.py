@@ -317,3 +317,14 @@ def test_a_file_written_into_out_during_the_run_survives_and_the_run_refuses(tmp
             (out / "notes.txt").read_text(), (out / "claims.json").read_text(),
             sorted(p.name for p in tmp_path.iterdir())) == \
         (2, 1, True, "written while the run computed", "old", ["out"])
+
+
+def test_a_sweep_killed_while_rewriting_its_tables_can_run_again(tmp_path):
+    from reproduce.sweep.run import WRITTEN
+    out = tmp_path / "sw"
+    out.mkdir()
+    outdir.write_manifest(out, outdir.SWEEP, pending=WRITTEN)
+    (out / "figures").mkdir()
+    (out / "figures" / "a.png").write_bytes(b"half")
+    (out / ".sweep.csv-x1y2").write_text("half")   # killed mid-write
+    assert outdir.check(out, ROOT, outdir.SWEEP) == out.resolve()
