@@ -12,7 +12,10 @@ ndarray (m,)` so one call of `ok` evaluates many starts at once (the kernel's ba
 The scan resolution (hi - lo) / (n - 1) is recorded: a band of the property narrower than
 one scan step can be missed, which the evidence says. Each edge is bisected to `tol`; the
 accuracy check re-evaluates the predicate just inside and just outside each refined edge
-and records whether both agree with the set (`edges_verified`).
+and records whether both agree with the set (`edges_verified`), and that every edge's final
+bracket is at most `tol` wide (`tolerance_met`). Where the predicate comes from an
+integrator, `fine` (the same predicate at a finer step) is evaluated at the same probes:
+`step_verified` says whether the finer step classifies them the same way (None: not asked).
 """
 from __future__ import annotations
 
@@ -40,6 +43,22 @@ class StartSet:
     evaluations: int = 0
     unit: str = ""
     notes: tuple[str, ...] = field(default_factory=tuple)
+    tolerance_met: bool = True
+    step_verified: bool | None = None
+    widest_bracket: float = 0.0
+    step_shift: float = 0.0
+    step_tol: float = 0.0
+
+    @property
+    def edge_error(self) -> float:
+        """Stated accuracy of every edge [unit]: the bisection bracket or, if larger, how far
+        the finer integrator step moved an edge."""
+        return max(self.widest_bracket, self.tol if self.intervals else 0.0, self.step_shift)
+
+    @property
+    def accurate(self) -> bool:
+        """Edges re-checked, bisected to tol, and (if asked) stable under a finer step."""
+        return self.edges_verified and self.tolerance_met and self.step_verified is not False
 
     @property
     def resolution(self) -> float:
@@ -86,6 +105,10 @@ class StartSet:
                 "scan": {"lo": self.lo, "hi": self.hi, "points": self.n,
                          "resolution": self.resolution},
                 "edge_tolerance": self.tol, "edges_verified": self.edges_verified,
+                "tolerance_met": self.tolerance_met, "widest_edge_bracket": self.widest_bracket,
+                "step_verified": self.step_verified, "step_shift": self.step_shift,
+                "step_tolerance": self.step_tol, "edge_error": self.edge_error,
+                "evaluations": self.evaluations,
                 "reaches_scan_lo": self.open_lo, "reaches_scan_hi": self.open_hi,
                 "unit": self.unit, "notes": list(self.notes)}
 
@@ -121,18 +144,25 @@ def _bisect(ok: Predicate, inside: float, outside: float, tol: float,
 
 
 def start_set(ok: Predicate, lo: float, hi: float, n: int = 201, tol: float = 1e-5,
-              unit: str = "") -> StartSet:
+              unit: str = "", fine: Predicate | None = None,
+              notes: tuple[str, ...] = (), step_tol: float | None = None) -> StartSet:
     """The set of x in [lo, hi] with ok(x), as a union of closed intervals.
 
     Scan n points, then bisect every change of ok between neighbours to `tol` (edges
-    reported at the last point found inside). The accuracy check evaluates each edge +-
-    tol/2 away from the reported value and requires inside-True, outside-False."""
+    reported at the last point found inside). The accuracy check re-evaluates each
+    edge's final bracket (inside point True, outside point False, bracket <= tol wide);
+    `fine`, if given (the predicate at a finer integrator step), re-finds each edge: the
+    largest move is `step_shift`, and `step_verified` says it is at most `step_tol`
+    (default a tenth of the scan resolution: the integrator step does not move an edge by
+    a visible part of the scan)."""
+    if step_tol is None:
+        step_tol = 0.1 * (hi - lo) / max(n - 1, 1)
     if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi and n >= 2 and tol > 0):
         raise ValueError(f"start_set needs finite lo < hi, n >= 2, tol > 0; got {lo}, {hi}, {n}, {tol}")
     xs = np.linspace(lo, hi, n)
     vals = np.asarray(ok(xs), bool)
     evals = n
-    intervals, verified = [], True
+    intervals, verified, step_ok = [], True, None
     probes, expect = [], []
     for i, j in intervals_of(xs, vals):
         a, b = float(xs[i]), float(xs[j])
@@ -147,8 +177,37 @@ def start_set(ok: Predicate, lo: float, hi: float, n: int = 201, tol: float = 1e
             probes += [b, out]
             expect += [True, False]
         intervals.append((a, b))
+    widest = max((abs(probes[k + 1] - probes[k]) for k in range(0, len(probes), 2)), default=0.0)
+    shift = 0.0
     if probes:
         got = np.asarray(ok(np.asarray(probes)), bool)
         evals += len(probes)
         verified = bool(np.array_equal(got, np.asarray(expect)))
-    return StartSet(tuple(intervals), float(lo), float(hi), int(n), float(tol), verified, evals, unit)
+        if fine is not None:
+            shifts = [_edge_shift(fine, probes[k], probes[k + 1], tol, n_max=(hi - lo) / (n - 1))
+                      for k in range(0, len(probes), 2)]
+            shift = max(shifts)
+            step_ok = bool(shift <= step_tol)
+    elif fine is not None:   # no edge: the finer step must agree on the scan's verdict
+        step_ok = bool(np.array_equal(np.asarray(fine(xs[[0, n // 2, -1]]), bool), vals[[0, n // 2, -1]]))
+    return StartSet(tuple(intervals), float(lo), float(hi), int(n), float(tol), verified, evals, unit,
+                    tuple(notes), bool(widest <= tol * (1 + 1e-9)), step_ok, float(widest),
+                    float(shift), float(step_tol))
+
+
+def _edge_shift(fine: Predicate, inside: float, outside: float, tol: float, n_max: float) -> float:
+    """How far the edge in [inside, outside] moves under the finer predicate: its bracket is
+    widened geometrically (up to one scan step) until fine changes across it, then bisected
+    to tol. inf when no change is found within one scan step."""
+    sign = 1.0 if outside > inside else -1.0
+    width = max(abs(outside - inside), tol)
+    while True:
+        a, b = inside - sign * width, outside + sign * width
+        va, vb = (bool(v) for v in np.asarray(fine(np.array([a, b])), bool))
+        if va and not vb:
+            break
+        if width > n_max:
+            return float("inf")
+        width *= 4
+    a2, b2, _ = _bisect(fine, a, b, tol)
+    return float(max(abs(a2 - inside), abs(b2 - outside)))

@@ -44,9 +44,14 @@ class CertifiedRegion:
     P : exact rational 3 x 3 matrix; level : c; multiplier : lambda of the S-procedure
     depth_interval : (lo, hi) [m], initial depth errors of level starts inside the set
         (rounded inward from the exact endpoints)
-    start : which starts depth_interval is about: "level" (x2 = x3 = 0 at t = 0) or, when
-        no level start can be certified (an actuator limit the level start itself
-        violates), "reference" (e_bar2 = e_bar3 = 0: the reference's pitch and pitch rate)
+    start : which line the SDP maximised and depth_interval is about: "level" (x2 = x3 = 0
+        at t = 0) or, when no invariant ellipsoid meets the level-start line (a fast
+        reference, or an actuator limit the level start itself violates), "reference"
+        (e_bar2 = e_bar3 = 0: the reference's pitch and pitch rate, the centre of every set)
+    level_interval : the set's intersection with the level-start line (rounded inward),
+        or None when it is empty: a verified set may contain no level start
+    level_search : "feasible" when the SDP on the level-start line had a solution,
+        else cvxpy's status there (then the set, if any, comes from the reference line)
     depth_extent : max |e1| over the set [m]; pitch_extent : max |x2| over the set, for
         every phase of the reference [rad]
     """
@@ -65,10 +70,17 @@ class CertifiedRegion:
     verification: Verification | None = None
     solves: int = 0
     solver_width: float | None = None
+    level_interval: tuple[float, float] | None = None
+    level_search: str = "feasible"
 
     @property
     def verified(self) -> bool:
+        """The invariant ellipsoid survived exact re-verification (whatever it contains)."""
         return self.status == "verified"
+
+    @property
+    def contains_level_starts(self) -> bool:
+        return self.verified and self.level_interval is not None
 
 
 def level_start_interval(P: Matrix, level: Fraction, problem: RegionProblem,
@@ -141,18 +153,17 @@ def _rounded_region(problem: RegionProblem, point: lmi.SdpPoint, solves: int, si
     P = _rounded(point.Q)
     lam = Fraction(0) if problem.w_bar == 0 else rational(point.multiplier)
     check = verify(P, Fraction(1), lam, problem)
-    interval = (level_start_interval(P, Fraction(1), problem, OFFSETS[start])
-                if check.p_positive_definite else None)
-    depth, pitch = _readings(P, Fraction(1), problem) if check.p_positive_definite else (None, None)
+    pd = check.p_positive_definite
+    interval = level_start_interval(P, Fraction(1), problem, OFFSETS[start]) if pd else None
+    level = level_start_interval(P, Fraction(1), problem) if pd else None
+    depth, pitch = _readings(P, Fraction(1), problem) if pd else (None, None)
     out = dict(P=P, level=Fraction(1), multiplier=lam, verification=check,
                depth_interval=None if interval is None else _inward(*interval),
+               level_interval=None if level is None else _inward(*level),
                depth_extent=depth, pitch_extent=pitch, solver_width=point.width, **base)
     if not check.ok:
         return CertifiedRegion("inconclusive", "the rounded certificate does not survive exact "
                                "re-verification: " + "; ".join(check.failures()), **out)
-    if interval is None:
-        return CertifiedRegion("inconclusive", "the level start on the reference lies outside "
-                               "the certified set", **out)
     return CertifiedRegion("verified", "", **out)
 
 
@@ -180,7 +191,15 @@ def certified_region(params: Params, *, sigma: float | None = None,
                                f"{float(abs(problem.model[0]) * problem.sin_pitch_max):.4g} m/s", **base)
     if problem.actuator_limit is None:
         best, points = lmi.search(problem)
-        return _certify(problem, best, len(points), s)
+        region = _certify(problem, best, len(points), s)
+        if best.Q is not None:
+            return region
+        # no ellipsoid meets the level-start line: is there an invariant ellipsoid at all?
+        # Every set {e' P e <= 1} contains its centre, the reference (e_bar = 0), so the
+        # same SDP on the line through it is feasible exactly when one exists.
+        other, more = lmi.search(problem, offset=(0.0, 0.0))
+        found = _certify(problem, other, len(points) + len(more), s, "reference")
+        return replace(found, level_search=best.status)
     return _with_actuator(problem, s)
 
 
@@ -191,7 +210,9 @@ def _with_actuator(problem: RegionProblem, sigma: float) -> CertifiedRegion:
     if region.verified:
         return region
     other = _actuator_search(problem, sigma, "reference")
-    return replace(other, solves=region.solves + other.solves) if other.verified else region
+    return (replace(other, solves=region.solves + other.solves,
+                    level_search=region.reason or "infeasible")
+            if other.verified else region)
 
 
 def _actuator_search(problem: RegionProblem, sigma: float, start: str) -> CertifiedRegion:
@@ -229,6 +250,8 @@ def _actuator_search(problem: RegionProblem, sigma: float, start: str) -> Certif
 
 
 def _width(region: CertifiedRegion) -> float:
+    if region.depth_interval is None:
+        return -math.inf
     lo, hi = region.depth_interval
     return hi - lo
 

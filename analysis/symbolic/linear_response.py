@@ -51,6 +51,46 @@ def first_exit(a, sigma, e0, ref_amp, ref_freq, c, t_max=30.0, dt=1e-3) -> Linea
                       peak_xi2=float(xi2[k]), peak_time=float(times[k]))
 
 
+def linear_start_set(a, sigma, ref_amp, ref_freq, c, span=2.0, points=201, tol=1e-6,
+                     t_max=30.0, dt=1e-3):
+    """The level-start depth errors z0 in [-span, span] whose linear closed loop (34b),
+    theta = 0, keeps |xi2| < c at every grid time on [0, t_max]: an
+    analysis.startset.StartSet.
+
+    xi2(t; z0) = b(t) + z0 phi(t) is affine in z0, so for each t the allowed z0 form an
+    interval and the set is their intersection: one interval, possibly empty and possibly
+    not containing 0 (a fast reference). It is found by the same scan and bisection as
+    every other start set; `linear_interval` gives the intersection in closed form on
+    the grid, which the scan must reproduce."""
+    from analysis.startset import start_set
+    a = np.asarray(a, float)
+    times = np.arange(0.0, t_max + dt / 2, dt)
+    b = xi2_path(a, sigma, np.array([0.0, -ref_amp * ref_freq, 0.0]), ref_amp, ref_freq, times)
+    phi = xi2_path(a, sigma, np.array([1.0, 0.0, 0.0]), 0.0, ref_freq, times)
+
+    def ok(z):
+        z = np.atleast_1d(np.asarray(z, float))
+        return np.array([np.abs(b + v * phi).max() < c for v in z])
+    return start_set(ok, -span, span, points, tol, unit="m",
+                     notes=(f"linear (34b), theta = 0, grid dt = {dt:g} s on [0, {t_max:g}] s",))
+
+
+def linear_interval(a, sigma, ref_amp, ref_freq, c, t_max=30.0, dt=1e-3):
+    """(lo, hi) of {z0 : |b(t) + z0 phi(t)| < c on the grid} in closed form, or None if empty
+    (the intersection over t of the intervals of z0 allowed at t)."""
+    a = np.asarray(a, float)
+    times = np.arange(0.0, t_max + dt / 2, dt)
+    b = xi2_path(a, sigma, np.array([0.0, -ref_amp * ref_freq, 0.0]), ref_amp, ref_freq, times)
+    phi = xi2_path(a, sigma, np.array([1.0, 0.0, 0.0]), 0.0, ref_freq, times)
+    flat = np.abs(phi) <= 1e-300
+    if np.any(np.abs(b[flat]) >= c):
+        return None
+    p, q = phi[~flat], b[~flat]
+    ends = np.stack([(-c - q) / p, (c - q) / p])
+    lo, hi = float(ends.min(axis=0).max()), float(ends.max(axis=0).min())
+    return (lo, hi) if lo < hi else None
+
+
 def depth_threshold(a, sigma, ref_amp, ref_freq, c, t_max=30.0, dt=1e-3) -> float | None:
     """Smallest initial depth offset z0 > 0 (level, no pitch rate) whose linear
     closed loop demands |xi2| >= c on the grid, or None if none does.

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from analysis.simulation import level_starts as LS
 from analysis.simulation import measures as C
 from analysis.simulation import scenarios as SC
 from analysis.simulation import core as S
@@ -150,7 +151,7 @@ def sweep(ctx):
             b = S.batch(p, x0=x0, sigma=s, dt=dt, save_every=int(round(1.0 / dt)),
                         t_tail=0.5 * p.simulation.t_final)
             tr = S.simulate(b)
-            limit = SC.depth_limits(p, s, points=100)[1]
+            limit = level_starts(ctx, "tracks", s).starts
             for rule in SWEEP_DELTAS:
                 k = C.constants(p, b.sigma, p.disturbance.bound, delta=rule, vc=vehicle(ctx))
                 sdl = k.sigma * k.delta * k.lam_min
@@ -166,7 +167,7 @@ def sweep(ctx):
                 out["bound_disturbance_term"].append(float(term[0]))
                 out["completed"].append(bool(tr.completed[0]))
                 out["dt"].append(dt)
-                out["depth_limit_m"].append(limit)
+                out["depth_limit_m"].append([list(iv) for iv in limit.intervals])
         return out
     return ctx.memo("sim.sweep", compute)
 
@@ -181,10 +182,46 @@ def roa(ctx):
     return ctx.memo("sim.roa", compute)
 
 
-def depth_limits(ctx):
-    """Initial depth errors (level start) between which the loop completes, paper's sigma."""
-    return ctx.memo("sim.depth_limits",
-                    lambda: SC.depth_limits(ctx.params, ctx.params.controller.sigma))
+def level_starts(ctx, what: str = "tracks", sigma=None) -> LS.LevelStarts:
+    """The set of level-start depth errors with property `what` ("tracks", "domain",
+    "actuator": analysis.simulation.level_starts), computed once per run and cited by every
+    record that speaks of it (one boundary, one method)."""
+    s = float(ctx.params.controller.sigma if sigma is None else sigma)
+    return ctx.memo(f"sim.level_starts.{what}.{s!r}",
+                    lambda: LS.level_start_set(ctx.params, what, sigma=s))
+
+
+def linear_starts(ctx):
+    """The level starts whose linear closed loop (34b), theta = 0, keeps |xi2| < |c|
+    (analysis.symbolic.linear_response.linear_start_set), once per run."""
+    def compute():
+        from analysis.symbolic.linear_response import linear_start_set
+        from analysis.symbolic.lyapunov import companion
+        p = ctx.params
+        a = np.array(companion(list(p.controller.gains)).evalf(), dtype=float)
+        return linear_start_set(a, p.controller.sigma, p.reference.amplitude,
+                                p.reference.frequency, abs(p.model.depth_coef))
+    return ctx.memo("linear.level_starts", compute)
+
+
+def outside_start(starts) -> float:
+    """The level start nearest 0 that is not in `starts` (a StartSet): 0 itself when 0 is
+    not in it, else just beyond the nearer edge of the component around 0 (one edge
+    tolerance out, where the edge check found the property false)."""
+    around = starts.interval_around(0.0)
+    if around is None:
+        return 0.0
+    lo, hi = around
+    cands = [x for x, inside in ((hi + starts.tol, hi < starts.hi), (lo - starts.tol, lo > starts.lo))
+             if inside]
+    return min(cands, key=abs) if cands else hi + starts.tol
+
+
+def run_start(ctx, e1: float):
+    """The level start x0 = (e1, 0, 0) over the level-start horizon, its Exit and tail |e1|."""
+    tr = LS.level_runs(ctx.params, [e1])
+    tail = float(tr.monitor("tail_max_abs_e1")[0]) if tr.completed[0] else None
+    return tr.exit(0), tail
 
 
 def rest_start(ctx) -> C.Summary:

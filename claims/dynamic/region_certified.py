@@ -7,11 +7,11 @@ from __future__ import annotations
 import math
 
 from analysis.certify import certified_region
-from analysis.simulation import scenarios as SC
 from analysis.symbolic.lyapunov import hurwitz_minors
 from analysis.symbolic.model import exact
 from claims import Inapplicable, Status, Verdict, claim
-from claims.dynamic._sim_common import ROA_SIGMAS, depth_limits
+from claims._format import EMPTY, num, start_set, union
+from claims.dynamic._sim_common import ROA_SIGMAS, level_starts
 
 
 def sigmas(ctx) -> list[float]:
@@ -26,15 +26,21 @@ def region(ctx, sigma=None, actuator_limit=None):
                     lambda: certified_region(ctx.params, sigma=s, actuator_limit=actuator_limit))
 
 
-def simulated(ctx, sigma) -> tuple[float, float]:
-    """Simulated level-start depth limits (analysis.simulation.scenarios.depth_limits) at sigma."""
-    if sigma == ctx.params.controller.sigma:
-        return depth_limits(ctx)
-    return ctx.memo(f"sim.depth_limits.{sigma!r}", lambda: SC.depth_limits(ctx.params, sigma))
+def simulated(ctx, sigma):
+    """The simulated set of level starts that track at sigma (one per run, shared)."""
+    return level_starts(ctx, "tracks", sigma).starts
 
 
 def _interval(r):
-    return list(r.depth_interval) if r.verified else None
+    """The certified level starts: the verified set's intersection with the level-start line."""
+    return list(r.level_interval) if r.contains_level_starts else None
+
+
+def inside(interval, starts) -> bool:
+    """Whether [lo, hi] lies in one component of the StartSet `starts`, up to its edge error."""
+    lo, hi = interval
+    slack = starts.edge_error
+    return any(a - slack <= lo and hi <= b + slack for a, b in starts.intervals)
 
 
 def _certificate(r) -> str:
@@ -57,6 +63,7 @@ def _actuator(act, limit) -> dict:
         return {"limit_deg": limit, "certificate": "not computed: no region without the limit"}
     return {"limit_deg": limit, "certificate": _certificate(act), "starts": act.start,
             "depth_interval_m": _interval(act),
+            "level_starts_certified_m": [list(act.level_interval)] if act.contains_level_starts else [],
             "pitch_extent_deg": math.degrees(act.pitch_extent) if act.pitch_extent else None,
             "u_bound_rad": float(act.verification.actuator_bound) if act.verified else None,
             "method": "|u| of (21) bounded term by term on the set (analysis.certify.verify."
@@ -80,35 +87,45 @@ def certified(ctx):
         raise Inapplicable(f"A_pvc is not Hurwitz (Hurwitz minors {[str(m) for m in minors]}): "
                            "no invariant ellipsoid of (34b) exists (see claim hurwitz-62)")
     r = region(ctx)
-    sim_lo, sim_hi = simulated(ctx, p.controller.sigma)
+    sim = simulated(ctx, p.controller.sigma)
     per = []
     for s in ctx.progress(sigmas(ctx), "certified region"):
         rs = region(ctx, s)
-        per.append({"sigma": s, "depth_interval_m": _interval(rs),
-                    "simulated_depth_interval_m": list(simulated(ctx, s))})
+        per.append({"sigma": s, "depth_interval_m": _interval(rs), "ellipsoid": _certificate(rs),
+                    "simulated_level_starts_m": [list(iv) for iv in simulated(ctx, s).intervals]})
     act = region(ctx, actuator_limit=p.simulation.actuator_limit_deg) if r.verified else None
-    width = sim_hi - sim_lo
-    ratio = ((r.depth_interval[1] - r.depth_interval[0]) / width
-             if r.verified and width > 0 else None)
-    inside = bool(r.verified and sim_lo <= r.depth_interval[0] and r.depth_interval[1] <= sim_hi)
+    cert = _interval(r)
+    ratio = ((cert[1] - cert[0]) / sim.measure if cert and sim.measure > 0 else None)
+    agrees = cert is None or inside(cert, sim)
+    ellipsoid = {"exists": r.verified, "certificate": _certificate(r),
+                 "searched_on": {"level": "the level-start line", "reference":
+                                 "the line through the reference (no invariant ellipsoid meets "
+                                 "the level-start line)"}[r.start],
+                 "level_line_sdp": r.level_search,
+                 "pitch_extent_deg": math.degrees(r.pitch_extent) if r.pitch_extent is not None else None,
+                 "depth_extent_m": r.depth_extent}
     evidence = {
-        "depth_interval_m": _interval(r),
-        "pitch_extent_deg": math.degrees(r.pitch_extent) if r.pitch_extent is not None else None,
-        "simulated_depth_interval_m": [sim_lo, sim_hi],
+        "ellipsoid": ellipsoid,
+        "level_starts_certified_m": [cert] if cert else [],
+        "depth_interval_m": cert,
+        "pitch_extent_deg": ellipsoid["pitch_extent_deg"],
+        "simulated_level_starts": level_starts(ctx).to_json(),
+        "simulated_depth_interval_m": [list(iv) for iv in sim.intervals],
         "certified_over_simulated": ratio,
         "certificate": _certificate(r),
         "per_sigma": per,
-        "per_sigma_certificate": {f"{d['sigma']:g}": _certificate(region(ctx, d["sigma"]))
-                                  for d in per},
         "depth_extent_m": r.depth_extent,
         **_strings(r),
         "with_actuator_limit": _actuator(act, p.simulation.actuator_limit_deg),
         "method": "S-procedure LMI [A'P + PA + lambda P, P B; B'P, -lambda/w_bar^2] <= 0 with "
                   "w_bar = sigma^3 |c| sup|theta| ((22d): Phi_xi = (0, 0, -sigma^3 c cos x2)); "
-                  "bilinear in (P, lambda): lambda searched on a 12-point geometric grid then "
-                  "golden section, one clarabel SDP in Q = P^-1 each; level start segment "
-                  "maximised; P and lambda rounded to 12 digits and re-verified exactly (LDL^T "
-                  "in fractions, containment in rationals)",
+                  "bilinear in (P, lambda): lambda searched on a geometric grid then golden "
+                  "section, one clarabel SDP in Q = P^-1 each; the segment of the level-start "
+                  "line inside the set maximised, or, where no set meets that line, the segment "
+                  "through the reference (every set contains it: feasibility of the ellipsoid "
+                  "and containment of level starts are separate results); P and lambda rounded "
+                  "to 12 digits and re-verified exactly (LDL^T in fractions, containment in "
+                  "rationals); the level-start intersection computed exactly from P",
         "domain": "|x2| <= domain.pitch_max via |e_bar2| <= sigma (|c| sin(pitch_max) - |A| w), "
                   "|y_t'| <= |A| w as in (4)",
         "simulated": "level starts x0 = (e1, 0, 0) under the parameters' d_q (one admissible "
@@ -116,29 +133,38 @@ def certified(ctx):
                      "inside",
         "solves": r.solves,
         "rerun": "reproduce claim region-certified"}
+    figures = ("region_certified",)
     if not r.verified:
         return Verdict(Status.INCONCLUSIVE, recomputed={"certificate": _certificate(r)},
-                       finding=f"no certified region: {r.reason}", evidence=evidence,
-                       figures=("region_certified",))
-    lo, hi = r.depth_interval
+                       finding=f"no certified region: {r.reason}", evidence=evidence, figures=figures)
     bound = p.disturbance.bound
-    against = f"every |theta| <= {bound:g}" if bound > 0 else "no disturbance"
-    if not inside:
-        return Verdict(Status.INCONCLUSIVE, recomputed={"depth_interval_m": [lo, hi]},
-                       finding=(f"the certified level-start interval [{lo:.3g}, {hi:.3g}] m is not "
-                                f"inside the simulated [{sim_lo:.3g}, {sim_hi:.3g}] m: certificate "
-                                "and simulation disagree"), evidence=evidence,
-                       figures=("region_certified",))
-    others = ", ".join(f"{d['sigma']:g}: [{d['depth_interval_m'][0]:.3g}, {d['depth_interval_m'][1]:.3g}]"
-                       for d in per if d["depth_interval_m"] and d["sigma"] != p.controller.sigma)
+    against = f"every |theta| <= {num(bound)}" if bound > 0 else "no disturbance"
+    shape = (f"an exactly re-verified invariant ellipsoid of (34b) exists ({against}) and keeps "
+             f"|x2| <= {num(ellipsoid['pitch_extent_deg'], 3)} deg")
+    if not agrees:
+        return Verdict(Status.INCONCLUSIVE, recomputed={"depth_interval_m": cert},
+                       finding=(f"{shape}, but its level starts {union([cert], unit='m')} are not "
+                                f"inside the simulated {start_set(sim)}: certificate and "
+                                "simulation disagree"), evidence=evidence, figures=figures)
+    others = "; ".join(f"{num(d['sigma'])}: {union([d['depth_interval_m']] if d['depth_interval_m'] else [], unit='m')}"
+                       for d in per if d["sigma"] != p.controller.sigma)
+    if cert is None:
+        finding = (f"{shape}, but no level start lies in it (its intersection with the level-start "
+                   f"line is {EMPTY}): nothing is certified from a level start, and the comparison "
+                   f"with the simulated level starts {start_set(sim)} is vacuous (sigma = "
+                   f"{num(p.controller.sigma)})")
+    else:
+        finding = (f"{shape}; from a level start it certifies initial depth errors in "
+                   f"{union([cert], unit='m')} against {start_set(sim)} simulated "
+                   f"({ratio:.0%} of the simulated set's length; sigma = {num(p.controller.sigma)})"
+                   if ratio is not None else
+                   f"{shape}; from a level start it certifies {union([cert], unit='m')}; no "
+                   f"level start tracks in the simulation ({start_set(sim)})")
+    if others:
+        finding += f"; certified level starts at other sigma: {others}"
     return Verdict(
         Status.CONDITIONAL,
-        recomputed={"depth_interval_m": [lo, hi], "pitch_extent_deg": evidence["pitch_extent_deg"],
+        recomputed={"depth_interval_m": cert, "level_starts_certified_m": [cert] if cert else [],
+                    "ellipsoid_exists": True, "pitch_extent_deg": ellipsoid["pitch_extent_deg"],
                     "certified_over_simulated": ratio},
-        finding=(f"from a level start the guarantee is certified (exactly re-verified invariant "
-                 f"ellipsoid, {against}) for initial depth errors in "
-                 f"[{lo:.3g}, {hi:.3g}] m against [{sim_lo:.3g}, {sim_hi:.3g}] m simulated "
-                 f"({ratio:.0%} of the width; sigma = {p.controller.sigma:g}); the set keeps "
-                 f"|x2| <= {evidence['pitch_extent_deg']:.1f} deg"
-                 + (f"; other sigma: {others} m" if others else "")),
-        evidence=evidence, figures=("region_certified",))
+        finding=finding, evidence=evidence, figures=figures)

@@ -11,20 +11,27 @@ from analysis.simulation.scenarios import MC_PARTS
 from analysis.simulation.measures import STATE_TOL
 from claims import Inapplicable, Status, Verdict, claim
 from claims._audit import require
+from claims._format import num, start_set, union
 from claims.dynamic._sim_common import (ROA_DEPTHS, ROA_PITCHES, SWEEP_SIGMAS, accuracy_line,
-                                        applies_note, depth_limits, montecarlo, montecarlo_or_none,
-                                        readings, roa, sweep, worst)
-
-def _counterexample(ctx, e1):
-    """The level start x0 = (e1, 0, 0) just beyond the depth limit, simulated."""
-    tr = S.simulate(S.batch(ctx.params, x0=[e1, 0.0, 0.0], save_every=100))
-    return tr.exit(0)
+                                        applies_note, level_starts, linear_starts, montecarlo,
+                                        montecarlo_or_none, outside_start, readings, roa, run_start,
+                                        sweep, worst)
 
 
-def _limits(ctx):
-    lo, hi = depth_limits(ctx)
-    step = 2 * 2.0 / 400**2   # resolution of analysis.simulation.scenarios.depth_limits
-    return lo, hi, step
+def _counterexample(ctx):
+    """The level start nearest 0 outside the tracking set, rerun: (e1, Exit, tail |e1|, edge)."""
+    starts = level_starts(ctx).starts
+    e1 = outside_start(starts)
+    ex, tail = run_start(ctx, e1)
+    around = starts.interval_around(0.0)
+    edge = None if around is None else (around[1] if e1 > around[1] else around[0])
+    return e1, ex, tail, edge
+
+
+def _outcome(ex, tail, tol) -> str:
+    if ex.reason != "completed":
+        return f"reaches {ex.reason} at t = {num(ex.time, 3)} s"
+    return f"stays in the domain but its tail |e1| = {num(tail, 3, against=tol)} m exceeds {num(tol)} m"
 
 
 @claim(id="sim-attractor-50-51", equations=["50", "51", "23e"],
@@ -39,12 +46,13 @@ def attractor(ctx):
     origin = bool(r[0] == 0)   # no disturbance: N1 = 0, B_r is the origin
     # with r = 0 the tail is judged in absolute terms, against the integrator's accuracy
     tail, k = worst(s.tail_ebar / (STATE_TOL if origin else r), done)
-    lo, hi, step = _limits(ctx)
-    ex = _counterexample(ctx, hi + step)
-    ebar0 = float(np.hypot(hi + step, ctx.params.controller.sigma * ctx.params.reference.amplitude
+    e1, ex, ex_tail, edge = _counterexample(ctx)
+    ebar0 = float(np.hypot(e1, ctx.params.controller.sigma * ctx.params.reference.amplitude
                            * ctx.params.reference.frequency))
     inside = bool(ebar0 <= r[0])
-    refuted = bool(ex.reason != "completed" or tail > 1.0)
+    tol = ctx.params.practice.track_tol
+    diverged = ex.reason != "completed" or (ex_tail is not None and ex_tail > tol)
+    refuted = bool(diverged or tail > 1.0)
     ball = ("at the origin (r = 0: no disturbance; worst tail ||e_bar|| / integrator tolerance "
             f"{STATE_TOL:g} = " if origin else "deep inside B_r (worst tail ||e_bar||/r = ")
     return Verdict(
@@ -54,14 +62,16 @@ def attractor(ctx):
                     "exited_fraction": float(1 - done.mean())},
         finding=(f"trajectories that stay in the domain end {ball}"
                  f"{tail:.3g}), but {int((~done).sum())} of {len(done)} leave the domain first; "
-                 f"from x0 = ({hi + step:.5g}, 0, 0), ||e_bar(0)|| = {ebar0:.3g} "
-                 f"{'<' if inside else '>'} r = {r[0]:.3g}, the loop reaches "
-                 f"{ex.reason} at t = {ex.time:.3g} s") if refuted else
+                 f"from the level start x0 = ({num(e1, against=edge)}, 0, 0), ||e_bar(0)|| = "
+                 f"{num(ebar0, 3, against=r[0])} {'<' if inside else '>'} r = {num(r[0], 3, against=ebar0)}, "
+                 f"the loop {_outcome(ex, ex_tail, tol)}") if refuted else
                 f"every trajectory ends {ball}{tail:.3g})",
-        evidence={"counterexample": {"x0": [hi + step, 0.0, 0.0], "exit": ex.reason,
+        evidence={"counterexample": {"x0": [e1, 0.0, 0.0], "exit": ex.reason,
                                      "t_exit": ex.time, "state_at_exit": list(ex.state),
+                                     "tail_max_abs_e1_m": ex_tail,
                                      "ebar0_norm": ebar0, "starts_inside_B_r": inside,
                                      "rerun": "reproduce claim sim-attractor-50-51"},
+                  "level_starts_tracked": level_starts(ctx).to_json(),
                   "tail": "max ||e_bar|| over the second half of each run's horizon",
                   "monte_carlo": {"size": ctx.params.simulation.mc_size, "seed": ctx.params.simulation.mc_seed, "parts": MC_PARTS,
                                   "integrator_accuracy": mc.accuracy},
@@ -130,19 +140,39 @@ def rate_55(ctx):
 def global_solvable(ctx):
     mc = montecarlo_or_none(ctx)
     s = mc.summary if mc is not None else None
-    lo, hi, step = _limits(ctx)
-    ex = _counterexample(ctx, hi + step)
+    tracked = level_starts(ctx)
+    domain = level_starts(ctx, "domain")
+    st = tracked.starts
+    e1, ex, tail, edge = _counterexample(ctx)
+    tol = ctx.params.practice.track_tol
     reasons = ({S.REASONS[i]: int((s.reason == i).sum()) for i in range(len(S.REASONS))}
                if s is not None else None)
-    refuted = ex.reason != "completed" or (s is not None and not s.completed.all())
-    linear = _linear_threshold(ctx)
+    whole = len(st.intervals) == 1 and st.open_lo and st.open_hi
+    fails = ex.reason != "completed" or (tail is not None and tail > tol)
+    refuted = fails or not whole or (s is not None and not s.completed.all())
+    if not st.accurate and not fails and (s is None or s.completed.all()):
+        refuted = None
+    lin = linear_starts(ctx)
+    around = st.interval_around(0.0)
     mc_part = (f"; {reasons.get('pitch_singular', 0)} of {len(s.reason)} Monte-Carlo "
                f"trajectories hit |cos x2| < {ctx.params.simulation.cos_min}" if s is not None else
                " (no Monte Carlo: its bounds are undefined here)")
+    where = (f"{start_set(st)} (scan resolution {num(st.resolution, 3)} m"
+             + ("; 0 is not in it" if not st.contains(0.0) else "") + ")")
+    status = Status.INCONCLUSIVE if refuted is None else Status.REFUTED if refuted else Status.HOLDS
+    finding = (f"{applies_note(ctx)}from a level start the loop tracks only for initial depth "
+               f"errors in {where} (sigma = {num(ctx.params.controller.sigma)}); x0 = "
+               f"({num(e1, against=edge)}, 0, 0) {_outcome(ex, tail, tol)}{mc_part}"
+               if refuted else
+               f"the level starts' set is not accurate ({_accuracy(st)}): {where}" if refuted is None
+               else f"every level start of the scan tracks ({where}) and every simulated trajectory completes")
     return Verdict(
-        Status.REFUTED if refuted else Status.HOLDS,
-        recomputed={"depth_error_limits_m": [lo, hi], "outcomes": reasons,
-                    "linear_theta0_threshold_m": linear,
+        status,
+        recomputed={"depth_error_limits_m": list(around) if around else None,
+                    "level_starts_tracked_m": [list(iv) for iv in st.intervals],
+                    "level_starts_in_domain_m": [list(iv) for iv in domain.starts.intervals],
+                    "outcomes": reasons,
+                    "linear_theta0_level_starts_m": [list(iv) for iv in lin.intervals],
                     "region_of_attraction_tracked_fraction": {
                         f"sigma={sig:g}": float(ok.mean()) for sig, (ok, _) in roa(ctx).items()},
                     "region_of_attraction_grid": {"depth_error_m": [float(ROA_DEPTHS[0]),
@@ -150,34 +180,36 @@ def global_solvable(ctx):
                                                   "pitch_deg": [float(np.degrees(ROA_PITCHES[0])),
                                                                 float(np.degrees(ROA_PITCHES[-1]))],
                                                   "shape": [len(ROA_DEPTHS), len(ROA_PITCHES)]}},
-        finding=(f"{applies_note(ctx)}from a level start the loop tracks only for initial depth "
-                 f"errors in [{lo + 0.0:.3g}, {hi + 0.0:.3g}] m (sigma = {ctx.params.controller.sigma}); x0 = "
-                 f"({hi + step:.5g}, 0, 0) reaches {ex.reason} at t = {ex.time:.3g} s{mc_part}")
-                if refuted else "every simulated trajectory completes",
-        evidence={"counterexample": {"x0": [hi + step, 0.0, 0.0], "exit": ex.reason,
+        finding=finding,
+        evidence={"counterexample": {"x0": [e1, 0.0, 0.0], "exit": ex.reason,
                                      "t_exit": ex.time, "state_at_exit": list(ex.state),
-                                     "theta": "paper's d_q = 0.5 sin t",
+                                     "tail_max_abs_e1_m": tail,
+                                     "theta": f"the parameters' d_q = {num(ctx.params.disturbance.amplitude)} "
+                                              f"sin({num(ctx.params.disturbance.frequency)} t)",
                                      "rerun": "reproduce claim sim-global-solvable"},
-                  "limits_method": "level starts x0 = (e1, 0, 0) on a 400-point grid over [0, 2] m "
-                                   "each way, refined once inside the first failing bracket; 30 s",
-                  "hypothesis": "tests/property/test_sim_global.py shrinks to the same boundary; "
-                                "kept counterexamples in tests/fixtures/sim_global_counterexamples.json",
+                  "level_starts_tracked": tracked.to_json(),
+                  "level_starts_in_domain": domain.to_json(),
+                  "depth_error_limits_m": "the component of the tracked set that contains 0 "
+                                          "(None when 0 itself does not track)",
+                  "hypothesis": "tests/property/test_level_starts.py checks these sets against an "
+                                "independent solve_ivp loop (tests/oracle/brute.py)",
                   "domain_exit_rule": "stop when |cos x2| < cos_min or cos x2 changes sign in a step",
-                  "cross_check": "the upper limit agrees with the threshold of the exact linear "
-                                 "closed loop (34b) with theta = 0 (analysis.symbolic.linear_response, claim "
-                                 "no-small-pitch), found independently of this integrator"},
+                  "cross_check": {"linear_34b_theta0": [list(iv) for iv in lin.intervals],
+                                  "note": "the exact linear closed loop (34b) with theta = 0 "
+                                          "(claim no-small-pitch): a different method and no "
+                                          "disturbance, so its edges differ from the simulated ones"}},
         figures=("sim_roa",))
 
 
-def _linear_threshold(ctx):
-    """The depth threshold of the linear closed loop (34b), theta = 0 (claim no-small-pitch)."""
-    from analysis.symbolic.linear_response import depth_threshold
-    from analysis.symbolic.lyapunov import companion
-    p = ctx.params
-    a = np.array(companion(list(p.controller.gains)).evalf(), dtype=float)
-    value = depth_threshold(a, p.controller.sigma, p.reference.amplitude, p.reference.frequency,
-                            abs(p.model.depth_coef))
-    return None if value is None else float(value)
+def _accuracy(st) -> str:
+    parts = []
+    if not st.edges_verified:
+        parts.append("an edge re-check disagreed")
+    if not st.tolerance_met:
+        parts.append(f"widest edge bracket {num(st.widest_bracket, 3)} m > {num(st.tol)} m")
+    if st.step_verified is False:
+        parts.append("half the step classifies an edge probe differently")
+    return "; ".join(parts) or "accurate"
 
 
 @claim(id="sim-pitch-unrestricted", equations=["61", "64b"],
@@ -258,9 +290,10 @@ def attenuation(ctx, sw=None):
         finding=(f"as sigma falls {SWEEP_SIGMAS[0]} -> {SWEEP_SIGMAS[-1]} the measured worst tail |e1| "
                  f"falls as sigma^{f['slope']:.2f} and the bound's disturbance term falls with N2 when "
                  f"delta maximises N2; with delta fixed at 2, N2 <= {f['fixed_delta_N2_max']:.3g} and "
-                 f"the bound's term stays in [{lo:.3g}, {hi:.3g}] m; the price: the largest trackable "
-                 f"initial depth error falls {sw['depth_limit_m'][0]:.3g} -> "
-                 f"{sw['depth_limit_m'][-1]:.3g} m") if f["ok"] else
+                 f"the bound's term stays in [{lo:.3g}, {hi:.3g}] m; the price: the level starts that "
+                 f"track shrink from {union(sw['depth_limit_m'][0], unit='m')} at sigma = "
+                 f"{num(sw['sigma'][0])} to {union(sw['depth_limit_m'][-1], unit='m')} at sigma = "
+                 f"{num(sw['sigma'][-1])}") if f["ok"] else
                 (f"attenuation not seen: measured falls {f['measured_falls']}, bound falls "
                  f"{f['bound_falls']}, measured within bound {f['within_bound']}, all completed "
                  f"{f['all_completed']}"),

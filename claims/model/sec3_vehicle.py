@@ -2,7 +2,7 @@
 conditions "can be verified to be satisfied" for the vehicle."""
 import numpy as np
 
-from analysis.symbolic.linear_response import depth_threshold, first_exit
+from analysis.symbolic.linear_response import first_exit, linear_interval
 from analysis.symbolic.lyapunov import companion, hurwitz_minors
 from analysis.symbolic.model import exact
 from claims import Status, Verdict, claim, get, run
@@ -62,18 +62,41 @@ def conditions(ctx):
                  "restricting the pitch angle.",
        printed="without restricting constraint on the small pitch angle")
 def pitch(ctx):
+    from claims._format import num, start_set
+    from claims.dynamic._sim_common import linear_starts
     a, sigma, amp, freq, c = _linear(ctx)
-    threshold = depth_threshold(a, sigma, amp, freq, abs(c))
-    bounded = threshold is not None
+    starts = linear_starts(ctx)
+    closed = linear_interval(a, sigma, amp, freq, abs(c))
+    whole = len(starts.intervals) == 1 and starts.open_lo and starts.open_hi
+    around = starts.interval_around(0.0)
+    # the scan must reproduce the closed-form intersection (one interval, convex in z0)
+    agree = (closed is None and starts.empty) or (
+        closed is not None and len(starts.intervals) == 1
+        and all(abs(x - y) <= starts.resolution for x, y in zip(
+            (max(closed[0], starts.lo), min(closed[1], starts.hi)), starts.intervals[0])))
+    text = start_set(starts)
+    finding = ("the model keeps sin x2 and cos x2 unlinearised, but (21) divides by cos x2: pitch must "
+               "stay inside (-90, 90) degrees, and from a level start the linear loop (34b) keeps it "
+               f"there only for initial depth errors in {text} (sigma = {num(sigma)}"
+               + ("; e1(0) = 0 itself is not in it: the reference's initial rate "
+                  f"{num(amp * freq)} m/s already demands a pitch past 90 deg" if not starts.contains(0.0) else "")
+               + ")" if not whole else
+               "the model keeps sin x2 and cos x2, but (21) is singular at |x2| = pi/2; every level "
+               f"start of the scan {text} stays inside it in the linear loop")
     return Verdict(
-        Status.CONDITIONAL,
+        Status.CONDITIONAL if agree else Status.INCONCLUSIVE,
         recomputed={"pitch_domain": "|x2| < pi/2",
-                    "depth_offset_threshold_m": threshold if bounded else None},
-        finding=("the model keeps sin x2 and cos x2 unlinearised, but (21) divides by cos x2: pitch must "
-                 "stay inside (-90, 90) degrees, and from a level start an initial depth error above "
-                 f"{threshold:.3g} m already drives it there (sigma = {sigma})" if bounded else
-                 "the model keeps sin x2 and cos x2, but (21) is singular at |x2| = pi/2"),
+                    "depth_offset_threshold_m": None if around is None or starts.open_hi else around[1],
+                    "level_starts_linear_m": [list(iv) for iv in starts.intervals],
+                    "closed_form_interval_m": None if closed is None else list(closed)},
+        finding=finding if agree else f"the scan {text} and the closed form {closed} disagree",
         evidence={"domain": "|x2| < pi/2 (u_d = -23.889 cos x2 != 0)",
-                  "threshold_method": "smallest positive root in z0 of |xi2(t; z0)| = u0 over a 1e-3 s grid on "
-                                      "[0, 30] s of the linear closed loop from X0 = (z0, 0, 0), theta = 0",
+                  "level_starts": starts.to_json(),
+                  "depth_offset_threshold_m": "the upper edge of the component containing 0 "
+                                              "(None when 0 is not in the set)",
+                  "threshold_method": "linear closed loop (34b), theta = 0, from X0 = (z0, 0, 0): "
+                                      "the z0 with |xi2(t; z0)| < |c| on a 1e-3 s grid on [0, 30] s, "
+                                      "by analysis.startset.start_set (scan and bisection); xi2 is "
+                                      "affine in z0, so the set is one interval, also found in "
+                                      "closed form (closed_form_interval_m) as a check",
                   "threshold_depends_on": "sigma, gains, reference; try --params with larger sigma"})
