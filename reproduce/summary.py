@@ -17,6 +17,7 @@ from typing import Any
 
 from analysis.params import Params, load
 from analysis.symbolic.design import Design, theorem4_design
+from claims._format import EMPTY, num, union
 
 AUDIT_CLAIMS = ("hurwitz-62", "lambda-16", "n2-22a", "sigma-example", "reldeg-3", "diffeo-5-8",
                 "rate-23d", "proof-50-51", "no-small-pitch", "region-certified")
@@ -65,6 +66,8 @@ def _certified(rec) -> dict:
         return {"available": False}
     ev = rec.evidence
     return {"available": True, "status": rec.status.value,
+            "ellipsoid": ev.get("ellipsoid"),
+            "level_starts_m": ev.get("level_starts_certified_m"),
             "depth_interval_m": ev.get("depth_interval_m"),
             "pitch_extent_deg": ev.get("pitch_extent_deg"),
             "simulated_depth_interval_m": ev.get("simulated_depth_interval_m"),
@@ -74,53 +77,86 @@ def _certified(rec) -> dict:
 
 
 def _simulated(by_id) -> dict:
+    """The level starts that track: simulated (sim-global-solvable, with --simulate) or the
+    linear loop's (no-small-pitch), each a union of intervals with its scan resolution."""
     sim = by_id.get("sim-global-solvable")
-    if sim is not None and isinstance(sim.recomputed, dict) and "depth_error_limits_m" in sim.recomputed:
-        return {"depth_interval_m": sim.recomputed["depth_error_limits_m"],
-                "source": "sim-global-solvable: level starts x0 = (e1, 0, 0), 30 s, paper's d_q"}
+    if sim is not None and isinstance(sim.recomputed, dict) and "level_starts_tracked_m" in sim.recomputed:
+        ev = sim.evidence.get("level_starts_tracked") or {}
+        return {"level_starts_m": sim.recomputed["level_starts_tracked_m"], "kind": "simulated",
+                "resolution_m": (ev.get("scan") or {}).get("resolution"),
+                "edge_error_m": ev.get("edge_error"), "accurate": _accurate(ev),
+                "source": "sim-global-solvable: " + str(ev.get("method", "level starts"))}
     lin = by_id.get("no-small-pitch")
-    if lin is not None and isinstance(lin.recomputed, dict):
-        value = lin.recomputed.get("depth_offset_threshold_m")
-        return {"depth_upper_m": value,
-                "source": "no-small-pitch: exact linear (34b), theta = 0, level start "
-                          "(upper limit only; --simulate for the simulated interval)"}
+    if lin is not None and isinstance(lin.recomputed, dict) and "level_starts_linear_m" in lin.recomputed:
+        ev = lin.evidence.get("level_starts") or {}
+        return {"level_starts_m": lin.recomputed["level_starts_linear_m"], "kind": "linear",
+                "resolution_m": (ev.get("scan") or {}).get("resolution"),
+                "source": "no-small-pitch: exact linear (34b), theta = 0, scan and bisection; "
+                          "--simulate for the simulated set"}
     return {}
 
 
-def _practical(by_id) -> dict:
+def _accurate(ev: dict) -> bool:
+    return bool(ev.get("edges_verified", True) and ev.get("tolerance_met", True)
+                and ev.get("step_verified") is not False)
+
+
+def _practical(by_id, demand: dict | None, limit: float) -> dict:
     act = by_id.get("finding-actuator-limit")
-    if act is None or not isinstance(act.recomputed, dict):
+    rc = act.recomputed if act is not None and isinstance(act.recomputed, dict) else {}
+    if demand is None and not rc:
         return {}
-    rc = act.recomputed
-    return {"fig5_peak_deg": rc.get("fig5_peak_deg"),
-            "fig5_peak_after_10s_deg": rc.get("fig5_peak_after_10s_deg"),
+    d = demand or {}
+    return {"fig5_u0_deg": d.get("u0_deg", rc.get("fig5_u0_deg")),
+            "fig5_peak_deg": d.get("peak_deg", rc.get("fig5_peak_deg")),
+            "fig5_peak_time_s": d.get("peak_sample_time_s"),
+            "fig5_peak_after_10s_deg": d.get("peak_after_10s_deg", rc.get("fig5_peak_after_10s_deg")),
+            "fig5_completed": d.get("completed"), "fig5_exit": d.get("exit"),
+            "limit_deg": limit,
+            "exceeds_limit": (None if d.get("peak_deg", rc.get("fig5_peak_deg")) is None
+                              else bool(d.get("peak_deg", rc.get("fig5_peak_deg")) > limit)),
             "mc_completed_within_limit": rc.get("mc_completed_within_limit"),
             "mc_completed": rc.get("mc_completed"),
-            "condition": act.evidence.get("condition")}
+            "level_starts_within_limit_simulated_m": rc.get("level_starts_within_limit_simulated_m"),
+            "level_starts_within_limit_certified_m": rc.get("level_starts_within_limit_certified_m"),
+            "method": d.get("method")}
+
+
+def _starts_words(simulated: dict) -> str:
+    """The level starts of `simulated` as a set, with what computed it and its resolution."""
+    text = union(simulated["level_starts_m"], unit="m")
+    res = simulated.get("resolution_m")
+    return (f"{text} ({simulated['kind']}"
+            + (f", scan resolution {num(res, 3)} m" if res else "") + ")")
 
 
 def _verdict(d: Design, certified: dict, simulated: dict) -> str:
     if not d.applies:
         return "the guarantee does NOT apply: " + "; ".join(
             f"{h.label} fails ({h.detail})" for h in d.failing())
-    where = (f"certified for level-start depth errors in {_interval(certified['depth_interval_m'], 'm')}"
-             if certified.get("available") and certified.get("depth_interval_m") else
-             f"simulated for level-start depth errors in {_interval(simulated['depth_interval_m'], 'm')}"
-             if simulated.get("depth_interval_m") else
-             f"the linear loop stays there from level-start depth errors below "
-             f"{_num(simulated.get('depth_upper_m'), 'm', 3)}" if simulated.get("depth_upper_m") else
-             "region not computed")
+    cert = certified.get("level_starts_m")
+    ell = certified.get("ellipsoid") or {}
+    if certified.get("available") and cert:
+        where = f"certified for level-start depth errors in {union(cert, unit='m')}"
+    elif certified.get("available") and ell.get("exists"):
+        where = (f"an invariant ellipsoid is certified but contains no level start ({EMPTY}); level "
+                 f"starts that stay there: " + (_starts_words(simulated) if simulated else "not computed"))
+    elif simulated:
+        where = "level starts that stay there: " + _starts_words(simulated)
+    else:
+        where = "region not computed"
     return (f"the guarantee applies while |x2| < {math.degrees(d.pitch_domain):.0f} deg (not globally): "
             f"|e1| -> at most {_num(d.ultimate_e1_47, 'm', 3)}; {where}")
 
 
-def design_summary(records, params: Params) -> DesignSummary:
-    """The one-screen summary for `params` from the run's `records` (Records)."""
+def design_summary(records, params: Params, demand: dict | None = None) -> DesignSummary:
+    """The one-screen summary for `params` from the run's `records` (Records) and the Fig. 5
+    run's stern-plane demand (claims.dynamic.sim_global_findings.demand), if given."""
     d = theorem4_design(params)
     by_id = _records_by_id(records)
     certified = _certified(by_id.get("region-certified"))
     simulated = _simulated(by_id)
-    practical = _practical(by_id)
+    practical = _practical(by_id, demand, params.simulation.actuator_limit_deg)
     hyps = tuple({"name": h.name, "hypothesis": h.label, "holds": h.holds, "margin": h.margin,
                   "detail": h.detail} for h in d.hypotheses())
     r = d.r
@@ -163,8 +199,8 @@ def _lines(params, d: Design, k, b, certified, simulated, practical, verdict, by
                f"globally: {rd.status.value if rd else 'refuted'}, claims reldeg-3, diffeo-5-8)")
     if not d.applies:
         return out + ["", "Guaranteed constants and bounds: none (a hypothesis fails)",
-                      *_region_lines(certified, simulated, hurwitz=d.hurwitz), "",
-                      f"Verdict: {verdict}"]
+                      *_region_lines(certified, simulated, hurwitz=d.hurwitz),
+                      *_practical_lines(practical), "", f"Verdict: {verdict}"]
     out += ["", "Guaranteed constants"]
     out.append(f"  N1 = {_num(d.N1)} (units of theta^2), N2 = {_num(d.N2)} (dimensionless), "
                f"omega1 = {_num(d.omega1, 's')}, omega2 = {_num(d.omega2, 's')}")
@@ -180,39 +216,66 @@ def _lines(params, d: Design, k, b, certified, simulated, practical, verdict, by
     out.append(f"  (50) attractor {{V <= omega2 r^2}}, inside ||e_bar|| <= {_num(d.attractor_radius, 'm')} "
                "(B_r itself is not invariant)")
     out += _region_lines(certified, simulated)
-    if practical:
-        out += ["", "Practical figures"]
-        out.append(f"  peak stern-plane demand on the Fig. 5 run {_num(practical['fig5_peak_deg'], 'deg', 3)}, "
-                   f"{_num(practical['fig5_peak_after_10s_deg'], 'deg', 2)} after 10 s; within "
-                   f"+-{params.simulation.actuator_limit_deg:g} deg: "
-                   f"{practical.get('mc_completed_within_limit', 'n/a')} of "
-                   f"{practical.get('mc_completed', 'n/a')} completed Monte-Carlo runs")
+    out += _practical_lines(practical)
     out += ["", f"Verdict: {verdict}"]
     return out
 
 
+def _practical_lines(practical: dict) -> list[str]:
+    """The Fig. 5 run's stern-plane demand from its trajectory, and a warning above the limit."""
+    if not practical or practical.get("fig5_peak_deg") is None:
+        return []
+    limit = practical["limit_deg"]
+    peak = practical["fig5_peak_deg"]
+    out = ["", "Practical figures (the Fig. 5 run, no actuator limit)"]
+    after = (f"{num(practical['fig5_peak_after_10s_deg'], 2)} deg after 10 s"
+             if practical.get("fig5_peak_after_10s_deg") is not None else
+             f"the run leaves the domain ({practical.get('fig5_exit')})" if practical.get("fig5_completed") is False
+             else "")
+    out.append(f"  stern-plane command u(0) = {num(practical['fig5_u0_deg'], 3, against=limit)} deg, "
+               f"peak |u| = {num(peak, 3, against=limit)} deg"
+               + (f" at t = {num(practical['fig5_peak_time_s'], 3)} s" if practical.get("fig5_peak_time_s") is not None else "")
+               + (f", {after}" if after else ""))
+    if practical.get("exceeds_limit"):
+        out.append(f"  WARNING: the peak demand exceeds the actuator limit +-{num(limit)} deg "
+                   f"(simulation.actuator_limit_deg): a real stern plane saturates on this task")
+    if practical.get("mc_completed") is not None:
+        out.append(f"  within +-{num(limit)} deg: {practical.get('mc_completed_within_limit')} of "
+                   f"{practical.get('mc_completed')} completed Monte-Carlo runs")
+    if practical.get("level_starts_within_limit_simulated_m") is not None:
+        out.append(f"  level starts tracked with |u| <= {num(limit)} deg: simulated "
+                   f"{union(practical['level_starts_within_limit_simulated_m'], unit='m')}"
+                   + ("" if practical.get("level_starts_within_limit_certified_m") is None else
+                      f", certified {union(practical['level_starts_within_limit_certified_m'], unit='m')}"))
+    return out
+
+
 def _region_lines(certified, simulated, hurwitz: bool = True) -> list[str]:
-    """The certified and simulated level-start regions; with A_pvc not Hurwitz no linear
-    threshold (the linear loop (34b) then diverges from every start)."""
+    """The certified and simulated (or linear) level-start sets; with A_pvc not Hurwitz no
+    certificate (the linear loop (34b) then diverges from every start off the reference)."""
     out = ["", "Regions (level start x0 = (e1, 0, 0))"]
-    if certified.get("available") and not certified.get("depth_interval_m"):
-        out.append(f"  certified: none ({certified.get('finding') or certified.get('status')})")
-    elif certified.get("available"):
-        out.append(f"  certified: e1(0) in {_interval(certified['depth_interval_m'], 'm')}, pitch extent "
-                   f"{_num(certified.get('pitch_extent_deg'), 'deg', 3)}; certificate "
-                   f"{certified.get('certificate')}; certified/simulated "
-                   f"{_num(certified.get('certified_over_simulated'), '', 3)}")
+    ell = certified.get("ellipsoid") or {}
+    if certified.get("available") and ell.get("exists"):
+        out.append(f"  certified: an exactly re-verified invariant ellipsoid of (34b) keeps |x2| <= "
+                   f"{num(ell.get('pitch_extent_deg'), 3)} deg; level starts inside it: "
+                   f"{union(certified.get('level_starts_m') or [], unit='m')}"
+                   + (f"; certified/simulated length {num(certified.get('certified_over_simulated'), 3)}"
+                      if certified.get("certified_over_simulated") is not None else ""))
         for row in certified.get("per_sigma") or ():
-            out.append(f"    sigma = {row.get('sigma')} s: {_interval(row.get('depth_interval_m'), 'm')}")
+            iv = row.get("depth_interval_m")
+            out.append(f"    sigma = {row.get('sigma')} s: {union([iv] if iv else [], unit='m')}")
+    elif certified.get("available"):
+        out.append(f"  certified: none ({certified.get('finding') or certified.get('status')})")
     else:
         out.append("  certified region: not computed in this build")
-    if simulated.get("depth_interval_m"):
-        out.append(f"  simulated: e1(0) in {_interval(simulated['depth_interval_m'], 'm')} ({simulated['source']})")
-    elif simulated and not hurwitz:
-        out.append("  linear (34b): no threshold (A_pvc is not Hurwitz: the linear loop diverges "
+    if simulated and simulated.get("kind") == "linear" and not hurwitz:
+        out.append("  linear (34b): no level start (A_pvc is not Hurwitz: the linear loop diverges "
                    "from every start off the reference)")
     elif simulated:
-        out.append(f"  linear (34b): e1(0) below {_num(simulated.get('depth_upper_m'), 'm', 3)} ({simulated['source']})")
+        out.append(f"  {simulated['kind']}: e1(0) in {_starts_words(simulated)}; {simulated['source']}")
+        if simulated.get("accurate") is False:
+            out.append("  WARNING: an edge of the simulated set did not pass its accuracy check "
+                       "(see sim-global-solvable's evidence)")
     return out
 
 
@@ -224,13 +287,19 @@ def audit_records(params_path: str | None, simulate: bool = False, progress=None
     ctx = Context(params, progress=progress or silent)
     wanted = set(AUDIT_CLAIMS) | (set(SIMULATED_CLAIMS) if simulate else set())
     records = tuple(run(c, ctx, contain=True) for c in all_claims() if c.id in wanted)
-    return params, records
+    return params, records, ctx
+
+
+def fig5_demand(ctx) -> dict:
+    """The Fig. 5 run's stern-plane demand (one trajectory: cheap), for the plain audit."""
+    from claims.dynamic.sim_global_findings import demand
+    return demand(ctx)
 
 
 def audit(params_path: str | None, simulate: bool = False, as_json: bool = False,
           progress=None) -> tuple[str, int]:
     """(text, exit code): 0 when the guarantee applies, 1 when it does not."""
-    params, records = audit_records(params_path, simulate, progress)
-    summary = design_summary(records, params)
+    params, records, ctx = audit_records(params_path, simulate, progress)
+    summary = design_summary(records, params, fig5_demand(ctx))
     text = json.dumps(summary.to_json(), indent=2, allow_nan=False) if as_json else summary.to_text()
     return text, 0 if summary.applies else 1

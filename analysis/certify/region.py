@@ -210,9 +210,12 @@ def _with_actuator(problem: RegionProblem, sigma: float) -> CertifiedRegion:
     if region.verified:
         return region
     other = _actuator_search(problem, sigma, "reference")
-    return (replace(other, solves=region.solves + other.solves,
-                    level_search=region.reason or "infeasible")
-            if other.verified else region)
+    if other.verified:
+        return replace(other, solves=region.solves + other.solves,
+                       level_search=region.reason or "infeasible")
+    return replace(region, reason="no invariant ellipsoid keeping |u| within the limit was found "
+                                  "for the pitch budgets and limit shares tried, on the level-start "
+                                  f"line or through the reference ({region.reason})")
 
 
 def _actuator_search(problem: RegionProblem, sigma: float, start: str) -> CertifiedRegion:

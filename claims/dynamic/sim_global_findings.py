@@ -13,40 +13,88 @@ from claims.dynamic._sim_common import (applies_note, fig5, fig5_plain, montecar
                                         montecarlo_or_none, worst)
 
 
+def demand(ctx) -> dict:
+    """The stern-plane demand of Fig. 5's run read off its trajectory: u(0), the peak |u|
+    over the run and when it occurs, and after 10 s [deg]; one trajectory (memoised)."""
+    def compute():
+        tr = fig5_plain(ctx)
+        u = np.degrees(np.where(tr.valid[0], tr.u[0], 0.0))
+        k = int(np.argmax(np.abs(u)))
+        late = np.abs(u[(tr.times >= 10.0) & tr.valid[0]])
+        e = tr.exit(0)
+        return {"u0_deg": float(u[0]), "peak_deg": float(np.degrees(tr.monitor("max_abs_u")[0])),
+                "peak_sample_time_s": float(tr.times[k]),
+                "peak_after_10s_deg": float(late.max()) if late.size and tr.completed[0] else None,
+                "completed": bool(tr.completed[0]), "exit": e.reason, "t_exit": float(e.time),
+                "x0": [float(v) for v in tr.batch.x0[0]], "t_final_s": float(tr.batch.t_final),
+                "dt_s": float(tr.batch.dt),
+                "method": "the kernel's Fig. 5 run (params' initial state and d_q); u of (21) "
+                          "at every RK4 step end (monitor max_abs_u), no actuator limit"}
+    return ctx.memo("sim.fig5_demand", compute)
+
+
 @claim(id="finding-actuator-limit", equations=["61c", "64a"], kind="finding",
        statement="Not a claim of the paper: the commanded stern-plane angle u = delta_q stays within "
                  "+-simulation.actuator_limit_deg (default 20 deg), a typical limit for vehicles of this class.",
-       printed={"claim_of_paper": False})
+       printed={"claim_of_paper": False}, expect="refuted")
 def actuator(ctx):
+    from analysis.simulation.level_starts import level_start_set  # noqa: F401  (documented method)
+    from claims._format import num, start_set, union
+    from claims.dynamic._sim_common import level_starts
+    from claims.dynamic.region_certified import region
     limit = ctx.params.simulation.actuator_limit_deg
-    tr = fig5_plain(ctx)
+    d = demand(ctx)
+    sim = level_starts(ctx, "actuator")
+    cert = None
+    if design(ctx).hurwitz:
+        act = region(ctx, actuator_limit=limit)
+        cert = ({"certificate": "verified" if act.verified else f"inconclusive: {act.reason}",
+                 "level_starts_m": [list(act.level_interval)] if act.contains_level_starts else [],
+                 "u_bound_deg": (float(np.degrees(float(act.verification.actuator_bound)))
+                                 if act.verified and act.verification.actuator_bound is not None else None)}
+                if act is not None else None)
     mc = montecarlo_or_none(ctx)
-    peak = float(np.degrees(tr.monitor("max_abs_u")[0]))
-    late_u = np.abs(tr.u[0][tr.times >= 10.0])
-    late = float(np.degrees(late_u).max()) if late_u.size else None
-    gain = ctx.params.controller.gains[0] / ctx.params.controller.sigma**3
-    e_lim = float(np.radians(limit) * abs(ctx.params.model.depth_coef
-                                                        * ctx.params.model.input_gain) / gain)
     if mc is not None:
         done = mc.summary.completed
         deg = np.degrees(mc.summary.max_u)
         within = int((deg[done] <= limit).sum())
         mc_figures = {"mc_completed_within_limit": within, "mc_completed": int(done.sum()),
                       "mc_median_peak_deg": float(np.median(deg[done])) if done.any() else None}
-        mc_part = f"only {within} of {int(done.sum())} completed Monte-Carlo runs stay within +-{limit:g} deg"
+        mc_part = f"; {within} of {int(done.sum())} completed Monte-Carlo runs stay within +-{num(limit)} deg"
     else:
-        mc_figures = {}
-        mc_part = f"no Monte Carlo (Theorem 4's bounds are undefined here); limit +-{limit:g} deg"
-    after = (f"{late:.2g} deg after 10 s" if tr.completed[0] else
-             f"the run leaves the domain ({tr.exit(0).reason}) at t = {tr.exit(0).time:.3g} s")
+        mc_figures, mc_part = {}, ""
+    peak, u0 = d["peak_deg"], d["u0_deg"]
+    over = peak > limit
+    run_part = (f"the Fig. 5 run commands u(0) = {num(u0, 3, against=limit)} deg and a peak |u| of "
+                f"{num(peak, 3, against=limit)} deg at t = {num(d['peak_sample_time_s'], 3)} s"
+                + (f" ({num(d['peak_after_10s_deg'], 2)} deg after 10 s)" if d["peak_after_10s_deg"] is not None
+                   else f" (it leaves the domain, {d['exit']}, at t = {num(d['t_exit'], 3)} s)"))
+    cert_part = ("" if cert is None else
+                 f"; certified (|u| bounded on an invariant ellipsoid): {union(cert['level_starts_m'], unit='m')}"
+                 if cert["certificate"] == "verified" else f"; certified: none ({cert['certificate']})")
+    sets = (f"level starts whose command stays within +-{num(limit)} deg while tracking: "
+            f"{start_set(sim.starts)} simulated{cert_part}")
+    status = Status.REFUTED if over else Status.CONDITIONAL
+    if not over and not design(ctx).applies:
+        raise Inapplicable(f"{applies_note(ctx)}{run_part}, within +-{num(limit)} deg; {sets}",
+                           hypotheses=[{"name": h.name, "hypothesis": h.label, "margin": h.margin,
+                                        "detail": h.detail} for h in design(ctx).failing()])
     return Verdict(
-        Status.CONDITIONAL,
-        recomputed={"fig5_peak_deg": peak, "fig5_peak_after_10s_deg": late, **mc_figures},
-        finding=(f"the Fig. 5 run commands {peak:.0f} deg at t = 0 ({after}); {mc_part}: the "
-                 f"limit holds only for depth errors below about {e_lim:.2g} m "
-                 "(n1/sigma^3 e1 alone saturates it)"),
-        evidence={"condition": f"|e1(0)| <~ {e_lim:.2g} m, level start", "not_a_claim_of_the_paper": True,
-                  "limit_deg": limit,
+        status,
+        recomputed={"fig5_u0_deg": u0, "fig5_peak_deg": peak, "fig5_peak_after_10s_deg": d["peak_after_10s_deg"],
+                    "level_starts_within_limit_simulated_m": [list(iv) for iv in sim.starts.intervals],
+                    "level_starts_within_limit_certified_m": None if cert is None else cert["level_starts_m"],
+                    **mc_figures},
+        finding=f"{applies_note(ctx)}{run_part}{' > ' if over else ' <= '}+-{num(limit)} deg{mc_part}; {sets}",
+        evidence={"not_a_claim_of_the_paper": True, "limit_deg": limit, "fig5_demand": d,
+                  "counterexample": ({"x0": d["x0"], "peak_deg": peak, "at_s": d["peak_sample_time_s"],
+                                      "rerun": "reproduce claim finding-actuator-limit"} if over else None),
+                  "level_starts_within_limit": sim.to_json(),
+                  "certified_with_actuator_limit": cert,
+                  "methods": {"simulated": sim.method(),
+                              "certified": "region-certified's with_actuator_limit certificate: |u| "
+                                           "of (21) bounded term by term on an exactly re-verified "
+                                           "invariant ellipsoid, intersected with the level-start line"},
                   "u_units": "u of (61c) is the stern-plane command delta_q in rad; shown in degrees",
                   "rerun": "reproduce claim finding-actuator-limit"},
         figures=("sim_fig5_panels",))
