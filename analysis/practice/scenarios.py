@@ -15,6 +15,7 @@ import numpy as np
 from analysis.params import PRACTICE_STEP, PRACTICE_TABLE_STEP, Params
 from analysis.simulation import core as S
 from analysis.simulation import measures as C
+from analysis.startset import StartSet, start_set
 
 # RK4 step for every scenario here: 0.005 s resolves the fastest closed-loop pole of (21)
 # (|s| ~ 12.6 1/s at sigma = 0.1, dt |s| ~ 0.06) and of the LQR baseline (~11 1/s); the
@@ -29,49 +30,63 @@ def tracked(tr: S.Trajectories, tolerance: float) -> np.ndarray:
     return tr.completed & (tr.monitor("tail_max_abs_e1") <= tolerance)
 
 
-def level_range(depths, ok) -> tuple[float, float]:
-    """(most negative, most positive) depth error d such that every grid depth between 0 and d
-    is tracked; depths sorted ascending and containing 0."""
-    depths, ok = np.asarray(depths, float), np.asarray(ok, bool)
-    zero = int(np.argmin(np.abs(depths)))
-    if not ok[zero]:
-        return 0.0, 0.0
-    hi = zero
-    while hi + 1 < len(depths) and ok[hi + 1]:
-        hi += 1
-    lo = zero
-    while lo - 1 >= 0 and ok[lo - 1]:
-        lo -= 1
-    return float(depths[lo]), float(depths[hi])
+# The level starts of a scenario (analysis.startset.start_set): a scan of LEVEL_POINTS
+# level starts on [-LEVEL_SPAN, LEVEL_SPAN] m (resolution 0.02 m), each edge bisected to
+# LEVEL_TOL and re-found at half the step. A set, not an interval around 0.
+LEVEL_SPAN = 1.0
+LEVEL_POINTS = 101
+LEVEL_TOL = 1e-4
+
+
+def level_set(params: Params, tolerance: float, *, actuator_limit=None, actuator_rate=None,
+              sigma=None, span: float = LEVEL_SPAN, points: int = LEVEL_POINTS,
+              tol: float = LEVEL_TOL) -> StartSet:
+    """The level-start depth errors e1(0) (x0 = (e1, 0, 0)) from which the scenario tracks
+    over T_REGION, with the given practical options."""
+    def predicate(dt):
+        steps = int(round(T_REGION / dt))
+
+        def ok(e1):
+            e1 = np.atleast_1d(np.asarray(e1, float))
+            x0 = np.column_stack([e1, np.zeros(len(e1)), np.zeros(len(e1))])
+            return tracked(S.simulate(S.batch(params, x0=x0, sigma=sigma, t_final=T_REGION, dt=dt,
+                                              save_every=steps, t_tail=T_REGION / 2,
+                                              actuator_limit=actuator_limit,
+                                              actuator_rate=actuator_rate)), tolerance)
+        return ok
+    return start_set(predicate(DT), -span, span, points, tol, unit="m", fine=predicate(DT / 2))
 
 
 @dataclass(frozen=True)
 class RegionMap:
-    """tracked (len(depths), len(pitches)) from x0 = (e1, x2, 0); reason as the kernel's."""
+    """tracked (len(depths), len(pitches)) from x0 = (e1, x2, 0); reason as the kernel's;
+    level_starts: the level starts' set (level_set) under the same options, or None."""
     depths: np.ndarray
     pitches: np.ndarray
     tracked: np.ndarray
     reason: np.ndarray
+    level_starts: StartSet | None = None
 
     @property
     def fraction(self) -> float:
         return float(self.tracked.mean())
 
-    def level(self) -> tuple[float, float]:
-        col = int(np.argmin(np.abs(self.pitches)))
-        return level_range(self.depths, self.tracked[:, col])
+    def level(self) -> StartSet | None:
+        return self.level_starts
 
 
 def region_map(params: Params, depths, pitches, tolerance: float, *, actuator_limit=None,
-               actuator_rate=None, sigma=None) -> RegionMap:
+               actuator_rate=None, sigma=None, level: bool = True) -> RegionMap:
     e, th = np.meshgrid(np.asarray(depths, float), np.asarray(pitches, float), indexing="ij")
     x0 = np.column_stack([e.ravel(), th.ravel(), np.zeros(e.size)])
     steps = int(round(T_REGION / DT))
     tr = S.simulate(S.batch(params, x0=x0, sigma=sigma, t_final=T_REGION, dt=DT, save_every=steps,
                             t_tail=T_REGION / 2, actuator_limit=actuator_limit,
                             actuator_rate=actuator_rate))
+    starts = (level_set(params, tolerance, actuator_limit=actuator_limit, actuator_rate=actuator_rate,
+                        sigma=sigma) if level else None)
     return RegionMap(np.asarray(depths, float), np.asarray(pitches, float),
-                     tracked(tr, tolerance).reshape(e.shape), tr.reason.reshape(e.shape))
+                     tracked(tr, tolerance).reshape(e.shape), tr.reason.reshape(e.shape), starts)
 
 
 def task(params: Params, **options) -> S.Batch:
@@ -83,13 +98,13 @@ def task(params: Params, **options) -> S.Batch:
 @dataclass(frozen=True)
 class SigmaRow:
     """One sigma of the trade-off: the saturated task's tail error (inf when it does not
-    track), the unsaturated task's peak command [rad], the saturated level-start range [m],
+    track), the unsaturated task's peak command [rad], the saturated level starts' set [m],
     and whether Theorem 4's N2 > 0 holds there."""
     sigma: float
     tail_saturated: float
     tracks_saturated: bool
     peak_command: float
-    level_range: tuple[float, float]
+    level_starts: StartSet
     n2_positive: bool
 
 
@@ -103,9 +118,10 @@ def sigma_tradeoff(params: Params, sigmas, depths, limit: float, tolerance: floa
         free = S.simulate(task(params, sigma=s))
         sat = S.simulate(task(params, sigma=s, actuator_limit=limit))
         ok = bool(tracked(sat, tolerance)[0])
-        rmap = region_map(params, depths, [0.0], tolerance, actuator_limit=limit, sigma=s)
+        starts = level_set(params, tolerance, actuator_limit=limit, sigma=s,
+                           span=float(np.max(np.abs(depths))))
         rows.append(SigmaRow(float(s), float(sat.monitor("tail_max_abs_e1")[0]) if ok else float("inf"),
-                             ok, float(free.monitor("max_abs_u")[0]), rmap.level(), bool(n > 0)))
+                             ok, float(free.monitor("max_abs_u")[0]), starts, bool(n > 0)))
     return rows
 
 

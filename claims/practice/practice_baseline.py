@@ -9,14 +9,18 @@ from analysis.practice import character, gain_margin
 from analysis.practice import scenarios as P
 from analysis.practice.lqr import RICCATI_TOL
 from analysis.simulation import core as S
+from analysis.startset import start_set
 from claims import Status, Verdict, claim
+from claims._format import union
 from claims.practice._practice_common import NAMES, gains, k21, k_linear, lqr_design, model
 from claims.practice.practice_linear import critical
 
-# level starts of the table [m]: 0.25 m steps to +-3 m, 0.05 m steps near the reference,
-# where (21)'s regions lie
-LEVEL_DEPTHS = np.unique(np.round(np.concatenate([np.linspace(-3.0, 3.0, 25),
-                                                  np.linspace(-0.2, 0.2, 9)]), 6))
+# level starts of the table: a scan of LEVEL_POINTS starts on [-LEVEL_SPAN, LEVEL_SPAN] m
+# (resolution 0.05 m; the LQR's set reaches metres, (21)'s a few tenths), each edge bisected
+# to LEVEL_TOL (analysis.startset.start_set), one batch per controller and call
+LEVEL_SPAN = 3.0
+LEVEL_POINTS = 121
+LEVEL_TOL = 1e-3
 
 
 @claim(id="practice-lqr-design", equations=["61"], kind="finding",
@@ -40,16 +44,32 @@ def lqr_design_claim(ctx):
                   "rerun": "reproduce claim practice-lqr-design"})
 
 
-def _level(tracks):
-    return P.level_range(LEVEL_DEPTHS, tracks[1:])
+def _level_set(ctx, name, k_row):
+    """The table scenario's level starts that `name` tracks (same limit, noise and period)."""
+    p = ctx.params
+    tol = p.practice.track_tol
+
+    def ok(e1):
+        e1 = np.atleast_1d(np.asarray(e1, float))
+        x0 = np.column_stack([e1, np.zeros_like(e1), np.zeros_like(e1)])
+        b = P.table_batch(p, x0, float(np.radians(p.simulation.actuator_limit_deg)),
+                          p.practice.noise_std, p.practice.sensor_period)
+        if name == "(21)":
+            return P.tracked(S.simulate(b), tol)
+        law = BS.linear_law(np.array(k_row.evalf(), dtype=float), b.model)
+        return BS.simulate(b, law, noise=BS.noise_draws(b)).tracks(tol)
+    return start_set(ok, -LEVEL_SPAN, LEVEL_SPAN, LEVEL_POINTS, LEVEL_TOL, unit="m")
+
+
+def _width(row) -> float:
+    return sum(b - a for a, b in row["level_region_m"])
 
 
 def table(ctx):
     """{controller: row} of the baseline table (see practice-baseline-table)."""
     def build():
         p = ctx.params
-        x0 = np.vstack([p.simulation.initial_state,
-                        np.column_stack([LEVEL_DEPTHS, np.zeros_like(LEVEL_DEPTHS), np.zeros_like(LEVEL_DEPTHS)])])
+        x0 = np.atleast_2d(np.asarray(p.simulation.initial_state, float))
         b = P.table_batch(p, x0, float(np.radians(p.simulation.actuator_limit_deg)), p.practice.noise_std,
                           p.practice.sensor_period)
         tol = p.practice.track_tol
@@ -70,7 +90,7 @@ def table(ctx):
                           "tail_error_m": float(tail[0]) if ok[0] else None,
                           "peak_command_deg": float(np.degrees(min(peak[0], 1e6))),
                           "rms_command_deg": float(np.degrees(rms[0])) if alive[0] else None,
-                          "level_region_m": list(_level(ok)),
+                          "level_region_m": [list(iv) for iv in _level_set(ctx, name, k_row).intervals],
                           "critical_ts_s": cp.ts if cp.verified else None,
                           "gain_ratio_lower": float(gain_margin(model(ctx), k_row).lower)}
         return rows
@@ -92,7 +112,7 @@ def baseline_table(ctx):
         r = rows[name]
         if r["tracks_task"] and not fl["tracks_task"]:
             worse.append(f"{name} tracks the task, (21) does not")
-        if (r["level_region_m"][1] - r["level_region_m"][0]) > (fl["level_region_m"][1] - fl["level_region_m"][0]):
+        if _width(r) > _width(fl):
             worse.append(f"{name} has the larger level region")
         if r["gain_ratio_lower"] < fl["gain_ratio_lower"]:
             worse.append(f"{name} tolerates a lower input gain")
@@ -102,8 +122,8 @@ def baseline_table(ctx):
                      + (f" (tail {r['tail_error_m']:.2g} m)" if r["tracks_task"] else "")
                      + f", peak {r['peak_command_deg']:.3g} deg, RMS "
                      + ("-" if r["rms_command_deg"] is None else f"{r['rms_command_deg']:.3g}")
-                     + f" deg, level "
-                     f"{r['level_region_m'][0]:g}..{r['level_region_m'][1]:g} m, Ts* {r['critical_ts_s']:.3g} s, "
+                     + f" deg, level starts {union(r['level_region_m'], unit='m')}, "
+                     f"Ts* {r['critical_ts_s']:.3g} s, "
                      f"k > {r['gain_ratio_lower']:.3g}" for n, r in rows.items())
     return Verdict(
         Status.REFUTED if worse else Status.HOLDS, recomputed=rows,
@@ -112,9 +132,12 @@ def baseline_table(ctx):
                   "linear_controller_gain_equals_linearised_21": same,
                   "columns": {"tail_error_m": "max |e1| over t >= 20 s from Fig. 5's start (None: not tracked)",
                               "peak/rms_command_deg": "command peak; applied-angle RMS over the tail",
-                              "level_region_m": f"level starts in {LEVEL_DEPTHS[0]:g}..{LEVEL_DEPTHS[-1]:g} m "
-                                                f"tracked contiguously from 0 (tolerance {ctx.params.practice.track_tol:g} m, "
-                                                "pitch inside +-90 deg)",
+                              "level_region_m": f"the set of level starts tracked (tolerance "
+                                                f"{ctx.params.practice.track_tol:g} m, pitch inside +-90 deg): "
+                                                f"scan of {LEVEL_POINTS} starts on [-{LEVEL_SPAN:g}, "
+                                                f"{LEVEL_SPAN:g}] m (resolution "
+                                                f"{2 * LEVEL_SPAN / (LEVEL_POINTS - 1):g} m), edges "
+                                                f"bisected to {LEVEL_TOL:g} m; a union of intervals",
                               "critical_ts_s": "linearised loop, exact ZOH (practice-critical-ts)",
                               "gain_ratio_lower": "exact Routh-Hurwitz lower end of k = k_true / k_model"},
                   "simulation": "(21) in the compiled kernel; the linear laws in analysis.practice.baseline_sim "
@@ -130,7 +153,7 @@ def baseline_table(ctx):
 def intro_linear(ctx):
     rows = table(ctx)
     fl = rows["(21)"]
-    width = lambda r: r["level_region_m"][1] - r["level_region_m"][0]  # noqa: E731
+    width = _width
     solves = [n for n in NAMES[1:] if rows[n]["tracks_task"] and width(rows[n]) >= width(fl)
               and rows[n]["gain_ratio_lower"] <= fl["gain_ratio_lower"]]
     status = Status.REFUTED if solves else (Status.HOLDS if fl["tracks_task"] else Status.CONDITIONAL)
@@ -139,7 +162,7 @@ def intro_linear(ctx):
         status, recomputed={"linear_designs_that_solve": solves},
         finding=(f"the {best} design on the small-angle linearisation tracks the task with the actuator limit, "
                  f"disturbance and noise (tail {rows[best]['tail_error_m']:.2g} m, level starts "
-                 f"{rows[best]['level_region_m'][0]:g}..{rows[best]['level_region_m'][1]:g} m, k > "
+                 f"{union(rows[best]['level_region_m'], unit='m')}, k > "
                  f"{rows[best]['gain_ratio_lower']:.3g}) where (21) "
                  + ("also tracks" if fl["tracks_task"] else "does not track")
                  if solves else "no linear baseline matches (21) on the table"),

@@ -10,6 +10,7 @@ from analysis.simulation import core as S
 from analysis.simulation import disturbances as D
 from analysis.simulation import measures as C
 from claims import Inapplicable, Status, Verdict, claim, get, run
+from claims import _format as fmt
 from claims.practice.practice_linear import critical, margin_21
 from claims.practice._practice_common import k21
 
@@ -102,13 +103,15 @@ def saturation_region(ctx):
     status = Status.HOLDS if not lost.any() else Status.REFUTED
     where = np.argwhere(lost)
     pick = where[np.argmin(np.abs(DEPTHS[where[:, 0]]) + np.abs(PITCHES[where[:, 1]]))] if len(where) else None
-    summary = {k: {"tracked_fraction": v.fraction, "level_start_range_m": list(v.level())} for k, v in m.items()}
+    summary = {k: {"tracked_fraction": v.fraction,
+                   "level_starts_m": [list(iv) for iv in v.level().intervals],
+                   "level_starts_resolution_m": v.level().resolution} for k, v in m.items()}
     robust = _phase_check(ctx, sat)
     return Verdict(
         status, recomputed=summary,
         finding=(f"on {len(DEPTHS)} x {len(PITCHES)} starts (depth error x pitch), unsaturated tracks "
-                 f"{100 * free.fraction:.1f}% (level starts {free.level()[0]:.3g}..{free.level()[1]:.3g} m), "
-                 f"saturated {100 * sat.fraction:.1f}% (level {sat.level()[0]:.3g}..{sat.level()[1]:.3g} m), "
+                 f"{100 * free.fraction:.1f}% (level starts {fmt.start_set(free.level())}), "
+                 f"saturated {100 * sat.fraction:.1f}% (level starts {fmt.start_set(sat.level())}), "
                  f"saturated and rate-limited {100 * m['saturated and rate-limited'].fraction:.1f}%"
                  + (f"; the {robust['tracked_cells']} saturated cells keep {robust['still_tracked']} under "
                     f"theta = {robust['disturbance']}" if robust.get("tracked_cells") else "")),
@@ -162,20 +165,21 @@ def sigma_tradeoff(ctx):
     end = n2_end(ctx)
     table = [{"sigma": r.sigma, "tail_saturated_m": None if not r.tracks_saturated else r.tail_saturated,
               "peak_command_deg": float(np.degrees(r.peak_command)),
-              "level_range_saturated_m": list(r.level_range), "N2_positive": r.n2_positive} for r in rows]
+              "level_starts_saturated_m": [list(iv) for iv in r.level_starts.intervals],
+              "N2_positive": r.n2_positive} for r in rows]
     if not usable:
         return Verdict(Status.REFUTED, recomputed=table,
                        finding=f"no sigma of {list(ctx.params.practice.sigma_grid)} with N2 > 0 tracks the "
                                "saturated Figure 5 task",
                        evidence={"table": table, "N2_positive_ends_at_sigma": end},
                        figures=("practice_sigma_tradeoff",))
-    best = max(usable, key=lambda r: r.level_range[1] - r.level_range[0])
+    best = max(usable, key=lambda r: r.level_starts.measure)
     return Verdict(
         Status.CONDITIONAL, recomputed=table,
         finding=(f"saturated, the task is tracked only for sigma in {[r.sigma for r in usable]} with N2 > 0 "
                  f"(N2 > 0 ends at sigma = {end:.4g}); best sigma = {best.sigma:g}: tail "
                  f"{best.tail_saturated:.2g} m, peak command {np.degrees(best.peak_command):.3g} deg, level starts "
-                 f"{best.level_range[0]:.3g}..{best.level_range[1]:.3g} m; the paper's sigma = "
+                 f"{fmt.start_set(best.level_starts)}; the paper's sigma = "
                  f"{ctx.params.controller.sigma:g} does not track saturated"
                  if not any(r.sigma == ctx.params.controller.sigma for r in usable) else
                  f"saturated, sigma in {[r.sigma for r in usable]} track with N2 > 0; best {best.sigma:g}"),

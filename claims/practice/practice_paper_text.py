@@ -9,6 +9,7 @@ from analysis.practice import (fuzzy_as_uncertainty, gain_margin, physics_coeffi
 from analysis.symbolic.lyapunov import companion
 from analysis.symbolic.model import X1, X2, X3, vehicle
 from claims import Inapplicable, Status, Verdict, claim, get, run
+from claims import _format as fmt
 from claims.practice._practice_common import lqr_design, model
 from claims.practice.practice_linear import margin_21
 from claims.proof.eq22_constants import constants
@@ -31,22 +32,26 @@ def _a_pvc(ctx):
        printed=DEF2_PRINTED, expect="corrected")
 def def2_global(ctx, printed=DEF2_PRINTED):
     p = ctx.params
-    z0 = run(get("no-small-pitch"), ctx).recomputed["depth_offset_threshold_m"]  # the same linear test
+    from claims.dynamic._sim_common import linear_starts, outside_start
+    starts = linear_starts(ctx)   # the same linear test as no-small-pitch, computed once per run
+    whole = len(starts.intervals) == 1 and starts.open_lo and starts.open_hi
+    z0 = None if whole else outside_start(starts)   # the leaving level start nearest 0
     local = all(v != "oo" for v in printed.values())
     sigma = p.controller.sigma
     k1 = None if z0 is None else float(np.hypot(z0, sigma * p.reference.amplitude * p.reference.frequency))
     if z0 is None:
         status = Status.HOLDS
-        finding = "no level start up to the scan's range leaves the domain: no finite k1 is forced"
+        finding = (f"no level start of the scan {fmt.start_set(starts)} leaves the domain in the "
+                   "linear loop: no finite k1 is forced there")
     elif local:
         status = Status.CORRECTED
         finding = (f"Definition 2 as printed is local ISS (||x(t0)|| < k1, sup||theta|| < k2); the "
-                   f"vehicle satisfies it only with k1 <= {k1:.4g}: a level start with depth error "
-                   f"{z0:.4g} m leaves the domain; 'global' must read 'local, k1 <= {k1:.4g}'")
+                   f"vehicle satisfies it only with k1 <= {fmt.num(k1)}: a level start with depth error "
+                   f"{fmt.num(z0, against=_edge(starts, z0))} m leaves the domain; 'global' must read 'local, k1 <= {fmt.num(k1)}'")
     else:
         status = Status.REFUTED
         finding = (f"with k1 = k2 = oo (global ISS) the vehicle fails: a level start with depth error "
-                   f"{z0:.4g} m (||e_bar(0)|| = {k1:.4g}) leaves the domain")
+                   f"{fmt.num(z0, against=_edge(starts, z0))} m (||e_bar(0)|| = {fmt.num(k1)}) leaves the domain")
     return Verdict(status, recomputed={"k1_upper_bound": k1, "depth_error_m": z0},
                    finding=finding,
                    evidence={"definition_2": printed, "counterexample": {
@@ -54,7 +59,14 @@ def def2_global(ctx, printed=DEF2_PRINTED):
                        "why": "the closed loop is (34b) while cos x2 != 0 and |xi2| <= c; the linear "
                               "solution demands |xi2| >= c (see no-small-pitch)"},
                        "norm": "k1 bounds ||e_bar(t0)|| = ||(z0, -sigma y_t'(0), 0)|| (n = r: no eta)",
+                       "level_starts_linear": starts.to_json(),
                        "rerun": "reproduce claim practice-def2-global"})
+
+
+def _edge(starts, z0):
+    """The edge of the level-start set next to z0 (None when z0 = 0 is itself outside)."""
+    around = starts.interval_around(0.0)
+    return None if around is None else (around[1] if z0 > around[1] else around[0])
 
 
 @claim(id="practice-def3-form", equations=["20b", "20c", "47", "49", "Definition 3"],

@@ -70,9 +70,9 @@ def sigma_tradeoff(ctx) -> Figure:
     axes[1].set_ylabel("peak command [deg]")
     axes[1].set_title("(b) what (21) asks for (unsaturated)")
     axes[1].legend(fontsize=7)
-    lo = np.array([r.level_range[0] for r in rows])
-    hi = np.array([r.level_range[1] for r in rows])
-    axes[2].fill_between(s, lo, hi, color=OKABE_ITO["green"], alpha=0.5, step="mid")
+    for r in rows:   # each row's set of level starts, interval by interval (it may be empty)
+        for lo, hi in r.level_starts.intervals:
+            axes[2].vlines(r.sigma, lo, hi, color=OKABE_ITO["green"], lw=6, alpha=0.6)
     axes[2].set_ylabel("tracked level-start e1(0) [m]")
     axes[2].set_title("(c) region (saturated)")
     end = PN.n2_end(ctx)

@@ -213,3 +213,37 @@ region_seeds = st.integers(0, 2**32 - 1)   # seeds of analysis.simulation.distur
 lqr_weights = st.tuples(*[st.floats(-2.0, 3.0).map(lambda v: 10.0 ** v)] * 4)
 ratio_fractions = st.floats(0.0, 1.0, allow_nan=False)
 # ------------------------------------------------------------------------------------
+
+
+# --- designs against the oracle (section owned by tests/property/test_oracle_designs.py) ---
+# Whole designs as parameter overrides {table: {key: value}}: gains Hurwitz and not
+# (distinct, repeated (s + a)^3 and near the Routh-Hurwitz boundary n3 n2 = n1), sigma,
+# disturbance, reference (A w below |depth_coef|, fast ones included), input gain, delta.
+def _repeated(a):
+    return [a ** 3, 3 * a * a, 3 * a]
+
+
+_gains = st.one_of(
+    st.floats(0.6, 2.0).map(_repeated),                                         # (s + a)^3
+    st.tuples(st.floats(0.5, 3.0), st.floats(0.5, 3.0), st.floats(0.5, 3.0)).map(list),
+    st.tuples(st.floats(0.5, 3.0), st.floats(0.5, 3.0), st.floats(0.97, 1.03)).map(
+        lambda t: [t[0] * t[1] * t[2], t[0], t[1]]),                            # n1 ~ n2 n3
+)
+
+
+@st.composite
+def oracle_designs(draw):
+    """A design override for both the suite (Params.replace) and the oracle (TOML merge)."""
+    amp = draw(st.sampled_from([0.0, 0.5, 1.0, 2.0]))
+    freq = draw(st.sampled_from([0.1, 0.3, 0.5, 1.0]))
+    if amp * freq >= 1.4:
+        freq = 1.4 / amp * draw(st.sampled_from([0.5, 0.9]))
+    return {"controller": {"gains": [round(v, 6) for v in draw(_gains)],
+                           "sigma": draw(st.sampled_from([0.08, 0.1, 0.15, 0.2]))},
+            "disturbance": {"amplitude": draw(st.sampled_from([0.0, 0.2, 0.5, 1.0])),
+                            "frequency": draw(st.sampled_from([0.5, 1.0, 2.0]))},
+            "reference": {"amplitude": amp, "frequency": round(freq, 6)},
+            "model": {"input_gain": draw(st.sampled_from([5.0, 15.5126, 40.0]))},
+            "proof": {"delta": draw(st.sampled_from([2.0, 1.0, "maximise_N2"]))},
+            "simulation": {"t_final": 20.0}}
+# ------------------------------------------------------------------------------------

@@ -63,12 +63,33 @@ def _region_record(**evidence):
                   evidence={"finding": "f", **evidence})
 
 
+def _ellipsoid(**kw):
+    return {"exists": True, "certificate": "verified", "pitch_extent_deg": 12.5, **kw}
+
+
 def test_summary_shows_the_certified_region_when_the_record_is_there():
-    rec = _region_record(depth_interval_m=[-0.05, 0.07], pitch_extent_deg=12.5,
-                         simulated_depth_interval_m=[-0.19, 0.231], certified_over_simulated=0.29,
+    rec = _region_record(depth_interval_m=[-0.05, 0.07], level_starts_certified_m=[[-0.05, 0.07]],
+                         ellipsoid=_ellipsoid(), certified_over_simulated=0.29,
                          certificate="verified", per_sigma=[{"sigma": 0.2, "depth_interval_m": [-0.1, 0.1]}])
-    text = design_summary([rec], paper()).to_text()
-    assert ("[-0.05, 0.07] m" in text, "verified" in text, "not computed" in text) == (True, True, False)
+    s = design_summary([rec], paper())
+    text = s.to_text()
+    assert ("[−0.05, 0.07] m" in text, "re-verified" in text, "not computed" in text,
+            "certified for level-start depth errors in [−0.05, 0.07] m" in s.verdict) == (True, True, False, True)
+
+
+def test_an_ellipsoid_without_level_starts_is_not_called_infeasible():
+    rec = _region_record(depth_interval_m=None, level_starts_certified_m=[], ellipsoid=_ellipsoid(),
+                         certificate="verified")
+    s = design_summary([rec], paper())
+    assert ("contains no level start (∅)" in s.verdict, "infeasible" in s.to_text()) == (True, False)
+
+
+@pytest.mark.parametrize("peak, warned", [(448.0, True), (12.0, False)])
+def test_the_plain_summary_warns_when_the_peak_demand_exceeds_the_limit(peak, warned):
+    demand = {"u0_deg": 2.4, "peak_deg": peak, "peak_sample_time_s": 0.35, "peak_after_10s_deg": 4.2,
+              "completed": True, "exit": "completed"}
+    text = design_summary([], paper(), demand).to_text()
+    assert (f"peak |u| = {peak:g} deg" in text, "WARNING: the peak demand exceeds" in text) == (True, warned)
 
 
 def test_summary_says_when_the_certified_region_is_absent():
@@ -88,7 +109,7 @@ def test_summary_of_an_unstable_design_claims_no_region():
     ctx = Context(params)
     records = [run(get(i), ctx, contain=True) for i in ("region-certified", "no-small-pitch")]
     text = design_summary(records, params).to_text()
-    assert ("certified: none (not applicable" in text, "no threshold" in text,
+    assert ("certified: none (not applicable" in text, "no level start (A_pvc is not Hurwitz" in text,
             "below" in text.split("Regions")[1]) == (True, True, False)
 
 
