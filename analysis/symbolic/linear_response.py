@@ -70,7 +70,10 @@ def linear_start_set(a, sigma, ref_amp, ref_freq, c, span=2.0, points=201, tol=1
 
     def ok(z):
         z = np.atleast_1d(np.asarray(z, float))
-        return np.array([np.abs(b + v * phi).max() < c for v in z])
+        out = np.empty(len(z), bool)
+        for i in range(0, len(z), 32):   # 32 starts x the grid per block: ~8 MB
+            out[i:i + 32] = np.abs(b[None, :] + z[i:i + 32, None] * phi[None, :]).max(axis=1) < c
+        return out
     return start_set(ok, -span, span, points, tol, unit="m",
                      notes=(f"linear (34b), theta = 0, grid dt = {dt:g} s on [0, {t_max:g}] s",))
 

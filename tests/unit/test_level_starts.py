@@ -1,0 +1,103 @@
+"""Sets of level starts: analysis.startset on predicates whose answer is known, the linear
+(34b) set against its closed form, the kernel's set for a fast reference (0 fails, a band
+of positive errors tracks), the certified region's separate results, and the records that
+print them (a wrong parameter changes the verdict)."""
+import numpy as np
+import pytest
+
+from analysis.certify import certified_region
+from analysis.params import load, paper
+from analysis.startset import start_set
+from analysis.symbolic.linear_response import linear_interval, linear_start_set
+from analysis.symbolic.lyapunov import companion
+from claims import Context, get, run
+from claims._format import num, start_set as words
+from claims.dynamic._sim_common import level_starts, outside_start
+from claims.dynamic.region_certified import simulated
+from tests.unit.test_audits import AUDITS
+
+FAST = load(AUDITS / "fast_reference.toml")
+
+
+def band(lo, hi):
+    return lambda x: (np.asarray(x) >= lo) & (np.asarray(x) <= hi)
+
+
+@pytest.mark.parametrize("ok, expected", [
+    (band(0.05, 0.17), [(0.05, 0.17)]),                      # does not contain 0
+    (band(5.0, 6.0), []),                                    # empty
+    (band(-9.0, 0.3), [(-1.0, 0.3)]),                        # one-sided: reaches the scan's end
+    (lambda x: band(-0.5, -0.2)(x) | band(0.1, 0.4)(x), [(-0.5, -0.2), (0.1, 0.4)]),
+])
+def test_start_set_finds_the_set_as_it_is(ok, expected):
+    s = start_set(ok, -1.0, 1.0, 201, 1e-6)
+    assert (len(s.intervals), all(abs(a - c) <= 1e-6 and abs(b - d) <= 1e-6
+                                  for (a, b), (c, d) in zip(s.intervals, expected)),
+            s.accurate) == (len(expected), True, True)
+
+
+def test_a_wrong_predicate_changes_the_set():
+    right = start_set(band(0.05, 0.17), -1.0, 1.0, 201, 1e-6)
+    wrong = start_set(band(0.05, 0.27), -1.0, 1.0, 201, 1e-6)
+    assert words(right) != words(wrong)
+
+
+def test_a_finer_step_that_moves_an_edge_fails_the_step_check():
+    s = start_set(band(0.05, 0.17), -1.0, 1.0, 201, 1e-6, fine=band(0.05, 0.19))
+    assert (s.step_verified, s.accurate, s.step_shift > s.step_tol) == (False, False, True)
+
+
+def test_the_nearest_start_outside_is_zero_when_zero_fails():
+    assert outside_start(start_set(band(0.05, 0.17), -1.0, 1.0, 201, 1e-6)) == 0.0
+
+
+def test_the_nearest_start_outside_lies_beyond_the_nearer_edge():
+    s = start_set(band(-0.19, 0.23), -1.0, 1.0, 201, 1e-6)
+    x = outside_start(s)
+    assert (x < -0.19, s.contains(x), num(x, against=s.intervals[0][0]) != num(s.intervals[0][0], against=x)) \
+        == (True, False, True)
+
+
+def _linear(params):
+    a = np.array(companion(list(params.controller.gains)).evalf(), dtype=float)
+    p = params
+    return a, p.controller.sigma, p.reference.amplitude, p.reference.frequency, abs(p.model.depth_coef)
+
+
+@pytest.mark.parametrize("params, contains_zero", [(paper(), True), (FAST, False)])
+def test_the_linear_set_matches_its_closed_form(params, contains_zero):
+    s = linear_start_set(*_linear(params))
+    lo, hi = linear_interval(*_linear(params))
+    (a, b), = s.intervals
+    assert (abs(a - lo) <= 1e-5, abs(b - hi) <= 1e-5, s.contains(0.0)) == (True, True, contains_zero)
+
+
+def test_a_non_hurwitz_linear_loop_keeps_no_level_start():
+    bad = paper().replace({"controller": {"gains": [2.0, 0.5, 1.0]}})
+    assert (linear_start_set(*_linear(bad)).empty, linear_interval(*_linear(bad))) == (True, None)
+
+
+@pytest.mark.parametrize("params, phrase", [(paper(), "[−0.19"), (FAST, "is not in it")])
+def test_no_small_pitch_prints_the_set_of_the_parameters(params, phrase):
+    record = run(get("no-small-pitch"), Context(params))
+    assert (phrase in record.finding, "[0, 0]" in record.finding) == (True, False)
+
+
+@pytest.fixture(scope="module")
+def fast_ctx():
+    return Context(FAST)
+
+
+def test_the_kernel_set_for_a_fast_reference_excludes_zero(fast_ctx):
+    s = level_starts(fast_ctx).starts
+    assert (s.contains(0.0), s.empty, s.intervals[0][0] > 0.0, s.accurate) == (False, False, True, True)
+
+
+def test_one_boundary_is_computed_once_and_cited_by_every_record(fast_ctx):
+    assert simulated(fast_ctx, FAST.controller.sigma) is level_starts(fast_ctx).starts
+
+
+def test_an_invariant_ellipsoid_without_level_starts_is_not_infeasible():
+    r = certified_region(FAST)
+    assert (r.verified, r.contains_level_starts, r.start, r.level_search) == \
+        (True, False, "reference", "infeasible")
