@@ -85,7 +85,8 @@ def _simulated(by_id) -> dict:
         return {"level_starts_m": sim.recomputed["level_starts_tracked_m"], "kind": "simulated",
                 "resolution_m": (ev.get("scan") or {}).get("resolution"),
                 "edge_error_m": ev.get("edge_error"), "accurate": _accurate(ev),
-                "source": "sim-global-solvable: " + str(ev.get("method", "level starts"))}
+                "source": "sim-global-solvable: the kernel under the parameters' d_q, "
+                          f"edges within {num(ev.get('edge_error'), 2)} m (method in its evidence)"}
     lin = by_id.get("no-small-pitch")
     if lin is not None and isinstance(lin.recomputed, dict) and "level_starts_linear_m" in lin.recomputed:
         ev = lin.evidence.get("level_starts") or {}

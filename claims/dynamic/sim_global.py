@@ -157,11 +157,12 @@ def global_solvable(ctx):
     mc_part = (f"; {reasons.get('pitch_singular', 0)} of {len(s.reason)} Monte-Carlo "
                f"trajectories hit |cos x2| < {ctx.params.simulation.cos_min}" if s is not None else
                " (no Monte Carlo: its bounds are undefined here)")
-    where = (f"{start_set(st)} (scan resolution {num(st.resolution, 3)} m"
+    where = (f"{start_set(st)} (sigma = {num(ctx.params.controller.sigma)}; scan resolution "
+             f"{num(st.resolution, 3)} m, edges within {num(st.edge_error, 2)} m"
              + ("; 0 is not in it" if not st.contains(0.0) else "") + ")")
     status = Status.INCONCLUSIVE if refuted is None else Status.REFUTED if refuted else Status.HOLDS
     finding = (f"{applies_note(ctx)}from a level start the loop tracks only for initial depth "
-               f"errors in {where} (sigma = {num(ctx.params.controller.sigma)}); x0 = "
+               f"errors in {where}; x0 = "
                f"({num(e1, against=edge)}, 0, 0) {_outcome(ex, tail, tol)}{mc_part}"
                if refuted else
                f"the level starts' set is not accurate ({_accuracy(st)}): {where}" if refuted is None
