@@ -1,5 +1,5 @@
 """Scenarios for the dynamic claims: the Monte-Carlo batches, the region-of-attraction
-map, the depth limits and the integrator accuracy estimate. A scenario builds a batch,
+map and the integrator accuracy estimate (the level-start sets are in `level_starts`). A scenario builds a batch,
 simulates it once (`analysis.simulation.core.simulate`) and reads it with
 `analysis.simulation.measures`; nothing here is read back by those modules.
 
@@ -122,27 +122,6 @@ def roa_map(params: Params, sigma: float, depth_errors, pitches, t_final: float 
     steps = int(round(t_final / S.DEFAULT_DT))
     tr = S.simulate(S.batch(params, x0=x0, sigma=sigma, t_final=t_final, save_every=steps))
     return tr.completed.reshape(e.shape), tr.t_exit.reshape(e.shape)
-
-
-def depth_limits(params: Params, sigma: float, t_final: float = 30.0, span: float = 2.0,
-                 points: int = 400) -> tuple[float, float]:
-    """(most negative, most positive) initial depth error e1(0) from a level start
-    (x2 = x3 = 0) for which the loop completes, to within 2 span / points^2 m:
-    a grid, then a second grid inside the bracket of the first failure."""
-    out = []
-    for sign in (-1.0, 1.0):
-        lo, hi = 0.0, span
-        for _ in range(2):
-            grid = np.linspace(lo, hi, points)
-            ok, _ = roa_map(params, sigma, sign * grid, [0.0], t_final)
-            bad = np.nonzero(~ok[:, 0])[0]
-            if not len(bad):
-                lo = hi
-                break
-            k = bad[0]
-            lo, hi = grid[max(k - 1, 0)], grid[k]
-        out.append(float(sign * lo))
-    return out[0], out[1]
 
 
 def accuracy(b: S.Batch, count: int = 50, t_final: float = 20.0) -> tuple[float, int]:

@@ -10,7 +10,7 @@ from analysis.simulation import core as S
 from analysis.simulation.scenarios import MC_PARTS
 from analysis.simulation.measures import STATE_TOL
 from claims import Inapplicable, Status, Verdict, claim
-from claims._audit import require
+from claims._audit import design, require
 from claims._format import num, start_set, union
 from claims.dynamic._sim_common import (ROA_DEPTHS, ROA_PITCHES, SWEEP_SIGMAS, accuracy_line,
                                         applies_note, level_starts, linear_starts, montecarlo,
@@ -152,6 +152,11 @@ def global_solvable(ctx):
     refuted = fails or not whole or (s is not None and not s.completed.all())
     if not st.accurate and not fails and (s is None or s.completed.all()):
         refuted = None
+    if not refuted and not design(ctx).applies:   # never "holds" on a loop Theorem 4 does not cover
+        raise Inapplicable(f"{applies_note(ctx)}every level start of the scan tracks "
+                           f"({start_set(st)}), but no guarantee stands behind it",
+                           hypotheses=[{"name": h.name, "hypothesis": h.label, "margin": h.margin,
+                                        "detail": h.detail} for h in design(ctx).failing()])
     lin = linear_starts(ctx)
     around = st.interval_around(0.0)
     mc_part = (f"; {reasons.get('pitch_singular', 0)} of {len(s.reason)} Monte-Carlo "
@@ -231,6 +236,11 @@ def pitch(ctx):
         stopped = ~ok
         crossed = None
         where = f"{int(stopped.sum())} of {ok.size} starts of the region-of-attraction grid stop there"
+    if max_pitch_deg > 0 and not design(ctx).applies:   # no conditional verdict on such a loop
+        raise Inapplicable(f"{applies_note(ctx)}from zero depth error, initial pitch up to "
+                           f"{num(max_pitch_deg, 3)} deg stays in the domain for 30 s; {where}",
+                           hypotheses=[{"name": h.name, "hypothesis": h.label, "margin": h.margin,
+                                        "detail": h.detail} for h in design(ctx).failing()])
     return Verdict(
         Status.CONDITIONAL if max_pitch_deg > 0 else Status.REFUTED,
         recomputed={"max_initial_pitch_tracked_deg": max_pitch_deg,

@@ -3,7 +3,7 @@
 The paper's claim is refuted: hypothesis, drawing e1 in whole millimetres, shrinks a
 failure to the smallest failing |e1|, kept in tests/fixtures/sim_global_counterexamples.json
 (rerun with `reproduce claim sim-global-solvable`). What holds is tracking inside the
-depth limits that analysis.simulation.scenarios.depth_limits finds.
+set of level starts analysis.simulation.level_starts finds (a union of intervals).
 """
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ import pytest
 from hypothesis import assume, example, given
 from hypothesis import strategies as st
 
-from analysis.simulation import scenarios as SC
+from analysis.simulation.level_starts import level_start_set
 from analysis.simulation import core as S
 from analysis.params import paper
 from analysis.simulation import measures as C
@@ -48,12 +48,14 @@ def test_kept_counterexample_leaves_the_domain(case):
     assert S.simulate(b).exit(0).reason == case["exit"]
 
 
-LIMITS = SC.depth_limits(P, P.controller.sigma, t_final=T_FINAL, points=100)
+INSIDE = level_start_set(P, "domain", t_final=T_FINAL, points=101).starts
 
 
-@given(st.floats(0.0, 0.95, allow_nan=False), st.sampled_from([0, 1]))
-def test_starts_inside_the_depth_limits_are_tracked(fraction, side):
-    assert _tracked(fraction * LIMITS[side])
+@given(st.floats(0.0, 1.0, allow_nan=False), st.integers(0, 8))
+def test_starts_inside_the_domain_set_stay_in_the_domain(fraction, which):
+    a, b = INSIDE.intervals[which % len(INSIDE.intervals)]
+    slack = INSIDE.edge_error   # the set's stated edge accuracy
+    assert _tracked(a + slack + fraction * max(b - a - 2 * slack, 0.0))
 
 
 @given(st.lists(outside_ball_states, min_size=4, max_size=8))

@@ -101,3 +101,13 @@ def test_an_invariant_ellipsoid_without_level_starts_is_not_infeasible():
     r = certified_region(FAST)
     assert (r.verified, r.contains_level_starts, r.start, r.level_search) == \
         (True, False, "reference", "infeasible")
+
+
+def test_a_start_on_the_reference_flips_the_actuator_finding():
+    # from (0.1, 0, 0) the paper's Fig. 5 run asks u(0) = 324 deg (refuted on the defaults);
+    # started on the reference (e_bar(0) ~ 0) the loop's demand is a few degrees: the verdict
+    # follows the trajectory, not an estimate from the gains
+    params = paper().replace({"simulation": {"initial_state": [0.0, -0.065, 0.0], "mc_size": 100}})
+    record = run(get("finding-actuator-limit"), Context(params))
+    assert (record.status.value, record.recomputed["fig5_peak_deg"] <= 20.0,
+            "<= +-20 deg" in record.finding) == ("conditional", True, True)

@@ -8,6 +8,7 @@ import pytest
 from analysis.simulation import measures as C
 from analysis.simulation import scenarios as SC
 from analysis.simulation import core as S
+from analysis.simulation.level_starts import level_start_set
 from analysis.params import paper
 from claims import Context, Status
 from claims.dynamic._sim_common import PRINTED_N2, sweep
@@ -89,10 +90,10 @@ def test_attenuation_is_refuted_when_the_measured_error_grows(sweep_data):
 
 
 @pytest.mark.parametrize("sigma", [0.05, 0.2])
-def test_depth_limits_move_with_sigma(sigma):
+def test_the_level_start_set_moves_with_sigma(sigma):
     # the global claim's counterexample is computed, not typed in: it moves with sigma
-    base = SC.depth_limits(P, P.controller.sigma, points=100)
-    assert SC.depth_limits(P, sigma, points=100)[1] != base[1]
+    base = level_start_set(P, points=101).starts
+    assert level_start_set(P, sigma=sigma, points=101).starts.intervals != base.intervals
 
 
 def test_47_is_only_conditional_when_some_trajectory_leaves_the_domain():
