@@ -9,6 +9,7 @@ from matplotlib.patches import Patch
 
 from analysis.certify import level_start_section
 from claims.dynamic._sim_common import ROA_DEPTHS, ROA_PITCHES, roa
+from claims._format import start_set, union
 from claims.dynamic.region_certified import region, simulated
 from reproduce.figures import figure
 from reproduce.figures._style import OKABE_ITO
@@ -39,15 +40,19 @@ def certified_map(ctx) -> Figure:
         ax.imshow(ok.astype(float), origin="lower", aspect="auto", extent=extent, cmap=cmap,
                   vmin=0.0, vmax=1.0, interpolation="nearest")
         r = region(ctx, sigma)
-        sim_lo, sim_hi = simulated(ctx, sigma)
-        ax.plot([0.0, 0.0], [sim_lo, sim_hi], "D", color=GREEN, ms=5)
+        sim = simulated(ctx, sigma)
+        edges = [e for iv in sim.intervals for e in iv]
+        ax.plot([0.0] * len(edges), edges, "D", color=GREEN, ms=5)
         if r.verified:
             sec = level_start_section(r)
-            ax.plot(np.degrees(sec[:, 1]), sec[:, 0], color=VERMILLION, lw=1.4)
-            lo, hi = r.depth_interval
-            ax.plot([0.0, 0.0], [lo, hi], color=BLUE, lw=3.0, solid_capstyle="butt")
-            title = (f"({chr(97 + i)}) sigma = {sigma:g}: certified [{lo:.3g}, {hi:.3g}] m,\n"
-                     f"simulated [{sim_lo:.3g}, {sim_hi:.3g}] m")
+            if len(sec):
+                ax.plot(np.degrees(sec[:, 1]), sec[:, 0], color=VERMILLION, lw=1.4)
+            if r.contains_level_starts:
+                lo, hi = r.level_interval
+                ax.plot([0.0, 0.0], [lo, hi], color=BLUE, lw=3.0, solid_capstyle="butt")
+            cert = union([r.level_interval] if r.contains_level_starts else [], unit="m")
+            title = (f"({chr(97 + i)}) sigma = {sigma:g}: certified {cert},\n"
+                     f"simulated {start_set(sim)}")
         else:
             title = f"({chr(97 + i)}) sigma = {sigma:g}: no certificate\n({r.reason[:60]})"
         ax.set_title(title, fontsize=9)

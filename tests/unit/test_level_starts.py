@@ -111,3 +111,12 @@ def test_a_start_on_the_reference_flips_the_actuator_finding():
     record = run(get("finding-actuator-limit"), Context(params))
     assert (record.status.value, record.recomputed["fig5_peak_deg"] <= 20.0,
             "<= +-20 deg" in record.finding) == ("conditional", True, True)
+
+
+def test_the_oracle_shares_no_code_with_the_suite():
+    import ast
+    from pathlib import Path
+    tree = ast.parse((Path(__file__).parents[1] / "oracle" / "brute.py").read_text())
+    names = [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]
+    names += [n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)]
+    assert [m for m in names if m.split(".")[0] in ("analysis", "claims", "reproduce")] == []
