@@ -38,7 +38,6 @@ def demand(ctx) -> dict:
                  "+-simulation.actuator_limit_deg (default 20 deg), a typical limit for vehicles of this class.",
        printed={"claim_of_paper": False}, expect="refuted")
 def actuator(ctx):
-    from analysis.simulation.level_starts import level_start_set  # noqa: F401  (documented method)
     from claims._format import num, start_set, union
     from claims.dynamic._sim_common import level_starts
     from claims.dynamic.region_certified import region

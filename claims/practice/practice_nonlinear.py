@@ -2,6 +2,8 @@
 that differs from the model, sensor noise and a sampled-data controller (the compiled
 kernel's practical options). None is claimed by the paper (kind = finding), except (47)
 with a model uncertainty theta_u, which Theorem 4 claims."""
+import dataclasses
+
 import numpy as np
 
 from analysis.practice import physics_coefficients
@@ -46,7 +48,11 @@ def maps(ctx):
                                         ("saturated and rate-limited",
                                          {"actuator_limit": _limit(ctx), "actuator_rate": _rate(ctx)})],
                                        "region maps"):
-            out[name] = P.region_map(ctx.params, DEPTHS, PITCHES, tol, **opts)
+            out[name] = P.region_map(ctx.params, DEPTHS, PITCHES, tol, level=bool(opts), **opts)
+        # one boundary, one method: the unsaturated loop's level starts are the run's shared set
+        from claims.dynamic._sim_common import level_starts
+        out["unsaturated"] = dataclasses.replace(out["unsaturated"],
+                                                 level_starts=level_starts(ctx).starts)
         return out
     return ctx.memo("practice.maps", build)
 
@@ -121,6 +127,12 @@ def saturation_region(ctx):
                   {"X0": [float(DEPTHS[pick[0]]), float(PITCHES[pick[1]]), 0.0],
                    "unsaturated": "tracks", "saturated": "does not track"},
                   "saturated_cells_under_other_disturbance": robust,
+                  "level_starts_method": {
+                      "unsaturated": "the run's shared tracked level-start set (sim-global-solvable: "
+                                     "kernel, RK4, 30 s, scan of [-2, 2] m at 0.02 m)",
+                      "saturated": f"analysis.practice.scenarios.level_set: scan of "
+                                   f"{P.LEVEL_POINTS} starts on [-{P.LEVEL_SPAN:g}, {P.LEVEL_SPAN:g}] m, "
+                                   f"edges bisected to {P.LEVEL_TOL:g} m, RK4 at {P.DT:g} s and half"},
                   "horizon_s": P.T_REGION, "rerun": "reproduce claim practice-saturation-region"},
         figures=("practice_region_maps",))
 

@@ -8,7 +8,7 @@ from analysis.practice import (fuzzy_as_uncertainty, gain_margin, physics_coeffi
                                strict_feedback, zero_state_response)
 from analysis.symbolic.lyapunov import companion
 from analysis.symbolic.model import X1, X2, X3, vehicle
-from claims import Inapplicable, Status, Verdict, claim, get, run
+from claims import Inapplicable, Status, Verdict, claim
 from claims import _format as fmt
 from claims.practice._practice_common import lqr_design, model
 from claims.practice.practice_linear import margin_21

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from hypothesis import example, given, settings
 
 from analysis.params import paper
