@@ -98,3 +98,19 @@ def test_pytest_params_fails_only_where_the_condition_fails():
     failed = sorted(line.split("::")[-1].split()[0] for line in done.stdout.splitlines()
                     if line.startswith("FAILED"))
     assert (failed, "claims by kind" in done.stdout) == (["hurwitz-62", "lambda-16"], True), done.stdout[-2000:]
+
+
+# The class fixtures of the start-set work (each file's comment carries the oracle's numbers):
+# claims that need no Monte Carlo, per file.
+CLASS_TABLE = {
+    "fast_reference": {"hurwitz-62": H, "n2-22a": H, "no-small-pitch": H},
+    "small_input_gain": {"hurwitz-62": H, "n2-22a": H, "no-small-pitch": H},
+    "repeated_roots": {"no-small-pitch": H},
+}
+CLASS_CASES = [(f, cid, kind) for f, row in CLASS_TABLE.items() for cid, kind in row.items()]
+
+
+@pytest.mark.parametrize("audit, claim_id, expected", CLASS_CASES,
+                         ids=[f"{f}-{c}" for f, c, _ in CLASS_CASES])
+def test_class_fixture_table(audit, claim_id, expected):
+    assert verdict_kind(run(get(claim_id), _ctx(audit))) == expected
