@@ -186,7 +186,9 @@ def baseline(ctx) -> Figure:
         vals = []
         for n in names:
             v = rows[n][key]
-            vals.append(np.nan if v is None else (v[1] - v[0]) if key == "level_region_m" else v)
+            # the level region is a union of intervals: its bar is the total length
+            vals.append(np.nan if v is None else sum(hi - lo for lo, hi in v) if key == "level_region_m"
+                        else v)
         x = np.arange(len(names))
         shown = [v if np.isfinite(v) else 0.0 for v in vals]
         ax.bar(x, shown, color=[CONTROLLER_COLOURS[n] for n in names])
