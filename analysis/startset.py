@@ -106,11 +106,16 @@ class StartSet:
                          "resolution": self.resolution},
                 "edge_tolerance": self.tol, "edges_verified": self.edges_verified,
                 "tolerance_met": self.tolerance_met, "widest_edge_bracket": self.widest_bracket,
-                "step_verified": self.step_verified, "step_shift": self.step_shift,
-                "step_tolerance": self.step_tol, "edge_error": self.edge_error,
+                "step_verified": self.step_verified, "step_shift": _finite_or_none(self.step_shift),
+                "step_tolerance": self.step_tol, "edge_error": _finite_or_none(self.edge_error),
                 "evaluations": self.evaluations,
                 "reaches_scan_lo": self.open_lo, "reaches_scan_hi": self.open_hi,
                 "unit": self.unit, "notes": list(self.notes)}
+
+
+def _finite_or_none(x: float) -> float | None:
+    """JSON has no inf: an edge the finer step could not re-find is None ("not found")."""
+    return float(x) if np.isfinite(x) else None
 
 
 def intervals_of(xs: np.ndarray, ok: np.ndarray) -> list[tuple[int, int]]:
