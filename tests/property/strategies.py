@@ -247,3 +247,19 @@ def oracle_designs(draw):
             "proof": {"delta": draw(st.sampled_from([2.0, 1.0, "maximise_N2"]))},
             "simulation": {"t_final": 20.0}}
 # ------------------------------------------------------------------------------------
+
+
+# --- report folders (tests/property/test_outdir_keeps_files.py) ----------------------
+# What a user may put into a report folder: files (new, or over one the suite wrote),
+# symbolic links, empty folders, nested folders. Names mix the report's own names with
+# arbitrary ones, so collisions with what the suite wrote are drawn often.
+REPORT_NAMES = ["claims.json", "report.md", "index.html", "figures", ".reproduce-report",
+                "notes.txt", "mine.toml", ".hidden"]
+_name = st.one_of(st.sampled_from(REPORT_NAMES),
+                  st.text(st.characters(whitelist_categories=("Ll", "Lu", "Nd"),
+                                        whitelist_characters="._- "), min_size=1, max_size=12)
+                  .filter(lambda s: s not in (".", "..")))
+intrusion = st.tuples(st.sampled_from(["file", "link", "dir", "append"]),
+                      st.lists(_name, min_size=1, max_size=3), st.binary(max_size=64))
+intrusions = st.lists(intrusion, min_size=1, max_size=4)
+# ------------------------------------------------------------------------------------
