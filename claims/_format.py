@@ -17,6 +17,7 @@ record and writer:
 from __future__ import annotations
 
 import math
+import re
 from fractions import Fraction
 from typing import Iterable
 
@@ -97,3 +98,209 @@ def exact(value, sig: int = 4) -> str:
 
 def missing(x, sig: int = 4, unit: str = "") -> str:
     return num(x, sig, unit=unit)
+
+
+# --- mathematics: sympy sets and expressions, and the strings claims store them as ----------
+
+_CAS_WORDS = ("ImageSet", "Lambda(", "Union(", "Interval", "FiniteSet", "EmptySet", "Complement(",
+              "Intersection(", "Abs(", "Integers", "Reals")
+_LONG_DIGITS = 12    # an integer with more digits than this is abbreviated in prose
+
+
+def _sympy():
+    import sympy
+    return sympy
+
+
+def _short_expr(e, sig: int = 4) -> str:
+    """A sympy expression as ASCII mathematics for prose: rationals and floats with more than
+    `_LONG_DIGITS` digits become `sig`-figure decimals, Abs(x) becomes |x|."""
+    sp = _sympy()
+    e = sp.sympify(e)
+    long = {a: sp.Float(a, sig) for a in e.atoms(sp.Rational, sp.Float)
+            if len(str(abs(a)).replace("/", "").replace(".", "")) > _LONG_DIGITS}
+    if long:
+        e = e.xreplace(long)
+    if e.is_number and not e.free_symbols and not e.is_Rational:
+        try:
+            if long or len(str(e)) > _EXACT_MAX:
+                return num(float(e), sig)
+        except TypeError:
+            pass
+    text = sp.sstr(e, full_prec=False)
+    text = re.sub(r"(\d+\.\d*?)0+(?=\D|$)", r"\1", text)      # 0.2050 -> 0.205
+    text = re.sub(r"(\d+)\.(?=\D|$)", r"\1", text)
+    while "Abs(" in text:
+        text = _abs_bars(text)
+    return text.replace("oo", "∞") if text in ("oo", "-oo") else text
+
+
+def _abs_bars(text: str) -> str:
+    i = text.index("Abs(")
+    depth, j = 0, i + 3
+    for j in range(i + 3, len(text)):
+        depth += {"(": 1, ")": -1}.get(text[j], 0)
+        if depth == 0:
+            break
+    return text[:i] + "|" + text[i + 4:j] + "|" + text[j + 1:]
+
+
+def expression(e, sig: int = 4) -> str:
+    """A sympy expression (or its string) for prose: long numbers shortened, |x| for Abs."""
+    if e is None:
+        return NA
+    try:
+        return _short_expr(e, sig)
+    except Exception:           # not a sympy expression: leave the words as they are
+        return str(e)
+
+
+def _end(x, sig: int) -> str:
+    sp = _sympy()
+    if x in (sp.oo, sp.S.Infinity):
+        return "∞"
+    if x in (-sp.oo, sp.S.NegativeInfinity):
+        return _MINUS + "∞"
+    if x.is_Rational and len(str(x)) <= _EXACT_MAX:
+        return str(x).replace("-", _MINUS)
+    if x.has(sp.pi) and len(str(x)) <= _EXACT_MAX:
+        return _pi_text(x)
+    return num(float(x), sig)
+
+
+def _pi_text(x) -> str:
+    sp = _sympy()
+    c = sp.nsimplify(x / sp.pi)
+    if c == 0:
+        return "0"
+    sign = _MINUS if c < 0 else ""
+    c = abs(c)
+    p, q = sp.fraction(c)
+    top = "π" if p == 1 else f"{p}π"
+    return sign + (top if q == 1 else f"{top}/{q}")
+
+
+def _image_set(s):
+    """(offset, period) of ImageSet(Lambda(n, a n + b), Integers), or None."""
+    sp = _sympy()
+    if not isinstance(s, sp.ImageSet):
+        return None
+    lam = s.lamda
+    if len(lam.variables) != 1 or s.base_sets[0] != sp.S.Integers:
+        return None
+    n = lam.variables[0]
+    poly = sp.Poly(sp.expand(lam.expr), n)
+    if poly.degree() != 1:
+        return None
+    period, offset = poly.all_coeffs()
+    return offset, abs(period)
+
+
+def _period_text(period) -> str:
+    sp = _sympy()
+    if period.has(sp.pi):
+        c = sp.nsimplify(period / sp.pi)
+        return "kπ" if c == 1 else f"{c}kπ"
+    return f"{period}k"
+
+
+def _periodic(parts) -> str | None:
+    """Lattices {b + k p} sharing one period p as {b₁, b₂, ... + kp}; ±b when two offsets
+    are opposite."""
+    found = [_image_set(p) for p in parts]
+    if not found or any(f is None for f in found) or len({f[1] for f in found}) != 1:
+        return None
+    period = found[0][1]
+    # each offset into (-p/2, p/2]: 3π/2 + 2kπ is -π/2 + 2kπ
+    offsets = sorted({o - period * _sympy().ceiling(o / period - _sympy().Rational(1, 2))
+                      for o, _ in found}, key=float)
+    if len(offsets) == 2 and offsets[0] == -offsets[1]:
+        head = "±" + _pi_text(offsets[1]) if offsets[1].has(_sympy().pi) else f"±{offsets[1]}"
+    else:
+        head = ", ".join(_pi_text(o) if o.has(_sympy().pi) else str(o) for o in offsets)
+        if len(offsets) > 1:
+            head = "{" + head + "}"
+    return "{" + f"{head} + {_period_text(period)}" + " : k ∈ ℤ}"
+
+
+def math_set(s, sig: int = 4, unit: str = "") -> str:
+    """A sympy set (or its string) in mathematical notation: ∅, intervals with open and
+    closed ends, unions with ∪, finite sets in braces, integer lattices as {±π/2 + 2kπ : k ∈ ℤ}."""
+    sp = _sympy()
+    if isinstance(s, str):
+        s = sp.sympify(s)
+    if s is sp.S.EmptySet or s == sp.S.EmptySet:
+        text = EMPTY
+    elif s == sp.S.Reals:
+        text = "ℝ"
+    elif s == sp.S.Integers:
+        text = "ℤ"
+    elif isinstance(s, sp.Interval):
+        left = "(" if s.left_open else "["
+        right = ")" if s.right_open else "]"
+        text = f"{left}{_end(s.start, sig)}, {_end(s.end, sig)}{right}"
+    elif isinstance(s, sp.FiniteSet):
+        text = "{" + ", ".join(_end(x, sig) if x.is_number else expression(x, sig)
+                               for x in sorted(s, key=lambda v: float(v) if v.is_number else 0)) + "}"
+    elif isinstance(s, sp.ImageSet):
+        text = _periodic([s]) or str(s)
+    elif isinstance(s, sp.Union):
+        text = _periodic(list(s.args)) or " ∪ ".join(math_set(a, sig) for a in s.args)
+    else:
+        text = str(s)
+    return f"{text} {unit}" if unit and text != EMPTY else text
+
+
+def _is_long_rational(text: str) -> bool:
+    return bool(re.fullmatch(r"-?\d+(/\d+)?", text)) and len(text.lstrip("-")) > _EXACT_MAX
+
+
+def value_text(text: str, sig: int = 4) -> str:
+    """A string a claim stored as a value (a sympy repr, an exact rational, an expression)
+    in the notation of the prose; anything else unchanged."""
+    if not isinstance(text, str):
+        return text
+    stripped = text.strip()
+    if _is_long_rational(stripped):
+        return exact(Fraction(stripped), sig)
+    if stripped.startswith(("Union(", "Interval", "ImageSet(", "FiniteSet(", "EmptySet",
+                            "Complement(", "Intersection(")):
+        try:
+            return math_set(stripped, sig)
+        except Exception:
+            return stripped
+    if "Abs(" in stripped or re.search(r"\d{%d,}" % (_LONG_DIGITS + 1), stripped):
+        if re.fullmatch(r"[\w\s*/+\-().^|]+", stripped) and not re.search(r"[a-z]{4,}\s", stripped):
+            try:
+                return expression(stripped, sig)
+            except Exception:
+                return stripped
+    return text
+
+
+def plain_list(items, sig: int = 4) -> str:
+    """A list of values as '[a, b, c]' with each value in prose notation (no Python reprs)."""
+    return "[" + ", ".join(value_text(str(i), sig) if isinstance(i, str) else
+                           (num(i, sig) if isinstance(i, float) else expression(i, sig))
+                           for i in items) + "]"
+
+
+def choice(values, sig: int = 4, unit: str = "") -> str:
+    """One value or several: a single value bare ('0.095 s'), several as a set."""
+    values = list(values)
+    if not values:
+        return "none"
+    if len(values) == 1:
+        return num(values[0], sig, unit=unit)
+    text = "{" + ", ".join(num(v, sig) for v in values) + "}"
+    return f"{text} {unit}" if unit else text
+
+
+def span(lo, hi, sig: int = 3, unit: str = "") -> str:
+    """A grid range lo..hi as prose; a one-point range says so ("only 0 m"), never "0..0"."""
+    if lo is None or hi is None:
+        return NA
+    if float(lo) == float(hi):
+        return f"only {num(lo, sig, unit=unit)}"
+    a, b = pair(lo, hi, sig)
+    return f"{a}..{b} {unit}" if unit else f"{a}..{b}"

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Union
 
+from claims import _format as fmt
 from reproduce import notation
 
 SIGNIFICANT = 6
@@ -71,7 +72,9 @@ def scalar(value: Any) -> str:
     if isinstance(value, bool):
         return "yes" if value else "no"
     if isinstance(value, float):
-        return f"{value:.{SIGNIFICANT}g}"
+        return fmt.num(value, SIGNIFICANT).replace(fmt._MINUS, "-").replace("×10^", "e")
+    if isinstance(value, str):
+        return fmt.value_text(value, SIGNIFICANT)
     return str(value)
 
 

@@ -27,7 +27,9 @@ SUB = dict(zip("0123456789+-−=()aehijklmnoprstuvx", "₀₁₂₃₄₅₆₇�
 RELATIONS = {"<=": "≤", ">=": "≥", "!=": "≠", "->": "→", "+-": "±", "+/-": "±", "||": "‖"}
 
 _TOKEN = re.compile(r"""
-    (?P<code>'[A-Za-z_][\w.]*'|[a-z_][\w*]*(?:/[\w*]+)*\.(?:py|toml|json|md|html)\b
+    (?P<tick>`[^`]+`)
+  | (?P<flag>(?<![\w-])--[a-z][\w-]*(?:=[^\s,;)]+)?)
+  | (?P<code>'[A-Za-z_][\w.]*'|[a-z_][\w*]*(?:/[\w*]+)*\.(?:py|toml|json|md|html)\b
              |[a-z_][a-z0-9_]+(?:\.[a-z_]\w*)+)
   | (?P<deg>(?<=\d)\ deg\b)
   | (?P<cross>(?<![\w.])x(?=\d*\.\d)|(?<=\ )x(?=\ ))
@@ -114,6 +116,10 @@ def _math(text: str) -> list[Segment]:
         kind, tok = m.lastgroup, m.group()
         if kind == "code":
             out.append(("code", tok))
+        elif kind == "tick":
+            out.append(("code", tok[1:-1]))
+        elif kind == "flag":
+            out.append(("code", tok))
         elif kind == "deg":
             out.append(("text", "°"))
         elif kind == "cross":
@@ -140,7 +146,10 @@ def _math(text: str) -> list[Segment]:
         elif kind == "minus":
             out.append(("text", _minus(text, m.start())))
         elif kind == "times":
-            out.append(("text", "·"))
+            # a product between operands; a star after a name that ends it marks a name
+            # (Ts*, k*: the critical value) and stays a star
+            after = text[m.end():m.end() + 1]
+            out.append(("text", "·" if after and (after.isalnum() or after in "([√|") else "*"))
         else:
             out.append(("text", tok))
     return out

@@ -5,6 +5,7 @@ from analysis.symbolic.diffeo import analyse, verify_inverse
 from analysis.symbolic.lie import error_dynamics_residual, relative_degree, xi_map
 from analysis.symbolic.model import exact, vehicle
 from claims import Status, Verdict, claim
+from claims import _format as fmt
 
 
 def _rd(ctx):
@@ -32,7 +33,7 @@ def reldeg(ctx):
     return Verdict(
         status, recomputed={"r": rd.r, "u_d": str(rd.decoupling), "u_d_zero_set": str(zero_set)},
         finding=(f"L_g h = L_g L_f h = 0 identically but u_d = L_g L_f^2 h = {rd.decoupling} "
-                 f"vanishes at x2 = {sorted(in_one_turn, key=float)} (mod 2pi): r = 3 holds only where cos x2 != 0, not for all X"
+                 f"vanishes at x2 in {fmt.math_set(zero_set)}: r = 3 holds only where cos x2 != 0, not for all X"
                  if not everywhere else f"r = {rd.r} everywhere"),
         evidence={"exact": True, "vanishing_lower_order": [str(v) for v in rd.vanishing],
                   "counterexample": {"X": witness, "u_d(X)": 0.0},

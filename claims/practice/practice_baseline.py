@@ -10,6 +10,7 @@ from analysis.practice import scenarios as P
 from analysis.practice.lqr import RICCATI_TOL
 from analysis.simulation import core as S
 from claims import Status, Verdict, claim
+from claims import _format as fmt
 from claims.practice._practice_common import NAMES, gains, k21, k_linear, lqr_design, model
 from claims.practice.practice_linear import critical
 
@@ -101,16 +102,15 @@ def baseline_table(ctx):
     line = "; ".join(f"{n}: {'tracks' if r['tracks_task'] else 'fails'}"
                      + (f" (tail {r['tail_error_m']:.2g} m)" if r["tracks_task"] else "")
                      + f", peak {r['peak_command_deg']:.3g} deg, RMS "
-                     + ("-" if r["rms_command_deg"] is None else f"{r['rms_command_deg']:.3g}")
-                     + f" deg, level "
-                     f"{r['level_region_m'][0]:g}..{r['level_region_m'][1]:g} m, Ts* {r['critical_ts_s']:.3g} s, "
+                     + (fmt.NA if r["rms_command_deg"] is None else f"{r['rms_command_deg']:.3g} deg")
+                     + f", level {fmt.span(*r['level_region_m'], unit='m')}, Ts* {r['critical_ts_s']:.3g} s, "
                      f"k > {r['gain_ratio_lower']:.3g}" for n, r in rows.items())
     return Verdict(
         Status.REFUTED if worse else Status.HOLDS, recomputed=rows,
         finding=line,
         evidence={"table": rows, "where_21_is_worse": worse,
                   "linear_controller_gain_equals_linearised_21": same,
-                  "columns": {"tail_error_m": "max |e1| over t >= 20 s from Fig. 5's start (None: not tracked)",
+                  "columns": {"tail_error_m": "max |e1| over t >= 20 s from Fig. 5's start (none: not tracked)",
                               "peak/rms_command_deg": "command peak; applied-angle RMS over the tail",
                               "level_region_m": f"level starts in {LEVEL_DEPTHS[0]:g}..{LEVEL_DEPTHS[-1]:g} m "
                                                 f"tracked contiguously from 0 (tolerance {ctx.params.practice.track_tol:g} m, "

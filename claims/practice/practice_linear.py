@@ -9,6 +9,7 @@ from analysis.practice.linear import closed_loop, is_hurwitz
 from analysis.practice.sampled import CHECK_MARGIN, REL_TOL
 from analysis.symbolic.model import exact
 from claims import Status, Verdict, claim
+from claims import _format as fmt
 from claims.practice._practice_common import floats, k21, lqr_design, model
 
 # The sensor error at which the noise gain is judged: about the resolution of a pressure
@@ -75,9 +76,9 @@ def gain_ratio(ctx):
     return Verdict(
         status, recomputed={"lower": float(g.lower), "upper": None if g.upper == sp.oo else float(g.upper)},
         finding=(f"the linearised loop is stable iff k = k_true/k_model lies in ({float(g.lower):.6g}, "
-                 f"{upper}) (exact: {g.stable}); an input gain {100 * (1 - float(g.lower)):.3g}% "
+                 f"{upper}) (exact: {fmt.math_set(g.stable)}); an input gain {100 * (1 - float(g.lower)):.3g}% "
                  "below the model's already destabilises it" if nominal else
-                 f"the nominal loop (k = 1) is not stable; stable set {g.stable}"),
+                 f"the nominal loop (k = 1) is not stable; stable set {fmt.math_set(g.stable)}"),
         evidence={"hurwitz_minors_in_k": [str(m) for m in g.minors],
                   "stable_set_exact": str(g.stable),
                   "why": "with k < 1 the uncancelled part (1 - k) of the open-loop terms x3/a + sin(x2)/b "

@@ -10,6 +10,7 @@ from analysis.simulation import core as S
 from analysis.simulation import disturbances as D
 from analysis.simulation import measures as C
 from claims import Inapplicable, Status, Verdict, claim, get, run
+from claims import _format as fmt
 from claims.practice.practice_linear import critical, margin_21
 from claims.practice._practice_common import k21
 
@@ -107,8 +108,8 @@ def saturation_region(ctx):
     return Verdict(
         status, recomputed=summary,
         finding=(f"on {len(DEPTHS)} x {len(PITCHES)} starts (depth error x pitch), unsaturated tracks "
-                 f"{100 * free.fraction:.1f}% (level starts {free.level()[0]:.3g}..{free.level()[1]:.3g} m), "
-                 f"saturated {100 * sat.fraction:.1f}% (level {sat.level()[0]:.3g}..{sat.level()[1]:.3g} m), "
+                 f"{100 * free.fraction:.1f}% (level starts {fmt.span(*free.level(), unit='m')}), "
+                 f"saturated {100 * sat.fraction:.1f}% (level {fmt.span(*sat.level(), unit='m')}), "
                  f"saturated and rate-limited {100 * m['saturated and rate-limited'].fraction:.1f}%"
                  + (f"; the {robust['tracked_cells']} saturated cells keep {robust['still_tracked']} under "
                     f"theta = {robust['disturbance']}" if robust.get("tracked_cells") else "")),
@@ -339,7 +340,7 @@ def sampled(ctx):
     return Verdict(
         Status.HOLDS if ok else Status.REFUTED, recomputed=rows,
         finding=(f"linear critical Ts = {ts:.4g} s; the nonlinear task tracks up to Ts = {last} s "
-                 + (f"but fails at {fails} s, below it: the transient's large commands need a margin the "
+                 + (f"but fails at Ts = {fmt.choice(fails, unit='s')}, below it: the transient's large commands need a margin the "
                     "linear test does not see" if fails else "and every period below the critical one tracks")),
         evidence={"rows": rows, "linear_critical_ts": ts, "rerun": "reproduce claim practice-sampled-nonlinear"},
         figures=("practice_ts",))

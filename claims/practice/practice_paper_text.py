@@ -9,6 +9,7 @@ from analysis.practice import (fuzzy_as_uncertainty, gain_margin, physics_coeffi
 from analysis.symbolic.lyapunov import companion
 from analysis.symbolic.model import X1, X2, X3, vehicle
 from claims import Inapplicable, Status, Verdict, claim, get, run
+from claims import _format as fmt
 from claims.practice._practice_common import lqr_design, model
 from claims.practice.practice_linear import margin_21
 from claims.proof.eq22_constants import constants
@@ -113,7 +114,7 @@ def backstepping(ctx, system=None):
         status, recomputed={"strict_feedback_in_(z, sin theta, q)": sf.ok,
                             "strict_feedback_in_(z, theta, q)": literal.ok},
         finding=(f"on |x2| < pi/2 (the domain (21) needs too) (61) is strict-feedback in (x1, sin x2, x3): "
-                 f"couplings {[str(c) for c in sf.couplings]}, none vanishing there; in (x1, x2, x3) it is "
+                 f"couplings {fmt.plain_list(sf.couplings)}, none vanishing there; in (x1, x2, x3) it is "
                  f"pure-feedback ({literal.failure})" if sf.ok else
                  f"not strict-feedback in (x1, sin x2, x3): {sf.failure}"),
         evidence={"coordinates": "z1 = x1, z2 = sin x2, z3 = x3 (a diffeomorphism of |x2| < pi/2)",

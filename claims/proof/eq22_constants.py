@@ -42,7 +42,7 @@ def phi_xi(ctx):
         finding=(f"Phi_xi = {list(k.phi_xi)}, sup ||Phi_xi|| = {k.phi_xi_sup} = {float(k.phi_xi_sup):.4g} "
                  f"on |x2| <= {ctx.params.domain.pitch_max:.4g}; with it the closed-loop residual of (34b) vanishes"
                  if same else "with (22d) the closed-loop residual of (34b) does not vanish"),
-        evidence={"exact": True, "domain": f"|x2| <= {ctx.params.domain.pitch_max}",
+        evidence={"exact": True, "domain": f"|x2| <= {ctx.params.domain.pitch_max:.4g}",
                   "note": "the p = 1 disturbance enters only the x3 equation, so only row r is nonzero"})
 
 
