@@ -14,6 +14,9 @@ from reproduce import evidence as E
 from reproduce import notation, outline
 from reproduce.paths import figure_href
 from reproduce.provenance import toml_text
+from claims._titles import title
+
+DOCS = "../docs/README.md"   # the documentation, relative to report/
 
 esc = html.escape
 MARK = {"holds": "✓", "refuted": "✗", "corrected": "✎", "conditional": "◐", "inconclusive": "?"}
@@ -47,25 +50,41 @@ article.claim>dl>dt{font-weight:600;margin-top:.5rem}article.claim>dl>dd{margin-
 dl.ev{margin:.2rem 0 .2rem .8rem}dl.ev dt{font-style:italic;color:var(--muted)}dl.ev dd{margin:0 0 .3rem 1rem}
 details>summary{cursor:pointer;font-weight:600}
 figure{margin:1.5rem 0;border-top:1px solid var(--rule);padding-top:1rem}
-figure img{max-width:100%;height:auto;display:block}
+figure img{width:100%;max-width:64rem;height:auto;display:block}
+.key li{margin:.5rem 0}.key h3{font-size:1.05rem;margin:1rem 0 .2rem}
+.top{font-size:.85rem;text-align:right;margin:.5rem 0}
+#search-box{width:100%;max-width:30rem;font:inherit;padding:.3rem .5rem;margin:.3rem 0}
+.title-id{font-weight:400;font-size:.9rem;color:var(--muted)}
+table.design td:nth-child(3){font-variant-numeric:tabular-nums}
+table.eqindex td:first-child{white-space:nowrap}
 @media (min-width:40rem){dl.ev{display:grid;grid-template-columns:minmax(6rem,max-content) 1fr;gap:0 1rem}
  dl.ev dd{margin:0}}
 #status-filter{border:1px solid var(--rule);border-radius:4px;margin:1rem 0}
 #status-filter label{margin-right:1rem;white-space:nowrap}
 [hidden]{display:none!important}
 .summary li{margin:.3rem 0}
-@media (max-width:40rem){body{padding:0 .6rem 3rem;font-size:15px}figure img{max-width:none;width:36rem}th,td{padding:.2rem .3rem}
+@media (max-width:40rem){body{padding:0 .6rem 3rem;font-size:15px}th,td{padding:.2rem .3rem}
  .status{font-size:.8rem;padding:0 .4em}h1{font-size:1.35rem}}
 """
 
 SCRIPT = """
 (function(){var f=document.getElementById('status-filter');if(!f)return;f.hidden=false;
-var n=document.getElementById('filter-count');
-function apply(){var on={},shown=0,all=document.querySelectorAll('article.claim');
-f.querySelectorAll('input').forEach(function(i){on[i.value]=i.checked});
-all.forEach(function(a){a.hidden=!on[a.dataset.status];if(!a.hidden)shown++});
+var n=document.getElementById('filter-count'),q=document.getElementById('search-box');
+var all=document.querySelectorAll('article.claim');
+function apply(){var on={},shown=0,words=q.value.toLowerCase().split(/\\s+/).filter(Boolean);
+f.querySelectorAll('input[type=checkbox]').forEach(function(i){on[i.value]=i.checked});
+all.forEach(function(a){var t=a.textContent.toLowerCase();
+a.hidden=!on[a.dataset.status]||!words.every(function(w){return t.indexOf(w)>=0});
+if(!a.hidden)shown++});
 n.textContent=shown+' of '+all.length+' claims shown';}
-f.addEventListener('change',apply);apply();})();
+function reveal(id){var a=document.getElementById(id);if(!a||!a.hidden)return;
+f.querySelectorAll('input[type=checkbox]').forEach(function(i){i.checked=true});q.value='';apply();
+a.scrollIntoView();}
+f.addEventListener('change',apply);q.addEventListener('input',apply);
+document.addEventListener('click',function(e){var l=e.target.closest&&e.target.closest('a[href^="#"]');
+if(l)reveal(decodeURIComponent(l.getAttribute('href').slice(1)));});
+window.addEventListener('hashchange',function(){reveal(decodeURIComponent(location.hash.slice(1)))});
+apply();})();
 """
 
 
@@ -113,23 +132,64 @@ def _grid(grid: E.Grid) -> str:
             f"{head}</tr></thead><tbody>{''.join(rows)}</tbody></table></div><p>{esc(grid.note)}</p>")
 
 
+def _evidence_label(fields) -> str:
+    """The evidence disclosure named by what it holds: its first labels."""
+    names = [k for k, _ in fields.items]
+    if not names:
+        return "evidence: none beyond the verdict"
+    shown = ", ".join(notation.unicode(n) for n in names[:4])
+    return f"evidence: {shown}" + (f" and {len(names) - 4} more" if len(names) > 4 else "")
+
+
+def _printed(r, ids) -> str:
+    grid = E.rule_grid(r)
+    if grid:
+        return _grid(grid)
+    if outline.printed_is_a_reference(r):
+        return f"no value: the claim is the step {esc(r.printed)} itself"
+    return _node(E.tree(r.printed), ids, "printed")
+
+
 def _claim(r, figures_of, ids) -> str:
     kind = "" if r.kind.value == "paper" else \
         f" <span class='kind'>{'suite finding, not a claim of the paper' if r.kind.value == 'finding' else 'other system'}</span>"
-    grid = E.rule_grid(r)
-    printed = _grid(grid) if grid else _node(E.tree(r.printed), ids, "printed")
     figs = ", ".join(f"<a href='#figure-{esc(n)}'>{esc(n)}</a>" for n in figures_of[r.id])
     reruns = "<br>".join(f"<code>{esc(c)}</code>" for c in E.rerun(r))
+    ev = E.evidence(r)
+    name = title(r.id) or r.id
     return (f"<article class='claim' id='{esc(r.id)}' data-status='{r.status.value}'>"
-            f"<h4><code>{esc(r.id)}</code> ({esc(', '.join(r.equations))}) {_status(r.status.value)}{kind}</h4>"
-            f"<p class='finding'><b>Verdict:</b> {_m(r.finding, ids)}</p><dl>"
-            f"<dt>The paper says</dt><dd>{_m(r.statement, ids)}</dd>"
-            f"<dt>Printed</dt><dd>{printed}</dd>"
+            f"<h4>{_m(name, ())} <span class='title-id'><code>{esc(r.id)}</code> "
+            f"({esc(', '.join(r.equations))})</span> {_status(r.status.value)}{kind}</h4>"
+            f"<p class='finding'><b>Verdict, {r.status.value}:</b> {_m(outline.verdict_line(r), ids)}</p><dl>"
+            f"<dt>Statement (the suite's reading of the paper)</dt><dd>{_m(r.statement, ids)}</dd>"
+            f"<dt>Printed in the paper</dt><dd>{_printed(r, ids)}</dd>"
             f"<dt>Recomputed</dt><dd>{_node(E.tree(r.recomputed), ids, 'recomputed')}</dd>"
-            f"<dt>Evidence</dt><dd><details><summary>labelled values</summary>"
-            f"{_node(E.evidence(r), ids)}</details></dd>"
+            f"<dt>Evidence</dt><dd><details><summary>{esc(_evidence_label(ev))}</summary>"
+            f"{_node(ev, ids)}</details></dd>"
             f"<dt>Rerun</dt><dd>{reruns}</dd>"
             + (f"<dt>Figures</dt><dd>{figs}</dd>" if figs else "") + "</dl></article>")
+
+
+def _link(r) -> str:
+    return f"<a href='#{esc(r.id)}'>{_m(title(r.id) or r.id, ())}</a>"
+
+
+def _key_findings(records, ids) -> str:
+    keys = outline.key_findings(records)
+    if not keys:
+        return ""
+    out, role = [], None
+    for k in keys:
+        if k.role != role:
+            out.append(("</ul>" if role else "") + f"<h3>{esc(k.role)}</h3><ul class='key'>")
+            role = k.role
+        out.append(f"<li>{_m(k.text, ids)} <a href='#{esc(k.id)}'>(claim <code>{esc(k.id)}</code>)</a></li>")
+    return ("<section id='key-findings' aria-labelledby='key-findings-h'><h2 id='key-findings-h'>"
+            "Key findings</h2>" + "".join(out) + "</ul>" + _top() + "</section>")
+
+
+def _top() -> str:
+    return "<p class='top'><a href='#top'>Back to top</a></p>"
 
 
 def _counts(records) -> str:
@@ -149,37 +209,57 @@ def _summary_lists(records, ids) -> str:
         items = []
         for section, rs in groups:
             if status == "holds":
-                links = ", ".join(f"<a href='#{esc(r.id)}'><code>{esc(r.id)}</code></a>" for r in rs)
-                items.append(f"<li>{_m(section.title, ())}: {links}</li>")
+                items.append(f"<li>{_m(section.title, ())}: {', '.join(_link(r) for r in rs)}</li>")
             else:
-                items += [f"<li><a href='#{esc(r.id)}'><code>{esc(r.id)}</code></a> "
-                          f"({esc(', '.join(r.equations))}): {_m(r.finding, ids)}</li>"
-                          for r in rs]
+                items += [f"<li>{_link(r)} <span class='title-id'>({esc(', '.join(r.equations))})</span>: "
+                          f"{_m(outline.verdict_line(r), ids)}</li>" for r in rs]
         out.append(f"<h3>{_status(status)} {esc(heading)}</h3><ul class='summary'>{''.join(items)}</ul>")
     findings = [r for r in outline.ordered(records) if r.kind.value == "finding"]
     if findings:
         out.append("<h3>The suite's findings (not claims of the paper)</h3><ul class='summary'>"
-                   + "".join(f"<li><a href='#{esc(r.id)}'><code>{esc(r.id)}</code></a> "
-                             f"{_status(r.status.value)}: {_m(r.finding, ids)}</li>"
+                   + "".join(f"<li>{_link(r)} {_status(r.status.value)}: {_m(r.finding, ids)}</li>"
                              for r in findings) + "</ul>")
     return "".join(out)
 
 
 def _design_summary_section(records, params) -> str:
-    """The design summary of `reproduce.summary`: what Theorem 4 guarantees for the
-    parameters of this build (the paper's, or the audited file's)."""
-    from reproduce.summary import design_summary
-    return (f"<h3 id='design-summary'>Design summary for these parameters</h3>"
-            f"<pre>{esc(design_summary(records, params).to_text())}</pre>")
+    """The design summary of `reproduce.summary` as a table with units: what Theorem 4
+    guarantees for the parameters of this build (the paper's, or the audited file's)."""
+    from reproduce.writers import UNITS_NOTE, design_rows
+    rows, verdict, _ = design_rows(records, params)
+    body = "".join(f"<tr><td>{esc(g)}</td><td>{esc(q)}</td><td>{esc(v)}</td><td>{esc(u)}</td></tr>"
+                   for g, q, v, u in rows)
+    return (f"<section id='design-summary' aria-labelledby='design-summary-h'><h2 id='design-summary-h'>"
+            f"Design summary for these parameters</h2><div class='scroll'><table class='design'>"
+            f"<caption>What Theorem 4 guarantees for the parameters of this build</caption><thead><tr>"
+            f"<th scope='col'></th><th scope='col'>quantity</th><th scope='col'>value</th>"
+            f"<th scope='col'>unit</th></tr></thead><tbody>{body}</tbody></table></div>"
+            f"<p><b>Verdict:</b> {esc(verdict)}</p><p>{esc(UNITS_NOTE)}</p>{_top()}</section>")
+
+
+def _equation_index(records) -> str:
+    rows = []
+    for label, rs in outline.equation_index(records):
+        shown = f"({label})" if label[0].isdigit() else label
+        links = ", ".join(f"<a href='#{esc(r.id)}'><code>{esc(r.id)}</code></a> {MARK[r.status.value]}"
+                          for r in rs) or "<i>no claim</i>"
+        rows.append(f"<tr id='eq-{esc(label.replace(' ', '-').lower())}'><td>{esc(shown)}</td><td>{links}</td></tr>")
+    return (f"<section id='equations' aria-labelledby='equations-h'><h2 id='equations-h'>Equation index"
+            f"</h2><p>Every equation of the paper and the claims that check it (status marks: "
+            + ", ".join(f"{m} {s}" for s, m in MARK.items()) + ").</p><div class='scroll'>"
+            f"<table class='eqindex'><thead><tr><th scope='col'>equation</th><th scope='col'>claims</th>"
+            f"</tr></thead><tbody>{''.join(rows)}</tbody></table></div>{_top()}</section>")
 
 
 def _figures(figures, claims_of) -> str:
-    out = []
+    listing = "".join(f"<li><a href='#figure-{esc(f.name)}'>{esc(f.name)}</a>: "
+                      f"{_m(f.caption.split('. ')[0].rstrip('.'), ())}</li>" for f in figures)
+    out = [f"<nav aria-label='Figure list'><ol class='figure-list'>{listing}</ol></nav>"]
     for f in figures:
         used = ", ".join(f"<a href='#{esc(c)}'><code>{esc(c)}</code></a>" for c in claims_of[f.name])
         href = esc(figure_href(f.name))
-        out.append(f"<figure id='figure-{esc(f.name)}'><div class='scroll'><a href='{href}'>"
-                   f"<img src='{href}' alt='{esc(notation.unicode(f.alt_text))}'></a></div>"
+        out.append(f"<figure id='figure-{esc(f.name)}'><a href='{href}'>"
+                   f"<img src='{href}' alt='{esc(notation.unicode(f.alt_text))}'></a>"
                    f"<figcaption><b>{esc(f.name)}</b>: {_m(f.caption, ())}"
                    f"<br>Claims: {used or 'none'}.</figcaption></figure>")
     return "".join(out)
@@ -201,7 +281,7 @@ def _provenance(params, prov) -> str:
             f"<details><summary>Parameters (TOML)</summary><pre>{esc(toml_text(params.to_dict()))}</pre></details>")
 
 
-def index_html(records, figures, params, provenance, title: str) -> str:
+def index_html(records, figures, params, provenance, title_text: str) -> str:
     ids = [r.id for r in records]
     figures_of, claims_of = outline.figure_links(records, figures)
     secs = outline.sections(records)
@@ -210,25 +290,33 @@ def index_html(records, figures, params, provenance, title: str) -> str:
     for s in secs:
         body.append(f"<section id='{s.anchor}' aria-labelledby='{s.anchor}-h'><h3 id='{s.anchor}-h'>"
                     f"{_m(s.title, ())}</h3>" + "".join(_claim(r, figures_of, ids) for r in s.records)
-                    + "</section>")
+                    + _top() + "</section>")
     boxes = "".join(f"<label><input type='checkbox' value='{s}' checked> {_status(s)}</label>"
                     for s in outline.STATUSES)
     return (
         f"<!doctype html><html lang='en'><head><meta charset='utf-8'>"
         f"<meta name='viewport' content='width=device-width, initial-scale=1'>"
-        f"<title>{esc(title)}</title><style>{STYLE}</style></head><body>"
-        f"<header><h1>{esc(title)}</h1><p>Each claim of the paper is an executable check; its verdict "
+        f"<title>{esc(title_text)}</title><style>{STYLE}</style></head><body id='top'>"
+        f"<header><h1>{esc(title_text)}</h1><p>Each claim of the paper is an executable check; its verdict "
         f"(<b>holds</b>, <b>refuted</b>, <b>corrected</b>, <b>conditional</b> or <b>inconclusive</b>) comes "
         f"from computation, with the paper's printed value beside what the suite recomputed "
-        f"(how it was built: <a href='#provenance'>provenance</a>).</p>"
-        f"<nav aria-label='Contents'><h2 id='contents'>Contents</h2><ol><li><a href='#summary'>Summary</a></li>"
+        f"(how it was built: <a href='#provenance'>provenance</a>; how to use and audit: "
+        f"<a href='{DOCS}'>the documentation</a>).</p>"
+        f"<nav aria-label='Contents'><h2 id='contents'>Contents</h2><ol>"
+        f"<li><a href='#key-findings'>Key findings</a></li><li><a href='#summary'>Summary</a></li>"
+        f"<li><a href='#design-summary'>Design summary</a></li>"
         f"<li><a href='#claims'>Claims by section of the paper</a><ol>{toc}</ol></li>"
+        f"<li><a href='#equations'>Equation index</a></li>"
         f"<li><a href='#figures'>Figures</a></li><li><a href='#provenance'>Provenance</a></li></ol></nav></header>"
-        f"<main><section id='summary'><h2>Summary</h2>{_counts(records)}"
-        f"{_design_summary_section(records, params)}{_summary_lists(records, ids)}</section>"
+        f"<main>{_key_findings(records, ids)}"
+        f"<section id='summary'><h2>Summary</h2>{_counts(records)}{_summary_lists(records, ids)}{_top()}</section>"
+        f"{_design_summary_section(records, params)}"
         f"<section id='claims'><h2>Claims by section of the paper</h2>"
-        f"<fieldset id='status-filter' hidden><legend>Show claims with status</legend>{boxes}"
+        f"<fieldset id='status-filter' hidden><legend>Show claims</legend>"
+        f"<label for='search-box'>containing the words</label> "
+        f"<input type='search' id='search-box' placeholder='e.g. sigma, 47, saturated'><br>{boxes}"
         f" <span id='filter-count' aria-live='polite'></span></fieldset>{''.join(body)}</section>"
-        f"<section id='figures'><h2>Figures</h2>{_figures(figures, claims_of)}</section>"
-        f"<section id='provenance'><h2>Provenance</h2>{_provenance(params, provenance)}</section>"
+        f"{_equation_index(records)}"
+        f"<section id='figures'><h2>Figures</h2>{_figures(figures, claims_of)}{_top()}</section>"
+        f"<section id='provenance'><h2>Provenance</h2>{_provenance(params, provenance)}{_top()}</section>"
         f"</main><script>{SCRIPT}</script></body></html>\n")

@@ -13,7 +13,10 @@ from claims.model.eq62_lyapunov import P_PRINTED, _matrix, a_pvc
 def _verdict(steps, finding_ok, corrected=None):
     failed = [s for s in steps if not s.holds]
     status = Status.HOLDS if not failed else (Status.CORRECTED if corrected else Status.REFUTED)
-    finding = finding_ok if not failed else "; ".join(f"{s.label}: {s.detail}" for s in failed)
+    # a failed step in words: what was computed, and which statement of the proof it breaks
+    finding = finding_ok if not failed else "; ".join(
+        f"{s.detail.split(chr(10))[0]}, so the step of ({'), ('.join(s.equations)}) fails: {s.statement}"
+        for s in failed)
     evidence = {"steps": [{"label": s.label, "equations": list(s.equations), "statement": s.statement,
                            "holds": s.holds, "method": s.method, "detail": s.detail} for s in steps]}
     if corrected:
