@@ -31,11 +31,12 @@ class Build:
 
 
 # a fixed salt for the SVG element ids and no date: a rebuild is byte-identical
-SVG_RC = {"svg.hashsalt": "uuv-diving-report", "svg.fonttype": "path"}
+SVG_RC = {"svg.hashsalt": "uuv-diving-report", "svg.fonttype": "none"}   # text as text: searchable, selectable
 
 
 def figure_bytes(fig) -> bytes:
-    """The figure as SVG (text as paths, so it looks the same without the fonts); artists
+    """The figure as SVG (text as SVG text, searchable and selectable; a browser without
+    the font substitutes a sans-serif); artists
     marked rasterized (dense filled contours) are embedded at 200 dpi."""
     buf = io.BytesIO()
     with matplotlib.rc_context(SVG_RC):

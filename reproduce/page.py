@@ -267,17 +267,19 @@ def _figures(figures, claims_of) -> str:
 
 def _provenance(params, prov) -> str:
     modified = {True: "yes", False: "no", None: "unknown"}[prov["source_modified"]]
-    versions = "".join(f"<tr><th scope='row'>{esc(k)}</th><td>{esc(v)}</td></tr>"
-                       for k, v in prov["packages"].items())
+    lock = prov["lock"]
+    match = {True: "the installed versions match it", None: "no lock file was found",
+             False: "the installed versions differ from it: " + ", ".join(lock.get("mismatched", []))}[
+        lock["installed_match"]]
     seeds = "".join(f"<li><code>{esc(str(k))}</code>: {esc(str(v))}</li>" for k, v in prov["seeds"].items())
     rebuild = "".join(f"<li><pre>{esc(c)}</pre></li>" for c in prov.get("rebuild", []))
     return (f"<dl><dt>Source commit</dt><dd><code>{esc(prov['source_commit'])}</code> "
             f"(source modified since: {modified})</dd>"
             f"<dt>Parameters sha256 (of their canonical JSON)</dt><dd><code>{esc(prov['parameters_sha256'])}</code></dd>"
             f"<dt>Seeds</dt><dd><ul>{seeds}</ul></dd>"
-            f"<dt>Rebuild this page</dt><dd><ol>{rebuild}</ol></dd></dl>"
-            f"<div class='scroll'><table><caption>Package versions</caption><thead><tr><th scope='col'>"
-            f"package</th><th scope='col'>version</th></tr></thead><tbody>{versions}</tbody></table></div>"
+            f"<dt>Rebuild this page</dt><dd><ol>{rebuild}</ol></dd>"
+            f"<dt>Environment</dt><dd>Python {esc(prov['python'])}; every package pinned by "
+            f"<code>{esc(lock['file'])}</code> (sha256 <code>{esc(str(lock['sha256']))}</code>); {esc(match)}</dd></dl>"
             f"<details><summary>Parameters (TOML)</summary><pre>{esc(toml_text(params.to_dict()))}</pre></details>")
 
 

@@ -153,7 +153,10 @@ def equation_index_md(records) -> list[str]:
 def provenance_md(params, provenance) -> list[str]:
     """Provenance; the lines that change with the commit or the machine sit between the
     volatile markers (the committed report is compared to a fresh build without them)."""
-    versions = ", ".join(f"{k} {v}" for k, v in provenance["packages"].items())
+    lock = provenance["lock"]
+    match = {True: "installed versions match it", False: "installed versions differ from it: "
+             + ", ".join(lock.get("mismatched", [])), None: "no lock file found"}[lock["installed_match"]]
+    versions = f"Python {provenance['python']}, packages pinned by `{lock['file']}` ({match})"
     modified = {True: "yes", False: "no", None: "unknown"}[provenance["source_modified"]]
     rebuild = provenance.get("rebuild", [])
     return ["## Provenance", "", VOLATILE_START,

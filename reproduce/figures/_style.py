@@ -21,3 +21,25 @@ def letter(axes) -> None:
     """Panel letters (a), (b), ... in the top-left corner of each axes, outside the plot."""
     for k, ax in enumerate(axes):
         ax.set_title(f"({chr(ord('a') + k)})", loc="left", fontweight="bold")
+
+
+def log_ticks(ax, axis: str, values, most: int = 6) -> None:
+    """Major ticks of a log axis on a 1-2-5 sequence inside the data's range, at most `most`
+    of them, labelled in plain numbers; minor ticks unlabelled (their labels overlap)."""
+    import numpy as np
+    from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
+    v = np.asarray(values, float)
+    v = v[np.isfinite(v) & (v > 0)]
+    if not v.size:
+        return
+    lo, hi = np.floor(np.log10(v.min())), np.ceil(np.log10(v.max()))
+    for subs in ((1, 2, 5), (1, 3), (1,)):
+        ticks = [m * 10.0 ** e for e in np.arange(lo, hi + 1) for m in subs
+                 if v.min() / 1.0001 <= m * 10.0 ** e <= v.max() * 1.0001]
+        if len(ticks) <= most:
+            break
+    ticks = ticks if len(ticks) >= 2 else [v.min(), v.max()]
+    target = ax.xaxis if axis == "x" else ax.yaxis
+    target.set_major_locator(FixedLocator(ticks))
+    target.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
+    target.set_minor_formatter(NullFormatter())

@@ -12,6 +12,7 @@ from claims.practice import practice_nonlinear as PN
 from reproduce.figures import figure
 
 from reproduce.figures._style import OKABE_ITO as _PALETTE
+from reproduce.figures._style import log_ticks
 
 # Okabe-Ito by name (the house palette of reproduce.figures._style)
 OKABE_ITO = dict(zip(("blue", "vermillion", "green", "purple", "orange", "sky"), _PALETTE),
@@ -21,11 +22,22 @@ CONTROLLER_COLOURS = {"(21)": OKABE_ITO["vermillion"], "linear": OKABE_ITO["oran
 
 
 def _tracks_or_fails(ax, values, tracked, tail, tolerance):
-    """Tail error where a run tracks, a cross (drawn above the tolerance) where it fails."""
+    """Tail error where a run tracks; where it fails, a cross at its tail error if it has one
+    (it stayed in the domain above the tolerance) and a tick on the k axis, at its k, if it
+    left the domain (no tail to draw: no height is invented)."""
+    tail = np.asarray(tail, float)
     ax.semilogy(values[tracked], tail[tracked], "o", color=OKABE_ITO["blue"], label="tracks")
-    ax.semilogy(values[~tracked], np.full((~tracked).sum(), 3 * tolerance), "x",
-                color=OKABE_ITO["vermillion"], ms=9, label="fails")
+    above = ~tracked & np.isfinite(tail) & (tail > 0)
+    if above.any():
+        ax.semilogy(values[above], tail[above], "x", color=OKABE_ITO["vermillion"], ms=9,
+                    label="fails (tail above tolerance)")
+    left = ~tracked & ~above
+    if left.any():
+        ax.plot(values[left], np.zeros(left.sum()), "|", color=OKABE_ITO["vermillion"], ms=14, mew=2,
+                transform=ax.get_xaxis_transform(), clip_on=False, label="fails (left the domain)")
+    ax.axhline(tolerance, ls="-.", color=OKABE_ITO["black"], lw=0.6, label="tolerance")
     ax.set_ylabel("tail max |e1| [m]")
+    return int(above.sum()), int(left.sum())
 
 
 @figure("practice_region_maps", caption="Starts from which (21) tracks (blue) or fails (grey) over 30 s: "
@@ -77,7 +89,7 @@ def sigma_tradeoff(ctx) -> Figure:
     axes[2].set_title("(c) region (saturated)")
     end = PN.n2_end(ctx)
     for ax in axes:
-        ax.set_xlabel("sigma [-]")
+        ax.set_xlabel("σ [s]")
         if end is not None and end < s.max():
             ax.axvspan(end, s.max(), color=OKABE_ITO["yellow"], alpha=0.4, lw=0, label="N2 <= 0")
             ax.axvline(end, color=OKABE_ITO["black"], lw=0.6)
@@ -98,12 +110,20 @@ def gain_ratio(ctx) -> Figure:
     from claims.practice._practice_common import model
     fig = Figure(figsize=(6, 3.6))
     ax = fig.add_subplot(1, 1, 1)
-    _tracks_or_fails(ax, sweep.values, sweep.tracked, sweep.tail, ctx.params.practice.track_tol)
-    ax.axvline(float(PL.margin_21(ctx).lower), ls="--", color=OKABE_ITO["black"], label="linear threshold")
-    ax.axvline(float(physics_coefficients(ctx.params).k / model(ctx).k), ls=":", color=OKABE_ITO["purple"],
-               label="(60) physics")
+    above, left = _tracks_or_fails(ax, sweep.values, sweep.tracked, sweep.tail, ctx.params.practice.track_tol)
+    threshold = float(PL.margin_21(ctx).lower)
+    physics = float(physics_coefficients(ctx.params).k / model(ctx).k)
+    ax.axvline(threshold, ls="--", color=OKABE_ITO["black"], label="linear threshold")
+    ax.axvline(physics, ls=":", color=OKABE_ITO["purple"], label="(60) physics")
     ax.set_xscale("log")
-    ax.set_xlabel("k = k_true / k_model [-]")
+    log_ticks(ax, "x", np.append(sweep.values, physics))
+    ax.set_xlabel("k = k_true / k_model (dimensionless)")
+    fig.alt_text = (f"Tail depth error in metres (log scale, vertical) against the input-gain ratio "
+                    f"k = true/model (log scale, horizontal): {int(sweep.tracked.sum())} dots where the "
+                    f"loop tracks, {above} crosses where it stays in the domain but misses the tolerance, "
+                    f"{left} ticks on the k axis where it leaves the domain. Dashed: the linear "
+                    f"threshold k = {threshold:.4g}; dotted: the ratio {physics:.4g} that (60)'s physical "
+                    f"values imply.")
     ax.set_title("(21) under an input-gain error")
     ax.legend(fontsize=7)
     fig.tight_layout()
@@ -123,14 +143,16 @@ def noise(ctx) -> Figure:
     ax.loglog(s.values, np.degrees(s.peak), "s-", color=OKABE_ITO["vermillion"], label="peak command")
     ax.axhline(ctx.params.simulation.actuator_limit_deg, ls="--", color=OKABE_ITO["black"], lw=0.8,
                label="actuator limit")
-    ax.set_xlabel("noise level [x noise_std]")
+    ax.set_xlabel("noise level [× noise_std]")
+    log_ticks(ax, "x", s.values)
     ax.set_ylabel("stern plane [deg]")
     ax.set_title("(a) command")
     ax.legend(fontsize=7)
     ax2 = fig.add_subplot(1, 2, 2)
     ax2.loglog(s.values, s.tail, "o-", color=OKABE_ITO["green"])
     ax2.axhline(ctx.params.practice.track_tol, ls="--", color=OKABE_ITO["black"], lw=0.8, label="track_tol")
-    ax2.set_xlabel("noise level [x noise_std]")
+    ax2.set_xlabel("noise level [× noise_std]")
+    log_ticks(ax2, "x", s.values)
     ax2.set_ylabel("tail max |e1| [m]")
     ax2.set_title("(b) tail error")
     ax2.legend(fontsize=7)
@@ -152,7 +174,7 @@ def sampling(ctx) -> Figure:
     ax.plot([c for c, _ in curve], [r.ts if r.verified else np.nan for _, r in curve], "o-",
             color=OKABE_ITO["blue"], label="critical Ts")
     ax.plot([c for c, _ in curve], [c for c, _ in curve], ":", color=OKABE_ITO["black"], label="Ts = sigma")
-    ax.set_xlabel("sigma [-]")
+    ax.set_xlabel("σ [s]")
     ax.set_ylabel("critical Ts [s]")
     ax.set_title("(a) linearised loop")
     ax.legend(fontsize=7)

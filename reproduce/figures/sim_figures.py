@@ -88,16 +88,29 @@ def panels(ctx) -> Figure:
     ax = fig.add_subplot(1, 3, 3)
     axes.append(ax)
     sup = np.maximum.accumulate(np.abs(tr.theta[0]))
+    crossings = {}
     for k, style in zip(rd, ("-", ":")):
         v, _ = tr.lyapunov(k.P, k.delta)
         beta = float(k.N2[0] / k.omega2[0])
         bound = v[0, 0] * np.exp(-beta * tr.times) + float(k.omega2[0] / (2 * k.N2[0])) * sup**2
+        over = np.flatnonzero(v[0] > bound * (1 + 1e-9))
+        crossings[k.label] = float(tr.times[over[0]]) if over.size else None
         line, = ax.semilogy(tr.times, np.maximum(v[0], FLOOR), style, lw=0.8, label=f"V ({k.label} P)")
         ax.semilogy(tr.times, np.maximum(bound, FLOOR), "--", color=line.get_color(), lw=0.8,
                     label=f"(46) ({k.label})")
     ax.set_xlabel("t [s]")
-    ax.set_ylabel("V [m²] (log scale)")
+    ax.set_ylabel("V = σδ ēᵀPē [m²·s] (log scale)")
     ax.set_title("V against (46)", loc="right")
+    pitch = float(np.degrees(np.max(np.abs(tr.x[0, :, 1]))))
+    settle = np.flatnonzero(np.abs(np.degrees(tr.u[0])) > ctx.params.simulation.actuator_limit_deg)
+    v_words = "; ".join(
+        f"with the {label} P, V {'crosses its bound (46) at t = %.3g s' % t if t is not None else 'stays below its bound (46) on this run'}"
+        for label, t in crossings.items())
+    fig.alt_text = (f"Three line plots of the Figure 5 run against time. (a) The pitch angle, at most "
+                    f"{pitch:.0f} degrees in magnitude. (b) The stern-plane angle, {np.degrees(tr.u[0, 0]):.0f} "
+                    f"degrees at t = 0, outside the ±{ctx.params.simulation.actuator_limit_deg:g} degree limit "
+                    f"until t = {float(tr.times[settle[-1]]) if settle.size else 0:.2g} s. (c) V(t) on a log "
+                    f"scale against the bound (46): {v_words}.")
     ax.legend(fontsize=7)
     letter(axes)
     fig.tight_layout()

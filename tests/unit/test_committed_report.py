@@ -36,12 +36,25 @@ def test_committed_figures_match_a_fresh_build(fresh_report):
     assert sorted(_figures(DEFAULT_OUT)) == sorted(_figures(fresh_report.layout.out))
 
 
-def test_committed_figures_are_byte_identical_with_the_same_packages(fresh_report):
-    committed = json.loads((DEFAULT_OUT / "claims.json").read_text())["provenance"]["packages"]
-    fresh = json.loads(fresh_report.layout.claims_json.read_text())["provenance"]["packages"]
-    if committed != fresh:
-        pytest.skip("other package versions draw other bytes; the names are checked above")
+def _lock(path):
+    return json.loads(path.read_text())["provenance"]["lock"]
+
+
+def test_the_committed_report_was_built_with_the_lock_file(fresh_report):
+    committed = _lock(DEFAULT_OUT / "claims.json")
+    assert (committed["sha256"], committed["installed_match"]) == (_lock(fresh_report.layout.claims_json)["sha256"], True)
+
+
+def test_committed_figures_are_byte_identical_when_installed_from_the_lock(fresh_report):
+    if not _lock(fresh_report.layout.claims_json)["installed_match"]:
+        pytest.skip("this environment was not installed from constraints.txt: other packages draw other bytes")
     assert _figures(DEFAULT_OUT) == _figures(fresh_report.layout.out)
+
+
+def test_committed_page_matches_a_fresh_build_apart_from_the_commit(fresh_report):
+    commit = re.compile(r"[0-9a-f]{40}")
+    assert commit.sub("", (DEFAULT_OUT / "index.html").read_text()) == \
+        commit.sub("", fresh_report.layout.index_html.read_text())
 
 
 def test_committed_report_carries_the_marker_a_fresh_build_writes(fresh_report):
