@@ -304,3 +304,23 @@ def span(lo, hi, sig: int = 3, unit: str = "") -> str:
         return f"only {num(lo, sig, unit=unit)}"
     a, b = pair(lo, hi, sig)
     return f"{a}..{b} {unit}" if unit else f"{a}..{b}"
+
+
+# What no rendered sentence may contain (tests/unit/test_prose_patterns.py runs every record
+# against it, tests/browser the rendered page): computer-algebra output, 16-digit integers,
+# a single value in list brackets, interval brackets for a two-point set, a starred name or a
+# flag typographically rewritten, a dash for a missing value, an empty set as [0, 0], Python
+# None/NaN/inf and Python list reprs.
+NEVER_PRINTED = {
+    "sympy set": r"ImageSet|Lambda\(|Union\(|Interval(\.\w+)?\(|FiniteSet|EmptySet|Integers\b|Reals\b",
+    "sympy Abs": r"\bAbs\(",
+    "long integer": r"(?<![\w.])\d{16,}",
+    "one-element brackets with a unit": r"\[[−\-]?\d[\d.]*\] ?(s|m|deg|°)\b",
+    "interval brackets for a two-point set": r"\[[−\-]?π/2, π/2\] \(mod",
+    "a star turned into a dot after a name": r"[A-Za-z]·(?=[\s,;)]|$)",
+    "a flag turned into minus signs": r"−−[a-z]",
+    "a dash for a missing value": r"(?:RMS|peak|tail) [−\-] (?:deg|m\b)",
+    "an empty set as [0, 0] or 0..0": r"\[0, 0\]|(?<![\d.])0\.\.0 ",
+    "Python None/NaN/inf": r"\bNone\b|\bnan\b|\bNaN\b|(?<![\w∞])inf\b",
+    "a Python list of strings": r"\['[^']*'",
+}

@@ -76,7 +76,7 @@ def gain_ratio(ctx):
     return Verdict(
         status, recomputed={"lower": float(g.lower), "upper": None if g.upper == sp.oo else float(g.upper)},
         finding=(f"the linearised loop is stable iff k = k_true/k_model lies in ({float(g.lower):.6g}, "
-                 f"{upper}) (exact: {fmt.math_set(g.stable)}); an input gain {100 * (1 - float(g.lower)):.3g}% "
+                 f"{upper}) (its exact endpoints in claims.json); an input gain {100 * (1 - float(g.lower)):.3g}% "
                  "below the model's already destabilises it" if nominal else
                  f"the nominal loop (k = 1) is not stable; stable set {fmt.math_set(g.stable)}"),
         evidence={"hurwitz_minors_in_k": [str(m) for m in g.minors],

@@ -92,3 +92,72 @@ def test_without_javascript_every_claim_shows_and_the_filter_is_absent(no_js, fr
       [...document.querySelectorAll('article.claim')].filter(a => a.offsetParent !== null).length,
       document.getElementById('status-filter').offsetParent === null];""")
     assert shown == [len(fresh_report.records), True]
+
+
+# --- the reader's surface: key findings, titles, search, equation index, figures, prose ---
+
+def test_key_findings_come_first_and_link_their_claims(desktop):
+    first, links = desktop.execute_script("""
+      const main = document.querySelector('main');
+      const k = document.getElementById('key-findings');
+      return [main.firstElementChild === k,
+              [...k.querySelectorAll('li')].map(li => !!li.querySelector('a[href^="#"]'))];""")
+    assert (first, 5 <= len(links) <= 8, all(links)) == (True, True, True)
+
+
+def test_every_claim_is_headed_by_a_title_beside_its_id(desktop):
+    bad = desktop.execute_script("""return [...document.querySelectorAll('article.claim')]
+      .filter(a => { const h = a.querySelector('h4');
+                     return !h.querySelector('.title-id code') || h.textContent.trim().startsWith(a.id); })
+      .map(a => a.id);""")
+    assert bad == []
+
+
+def _shown_ids(driver):
+    return driver.execute_script("""return [...document.querySelectorAll('article.claim')]
+      .filter(a => !a.hidden).map(a => a.id);""")
+
+
+def test_search_filters_claims_by_their_text(desktop):
+    box = desktop.find_element("css selector", "#search-box")
+    box.send_keys("Macvicar-Whelan")
+    shown = _shown_ids(desktop)
+    box.clear()
+    box.send_keys(" ")   # an input event with an empty query shows every claim again
+    assert ("fuzzy-table1-macvicar-whelan" in shown, len(shown) < 10,
+            len(_shown_ids(desktop)) > 50) == (True, True, True)
+
+
+def test_a_link_to_a_filtered_claim_reveals_it(desktop):
+    box = desktop.find_element("css selector", "#status-filter input[value='holds']")
+    box.click()                        # hide every claim that holds, hurwitz-62 among them
+    hidden = desktop.execute_script("return document.getElementById('hurwitz-62').hidden")
+    desktop.execute_script("document.querySelector('#equations a[href=\"#hurwitz-62\"]').click()")
+    revealed = not desktop.execute_script("return document.getElementById('hurwitz-62').hidden")
+    if not box.is_selected():
+        box.click()
+    assert (hidden, revealed) == (True, True)
+
+
+def test_the_equation_index_lists_every_equation_and_links_its_claims(desktop):
+    rows = desktop.execute_script("""return Object.fromEntries([...document.querySelectorAll(
+      '#equations tbody tr')].map(r => [r.cells[0].textContent,
+      [...r.querySelectorAll('a')].map(a => a.getAttribute('href').slice(1))]));""")
+    assert ("(47)" in rows, "sim-47-pointwise" in rows["(47)"], "hurwitz-62" in rows["(62)"]) == \
+        (True, True, True)
+
+
+def test_figures_fit_the_phone_viewport(phone, screenshots):
+    phone.execute_script("document.getElementById('figures').scrollIntoView()")
+    phone.save_screenshot(str(screenshots / "report-phone-figures.png"))
+    too_wide = phone.execute_script("""return [...document.querySelectorAll('figure img')]
+      .filter(i => i.getBoundingClientRect().right > window.innerWidth + 1).map(i => i.src);""")
+    assert too_wide == []
+
+
+def test_the_rendered_page_prints_no_mangled_pattern(desktop):
+    import re
+    from claims._format import NEVER_PRINTED as PATTERNS
+    text = desktop.execute_script("return document.querySelector('main').innerText")
+    found = {name: m.group() for name, p in PATTERNS.items() if (m := re.search(p, text))}
+    assert found == {}

@@ -17,19 +17,7 @@ from reproduce.compare import CHEAP_PACKAGES
 
 FIXTURES = Path(__file__).parents[1] / "fixtures" / "audits"
 
-PATTERNS = {
-    "sympy set": r"ImageSet|Lambda\(|Union\(|Interval(\.\w+)?\(|FiniteSet|EmptySet|Integers\b|Reals\b",
-    "sympy Abs": r"\bAbs\(",
-    "long integer": r"(?<![\w.])\d{16,}",
-    "one-element brackets with a unit": r"\[[−\-]?\d[\d.]*\] ?(s|m|deg|°)\b",
-    "interval brackets for a two-point set": r"\[[−\-]?π/2, π/2\] \(mod",
-    "a star turned into a dot after a name": r"[A-Za-z]·(?=[\s,;)]|$)",
-    "a flag turned into minus signs": r"−−[a-z]",
-    "a dash for a missing value": r"(?:RMS|peak|tail) [−\-] (?:deg|m\b)",
-    "an empty set as [0, 0] or 0..0": r"\[0, 0\]|(?<![\d.])0\.\.0 ",
-    "Python None/NaN/inf": r"\bNone\b|\bnan\b|\bNaN\b|(?<![\w∞])inf\b",
-    "a Python list of strings": r"\['[^']*'",
-}
+from claims._format import NEVER_PRINTED as PATTERNS
 
 
 def _records_on(path):
