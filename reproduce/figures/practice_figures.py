@@ -154,6 +154,7 @@ def noise(ctx) -> Figure:
     ax2.set_xlabel("noise level [× noise_std]")
     log_ticks(ax2, "x", s.values)
     ax2.set_ylabel("tail max |e1| [m]")
+    log_ticks(ax2, "y", np.append(s.tail, ctx.params.practice.track_tol))
     ax2.set_title("(b) tail error")
     ax2.legend(fontsize=7)
     fig.tight_layout()
