@@ -105,5 +105,6 @@ def title(claim_id: str) -> str | None:
         return TITLES[claim_id]
     m = _SYSTEM.fullmatch(claim_id)
     if m:
-        return f"{m['system'].replace('_', '-')} system: {SYSTEM_TITLES[m['topic']]}"
+        name = m["system"].replace("_", "-")
+        return f"{name[:1].upper()}{name[1:]} system: {SYSTEM_TITLES[m['topic']]}"
     return None

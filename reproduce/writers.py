@@ -118,7 +118,7 @@ def claim_md(r, figures_of, ids) -> list[str]:
     if grid:
         parts += _grid_md(grid)
     elif outline.printed_is_a_reference(r):
-        parts.append(f"- **Printed in the paper:** no value: the claim is the step {r.printed} itself")
+        parts.append(f"- **Printed in the paper:** no value: the claim is the step {unicode(r.printed)} itself")
     else:
         parts += _field("Printed in the paper", E.tree(r.printed), ids)
     parts += _field("Recomputed", E.tree(r.recomputed), ids)
