@@ -119,9 +119,9 @@ def gain_ratio(ctx) -> Figure:
     log_ticks(ax, "x", np.append(sweep.values, physics))
     ax.set_xlabel("k = k_true / k_model (dimensionless)")
     fig.alt_text = (f"Tail depth error in metres (log scale, vertical) against the input-gain ratio "
-                    f"k = true/model (log scale, horizontal): {int(sweep.tracked.sum())} dots where the "
-                    f"loop tracks, {above} crosses where it stays in the domain but misses the tolerance, "
-                    f"{left} ticks on the k axis where it leaves the domain. Dashed: the linear "
+                    f"k = true/model (log scale, horizontal): dots where the loop tracks "
+                    f"({int(sweep.tracked.sum())}), crosses where it stays in the domain but misses the "
+                    f"tolerance ({above}), ticks on the k axis where it leaves the domain ({left}). Dashed: the linear "
                     f"threshold k = {threshold:.4g}; dotted: the ratio {physics:.4g} that (60)'s physical "
                     f"values imply.")
     ax.set_title("(21) under an input-gain error")
