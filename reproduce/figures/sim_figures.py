@@ -104,7 +104,7 @@ def panels(ctx) -> Figure:
     pitch = float(np.degrees(np.max(np.abs(tr.x[0, :, 1]))))
     settle = np.flatnonzero(np.abs(np.degrees(tr.u[0])) > ctx.params.simulation.actuator_limit_deg)
     v_words = "; ".join(
-        f"with the {label}'s P, V {'crosses its bound (46) at t = %.3g s' % t if t is not None else 'stays below its bound (46) on this run'}"
+        f"with the {label + chr(39) + 's' if label == 'suite' else label} P, V {'crosses its bound (46) at t = %.3g s' % t if t is not None else 'stays below its bound (46) on this run'}"
         for label, t in crossings.items())
     fig.alt_text = (f"Three line plots of the Figure 5 run against time. (a) The pitch angle, at most "
                     f"{pitch:.0f} degrees in magnitude. (b) The stern-plane angle, {np.degrees(tr.u[0, 0]):.0f} "
