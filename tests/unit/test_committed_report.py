@@ -48,7 +48,8 @@ def test_the_committed_report_was_built_with_the_lock_file(fresh_report):
 def test_committed_figures_are_byte_identical_when_installed_from_the_lock(fresh_report):
     if not _lock(fresh_report.layout.claims_json)["installed_match"]:
         pytest.skip("this environment was not installed from constraints.txt: other packages draw other bytes")
-    assert _figures(DEFAULT_OUT) == _figures(fresh_report.layout.out)
+    committed, fresh = _figures(DEFAULT_OUT), _figures(fresh_report.layout.out)
+    assert sorted(n for n in committed if committed[n] != fresh.get(n)) == []   # names, not bytes: a diff of SVG bytes is slow to print
 
 
 def test_committed_page_matches_a_fresh_build_apart_from_the_commit(fresh_report):
