@@ -53,9 +53,11 @@ def test_committed_figures_are_byte_identical_when_installed_from_the_lock(fresh
 
 
 def test_committed_page_matches_a_fresh_build_apart_from_the_commit(fresh_report):
+    import hashlib
     commit = re.compile(r"[0-9a-f]{40}")
-    assert commit.sub("", (DEFAULT_OUT / "index.html").read_text()) == \
-        commit.sub("", fresh_report.layout.index_html.read_text())
+    digest = [hashlib.sha256(commit.sub("", p.read_text()).encode()).hexdigest()
+              for p in (DEFAULT_OUT / "index.html", fresh_report.layout.index_html)]
+    assert digest[0] == digest[1]   # digests: a diff of the one-line page takes minutes to print
 
 
 def test_committed_report_carries_the_marker_a_fresh_build_writes(fresh_report):
