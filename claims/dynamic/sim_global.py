@@ -196,7 +196,7 @@ def global_solvable(ctx):
                   "level_starts_tracked": tracked.to_json(),
                   "level_starts_in_domain": domain.to_json(),
                   "depth_error_limits_m": "the component of the tracked set that contains 0 "
-                                          "(None when 0 itself does not track)",
+                                          "(none when 0 itself does not track)",
                   "hypothesis": "tests/property/test_level_starts.py checks these sets against an "
                                 "independent solve_ivp loop (tests/oracle/brute.py)",
                   "domain_exit_rule": "stop when |cos x2| < cos_min or cos x2 changes sign in a step",

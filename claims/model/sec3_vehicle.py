@@ -93,7 +93,7 @@ def pitch(ctx):
         evidence={"domain": "|x2| < pi/2 (u_d = -23.889 cos x2 != 0)",
                   "level_starts": starts.to_json(),
                   "depth_offset_threshold_m": "the upper edge of the component containing 0 "
-                                              "(None when 0 is not in the set)",
+                                              "(none when 0 is not in the set)",
                   "threshold_method": "linear closed loop (34b), theta = 0, from X0 = (z0, 0, 0): "
                                       "the z0 with |xi2(t; z0)| < |c| on a 1e-3 s grid on [0, 30] s, "
                                       "by analysis.startset.start_set (scan and bisection); xi2 is "
