@@ -11,6 +11,7 @@ from analysis.practice.lqr import RICCATI_TOL
 from analysis.simulation import core as S
 from analysis.startset import start_set
 from claims import Status, Verdict, claim
+from claims import _format as fmt
 from claims._format import union
 from claims.practice._practice_common import NAMES, gains, k21, k_linear, lqr_design, model
 from claims.practice.practice_linear import critical
@@ -121,8 +122,8 @@ def baseline_table(ctx):
     line = "; ".join(f"{n}: {'tracks' if r['tracks_task'] else 'fails'}"
                      + (f" (tail {r['tail_error_m']:.2g} m)" if r["tracks_task"] else "")
                      + f", peak {r['peak_command_deg']:.3g} deg, RMS "
-                     + ("-" if r["rms_command_deg"] is None else f"{r['rms_command_deg']:.3g}")
-                     + f" deg, level starts {union(r['level_region_m'], unit='m')}, "
+                     + (fmt.NA if r["rms_command_deg"] is None else f"{r['rms_command_deg']:.3g} deg")
+                     + f", level starts {union(r['level_region_m'], unit='m')}, "
                      f"Ts* {r['critical_ts_s']:.3g} s, "
                      f"k > {r['gain_ratio_lower']:.3g}" for n, r in rows.items())
     return Verdict(
@@ -130,7 +131,7 @@ def baseline_table(ctx):
         finding=line,
         evidence={"table": rows, "where_21_is_worse": worse,
                   "linear_controller_gain_equals_linearised_21": same,
-                  "columns": {"tail_error_m": "max |e1| over t >= 20 s from Fig. 5's start (None: not tracked)",
+                  "columns": {"tail_error_m": "max |e1| over t >= 20 s from Fig. 5's start (none: not tracked)",
                               "peak/rms_command_deg": "command peak; applied-angle RMS over the tail",
                               "level_region_m": f"the set of level starts tracked (tolerance "
                                                 f"{ctx.params.practice.track_tol:g} m, pitch inside +-90 deg): "

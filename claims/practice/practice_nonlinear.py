@@ -355,7 +355,7 @@ def sampled(ctx):
     return Verdict(
         Status.HOLDS if ok else Status.REFUTED, recomputed=rows,
         finding=(f"linear critical Ts = {ts:.4g} s; the nonlinear task tracks up to Ts = {last} s "
-                 + (f"but fails at {fails} s, below it: the transient's large commands need a margin the "
+                 + (f"but fails at Ts = {fmt.choice(fails, unit='s')}, below it: the transient's large commands need a margin the "
                     "linear test does not see" if fails else "and every period below the critical one tracks")),
         evidence={"rows": rows, "linear_critical_ts": ts, "rerun": "reproduce claim practice-sampled-nonlinear"},
         figures=("practice_ts",))

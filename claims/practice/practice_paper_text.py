@@ -125,7 +125,7 @@ def backstepping(ctx, system=None):
         status, recomputed={"strict_feedback_in_(z, sin theta, q)": sf.ok,
                             "strict_feedback_in_(z, theta, q)": literal.ok},
         finding=(f"on |x2| < pi/2 (the domain (21) needs too) (61) is strict-feedback in (x1, sin x2, x3): "
-                 f"couplings {[str(c) for c in sf.couplings]}, none vanishing there; in (x1, x2, x3) it is "
+                 f"couplings {fmt.plain_list(sf.couplings)}, none vanishing there; in (x1, x2, x3) it is "
                  f"pure-feedback ({literal.failure})" if sf.ok else
                  f"not strict-feedback in (x1, sin x2, x3): {sf.failure}"),
         evidence={"coordinates": "z1 = x1, z2 = sin x2, z3 = x3 (a diffeomorphism of |x2| < pi/2)",
