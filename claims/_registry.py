@@ -79,6 +79,11 @@ class Claim:
     module: str = ""
     kind: Kind = Kind.PAPER
     where: str = ""   # where the paper states it (derived from the equations unless given)
+    render: Callable[["Context"], str] | None = None   # the statement for the active parameters
+
+    def statement_for(self, ctx: "Context") -> str:
+        """The statement rendered from ctx's parameters (the static text when none is given)."""
+        return self.render(ctx) if self.render is not None else self.statement
 
 
 @dataclass(frozen=True)
@@ -174,9 +179,11 @@ _CLAIMS: dict[str, Claim] = {}
 
 
 def claim(*, id: str, equations: tuple[str, ...] | list[str], statement: str, printed: Any,
-          expect: str | None = None, kind: str = "paper", where: str | None = None):
+          expect: str | None = None, kind: str = "paper", where: str | None = None,
+          render: Callable[[Context], str] | None = None):
     """Register the decorated function `check(ctx) -> Verdict` as a claim (kind: see Kind;
-    where: the place in the paper, derived from the equations unless given)."""
+    where: the place in the paper, derived from the equations unless given; render(ctx):
+    the statement for the active parameters, `statement` being the paper's text)."""
     def register(check: Callable[[Context], Verdict]) -> Callable[[Context], Verdict]:
         if id in _CLAIMS and _CLAIMS[id].module != check.__module__:
             raise ClaimError(f"claim id {id!r} defined twice")
@@ -185,7 +192,8 @@ def claim(*, id: str, equations: tuple[str, ...] | list[str], statement: str, pr
                             expect=Status(expect) if expect else None,
                             module=check.__module__, kind=Kind(kind),
                             where=where if where is not None else
-                            "" if kind == Kind.FINDING.value else where_in_paper(equations))
+                            "" if kind == Kind.FINDING.value else where_in_paper(equations),
+                            render=render)
         return check
     return register
 
@@ -234,18 +242,18 @@ def run(c: Claim, ctx: Context, *, contain: bool = False) -> Record:
     try:
         return ctx.memo(f"record:{c.id}", lambda: _evaluate(c, ctx))
     except Inapplicable as exc:
-        return _inconclusive(c, f"not applicable: {exc}", not_applicable={
+        return _inconclusive(c, ctx, f"not applicable: {exc}", not_applicable={
             "reason": str(exc), "failing_hypotheses": exc.hypotheses})
     except Exception as exc:
         if not contain:
             raise
         first = str(exc).splitlines()[0] if str(exc) else ""
-        return _inconclusive(c, "the check could not be evaluated for these parameters: "
+        return _inconclusive(c, ctx, "the check could not be evaluated for these parameters: "
                                 f"{type(exc).__name__}: {first}", error=type(exc).__name__)
 
 
-def _inconclusive(c: Claim, finding: str, **evidence) -> Record:
-    return Record(id=c.id, equations=c.equations, statement=c.statement, printed=c.printed,
+def _inconclusive(c: Claim, ctx: Context, finding: str, **evidence) -> Record:
+    return Record(id=c.id, equations=c.equations, statement=c.statement_for(ctx), printed=c.printed,
                   recomputed=None, status=Status.INCONCLUSIVE, evidence={"finding": finding, **evidence},
                   kind=c.kind, where=c.where)
 
@@ -271,7 +279,7 @@ def _evaluate(c: Claim, ctx: Context) -> Record:
     evidence = {"finding": verdict.finding, **verdict.evidence}
     if verdict.figures:
         evidence["figures"] = list(verdict.figures)
-    record = Record(id=c.id, equations=c.equations, statement=c.statement, printed=c.printed,
+    record = Record(id=c.id, equations=c.equations, statement=c.statement_for(ctx), printed=c.printed,
                     recomputed=verdict.recomputed, status=status, evidence=evidence, kind=c.kind,
                     where=c.where)
     try:

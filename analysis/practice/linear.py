@@ -201,10 +201,12 @@ def character(plant_co: Coefficients, k_row: sp.Matrix) -> Character:
 
 @dataclass(frozen=True)
 class NoiseGain:
-    """The controller's gain from measurement errors to the stern-plane command at x = 0.
+    """The controller's instantaneous gain from measurement errors to the stern-plane
+    command at x = 0: u = -K (x + n) passes a measurement error n to the fin at once with
+    gain -K, the limit of the closed-loop transfer at high frequency. Closed-loop, the
+    depth error's transfer is 0 at DC and peaks above -K[0] near the bandwidth
+    (analysis.practice.noise).
 
-    u = -K x is a static state feedback, so these are also its gains at every frequency
-    above the loop's bandwidth (where white sensor noise passes the loop unattenuated).
     depth_rad_per_m : exact -K[0] [rad/m]; depth_deg_per_cm : exact, with pi
     pitch_deg_per_deg : -K[1] [-]; rate_deg_per_deg_s : -K[2] [s]
     """

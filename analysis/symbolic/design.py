@@ -23,7 +23,7 @@ from analysis.params import Params
 from analysis.symbolic import bounds
 from analysis.symbolic.constants import VehicleConstants, vehicle_constants
 from analysis.symbolic.lie import relative_degree
-from analysis.symbolic.lyapunov import companion, hurwitz_minors
+from analysis.symbolic.lyapunov import companion_eigenvalues, hurwitz_minors
 from analysis.symbolic.model import exact, vehicle
 
 
@@ -191,8 +191,7 @@ def theorem4_design(params: Params) -> Design:
     """Theorem 4's hypotheses, constants and bounds for the vehicle with `params`."""
     gains = [exact(n) for n in params.controller.gains]
     minors = tuple(float(m) for m in hurwitz_minors(gains))
-    a = np.array(companion(list(params.controller.gains)).evalf(), dtype=float)
-    eig = np.linalg.eigvals(a)
+    eig = np.array(companion_eigenvalues(params.controller.gains))   # exact roots: repeated ones too
     sigma = params.controller.sigma
     r, pitch = _pitch_domain(params)
     n1 = float(bounds.n1(exact(params.disturbance.bound)))

@@ -34,6 +34,42 @@ def hurwitz_minors(gains) -> list[sp.Rational]:
     return [sp.nsimplify(h[:k, :k].det()) for k in range(1, r + 1)]
 
 
+def companion_roots(gains) -> tuple[sp.Expr, ...]:
+    """The exact roots of s^r + n_r s^{r-1} + ... + n_1 (the eigenvalues of A_pvc, Eq.
+    (14)), each as often as its multiplicity.
+
+    sympy factors the rational polynomial and isolates the roots of each square-free
+    factor (CRootOf or radicals), so a repeated root, e.g. the critically damped
+    (s + a)^3, is an ordinary answer here, where Newton-type root finders (nroots) fail
+    to converge on it.
+    """
+    s = sp.Symbol("s")
+    coeffs = [sp.Integer(1)] + [sp.nsimplify(sp.sympify(n), rational=True) for n in reversed(gains)]
+    poly = sp.Poly(coeffs, s, domain=sp.QQ)
+    return tuple(poly.all_roots(multiple=True, radicals=False)) if poly.degree() > 0 else ()
+
+
+def companion_eigenvalues(gains, digits: int = 30) -> tuple[complex, ...]:
+    """The eigenvalues of A_pvc as complex numbers, sorted by (real, imaginary) part.
+
+    From the exact roots evaluated to `digits` digits (exact signs of the real parts: a
+    root on the imaginary axis has real part exactly 0); should sympy fail on some input,
+    numpy's eigenvalues of the companion matrix (LAPACK, which cannot fail to converge
+    on a repeated root; such a root then carries a perturbation of about eps^(1/m)).
+    """
+    try:
+        values = [complex(sp.N(z, digits)) for z in companion_roots(gains)]
+    except Exception:   # any sympy failure falls back to the always-defined numeric answer
+        import numpy as np
+        values = list(np.linalg.eigvals(np.array(companion([float(n) for n in gains]), dtype=float)))
+    return tuple(sorted(values, key=lambda z: (z.real, z.imag)))
+
+
+def spectral_abscissa(gains) -> float:
+    """max Re of the eigenvalues of A_pvc (exactly 0 for a root on the imaginary axis)."""
+    return max(z.real for z in companion_eigenvalues(gains))
+
+
 def lyapunov_exact(a: sp.Matrix, q: sp.Matrix | None = None) -> sp.Matrix:
     """The symmetric P with A^T P + P A = -Q (Q = I by default), solved exactly."""
     r = a.shape[0]

@@ -1,7 +1,7 @@
 """(62), (63), (16): A_pvc Hurwitz, P_pd solves the Lyapunov equation, its eigenvalues."""
 import sympy as sp
 
-from analysis.symbolic.lyapunov import companion, eigen_bounds, hurwitz_minors, is_positive_definite, lyapunov_exact
+from analysis.symbolic.lyapunov import companion, companion_eigenvalues, eigen_bounds, hurwitz_minors, is_positive_definite, lyapunov_exact
 from analysis.symbolic.model import exact
 from claims import Status, Verdict, claim
 from claims._audit import GAINS, comparable, design, not_comparable, printed_comparison
@@ -27,7 +27,7 @@ def hurwitz(ctx, printed=A_PRINTED):
     minors = hurwitz_minors([exact(n) for n in ctx.params.controller.gains])
     stable = all(m > 0 for m in minors)
     matches = a == _matrix(printed)
-    eig = [complex(v) for v in sp.Poly(a.charpoly().as_expr()).nroots(n=30)]
+    eig = companion_eigenvalues(ctx.params.controller.gains)   # exact roots, repeated ones too
     against_print = comparable(ctx, GAINS)  # (62) is printed for n = (1.5, 1.5, 1.5)
     ok = stable and (matches or not against_print)
     abscissa = design(ctx).spectral_abscissa

@@ -6,6 +6,7 @@ from analysis.practice import gain_21, lqr, model_coefficients, plant
 from analysis.practice.linear import X1, X2, X3, vehicle_like
 from analysis.symbolic.lie import controller
 from analysis.symbolic.model import System, exact
+from claims._audit import require
 
 NAMES = ("(21)", "linear", "LQR")
 
@@ -49,3 +50,15 @@ def floats(co, k_row):
     a, b = plant(co)
     return (np.array(a.evalf(), dtype=float), np.array(b.evalf(), dtype=float),
             np.array(k_row.evalf(), dtype=float))
+
+
+def stable_loop(ctx, consequence: str):
+    """The design, or Inapplicable naming (14) when A_pvc is not Hurwitz.
+
+    For the vehicle (21) makes the error dynamics exactly (34b) while cos x2 != 0, so the
+    poles of the closed loop are eig(A_pvc)/sigma: without (14) the nominal loop itself
+    diverges (or oscillates undamped), and a finding that compares a practical variant
+    with the nominal loop has nothing to compare with. `consequence` says what that means
+    for the claim at hand."""
+    return require(ctx, "hurwitz", also=f"the nominal loop (21) + (61) is itself not asymptotically "
+                                        f"stable, so {consequence}")

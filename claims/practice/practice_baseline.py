@@ -10,6 +10,7 @@ from analysis.practice import scenarios as P
 from analysis.practice.lqr import RICCATI_TOL
 from analysis.simulation import core as S
 from claims import Status, Verdict, claim
+from claims._format import num
 from claims.practice._practice_common import NAMES, gains, k21, k_linear, lqr_design, model
 from claims.practice.practice_linear import critical
 
@@ -38,6 +39,17 @@ def lqr_design_claim(ctx):
                   "S_eigenvalues": list(d.s_eigs), "closed_loop_hurwitz_exact": d.hurwitz_exact,
                   "weights": "Bryson's rule, see analysis/paper.toml [practice]",
                   "rerun": "reproduce claim practice-lqr-design"})
+
+
+def _lower(margin):
+    """The lower end of the stable input-gain ratios; None when no ratio is stable (the
+    nominal loop itself is unstable), never an infinite number."""
+    return None if margin.stable == sp.S.EmptySet else float(margin.lower)
+
+
+def _at_most(a, b):
+    """a <= b for lower ends of stable sets, None (no stable ratio) counting as the worst."""
+    return b is None or (a is not None and a <= b)
 
 
 def _level(tracks):
@@ -72,7 +84,7 @@ def table(ctx):
                           "rms_command_deg": float(np.degrees(rms[0])) if alive[0] else None,
                           "level_region_m": list(_level(ok)),
                           "critical_ts_s": cp.ts if cp.verified else None,
-                          "gain_ratio_lower": float(gain_margin(model(ctx), k_row).lower)}
+                          "gain_ratio_lower": _lower(gain_margin(model(ctx), k_row))}
         return rows
     return ctx.memo("practice.table", build)
 
@@ -94,17 +106,17 @@ def baseline_table(ctx):
             worse.append(f"{name} tracks the task, (21) does not")
         if (r["level_region_m"][1] - r["level_region_m"][0]) > (fl["level_region_m"][1] - fl["level_region_m"][0]):
             worse.append(f"{name} has the larger level region")
-        if r["gain_ratio_lower"] < fl["gain_ratio_lower"]:
+        if _at_most(r["gain_ratio_lower"], fl["gain_ratio_lower"]) and r["gain_ratio_lower"] != fl["gain_ratio_lower"]:
             worse.append(f"{name} tolerates a lower input gain")
         if (r["critical_ts_s"] or 0) > (fl["critical_ts_s"] or 0):
             worse.append(f"{name} tolerates a longer sample period")
     line = "; ".join(f"{n}: {'tracks' if r['tracks_task'] else 'fails'}"
-                     + (f" (tail {r['tail_error_m']:.2g} m)" if r["tracks_task"] else "")
-                     + f", peak {r['peak_command_deg']:.3g} deg, RMS "
-                     + ("-" if r["rms_command_deg"] is None else f"{r['rms_command_deg']:.3g}")
-                     + f" deg, level "
-                     f"{r['level_region_m'][0]:g}..{r['level_region_m'][1]:g} m, Ts* {r['critical_ts_s']:.3g} s, "
-                     f"k > {r['gain_ratio_lower']:.3g}" for n, r in rows.items())
+                     + (f" (tail {num(r['tail_error_m'], 2)} m)" if r["tracks_task"] else "")
+                     + f", peak {num(r['peak_command_deg'], 3)} deg, RMS {num(r['rms_command_deg'], 3)}"
+                     + f" deg, level {num(r['level_region_m'][0])}..{num(r['level_region_m'][1])} m, "
+                     f"Ts* {num(r['critical_ts_s'], 3)} s, "
+                     + (f"k > {num(r['gain_ratio_lower'], 3)}" if r["gain_ratio_lower"] is not None
+                        else "unstable for every k") for n, r in rows.items())
     return Verdict(
         Status.REFUTED if worse else Status.HOLDS, recomputed=rows,
         finding=line,
@@ -132,17 +144,19 @@ def intro_linear(ctx):
     fl = rows["(21)"]
     width = lambda r: r["level_region_m"][1] - r["level_region_m"][0]  # noqa: E731
     solves = [n for n in NAMES[1:] if rows[n]["tracks_task"] and width(rows[n]) >= width(fl)
-              and rows[n]["gain_ratio_lower"] <= fl["gain_ratio_lower"]]
-    status = Status.REFUTED if solves else (Status.HOLDS if fl["tracks_task"] else Status.CONDITIONAL)
+              and _at_most(rows[n]["gain_ratio_lower"], fl["gain_ratio_lower"])]
+    # neither (21) nor a linear design solving the task decides nothing about linear control
+    status = Status.REFUTED if solves else (Status.HOLDS if fl["tracks_task"] else Status.INCONCLUSIVE)
     best = max(solves, key=lambda n: width(rows[n])) if solves else None
     return Verdict(
         status, recomputed={"linear_designs_that_solve": solves},
         finding=(f"the {best} design on the small-angle linearisation tracks the task with the actuator limit, "
-                 f"disturbance and noise (tail {rows[best]['tail_error_m']:.2g} m, level starts "
-                 f"{rows[best]['level_region_m'][0]:g}..{rows[best]['level_region_m'][1]:g} m, k > "
-                 f"{rows[best]['gain_ratio_lower']:.3g}) where (21) "
+                 f"disturbance and noise (tail {num(rows[best]['tail_error_m'], 2)} m, level starts "
+                 f"{num(rows[best]['level_region_m'][0])}..{num(rows[best]['level_region_m'][1])} m, k > "
+                 f"{num(rows[best]['gain_ratio_lower'], 3)}) where (21) "
                  + ("also tracks" if fl["tracks_task"] else "does not track")
-                 if solves else "no linear baseline matches (21) on the table"),
+                 if solves else "no linear baseline matches (21) on the table" if fl["tracks_task"] else
+                 "neither (21) nor a linear baseline tracks the task: the table decides nothing about linear control"),
         evidence={"decided_by": "practice-baseline-table",
                   "criterion": "a linear design solves the problem if it tracks the task and its level region "
                                "and tolerated input-gain range are at least those of (21)",

@@ -6,10 +6,12 @@ import sympy as sp
 from analysis.practice import (character, critical_period, gain_21, gain_margin, noise_gain,
                                physics_coefficients)
 from analysis.practice.linear import closed_loop, is_hurwitz
+from analysis.practice.noise import GRID_POINTS, noise_transfer
 from analysis.practice.sampled import CHECK_MARGIN, REL_TOL
 from analysis.symbolic.model import exact
 from claims import Status, Verdict, claim
-from claims.practice._practice_common import floats, k21, lqr_design, model
+from claims._format import num
+from claims.practice._practice_common import floats, k21, lqr_design, model, stable_loop
 
 # The sensor error at which the noise gain is judged: about the resolution of a pressure
 # depth sensor on a vehicle of this class (chosen; the conclusion scales linearly with it).
@@ -67,6 +69,7 @@ def poles(ctx):
                  "exact Routh-Hurwitz set.",
        printed={"claim_of_paper": False})
 def gain_ratio(ctx):
+    stable_loop(ctx, "no input-gain ratio is needed to destabilise it (the stable set of k is empty)")
     g = margin_21(ctx)
     nominal = g.contains(1)
     bounded = g.lower > 0 or g.upper != sp.oo
@@ -90,6 +93,7 @@ def gain_ratio(ctx):
                  "the plant that (60)'s own physical values imply (input gain F_q u0^2/m_q).",
        printed={"claim_of_paper": False}, expect="refuted")
 def physics_plant(ctx):
+    stable_loop(ctx, "the question whether (60)'s physics destabilises it does not arise")
     co, phys = model(ctx), physics_coefficients(ctx.params)
     ratio = sp.nsimplify(phys.k / co.k)
     others_same = (phys.c, phys.a, phys.b) == (co.c, co.a, co.b)
@@ -124,26 +128,44 @@ def physics_plant(ctx):
                  "(simulation.actuator_limit_deg).",
        printed={"claim_of_paper": False}, expect="refuted")
 def noise(ctx):
+    stable_loop(ctx, "the transfer from depth noise to the command has no steady state (its peak is unbounded)")
     n = noise_gain(k21(ctx))
+    tf = ctx.memo("practice.noise_transfer", lambda: noise_transfer(model(ctx), k21(ctx)))
     per_cm = float(n.depth_deg_per_cm)
+    to_deg_cm = float(sp.deg(1)) / 100       # rad/m -> deg/cm
+    peak_cm = tf.peak * to_deg_cm
     limit = ctx.params.simulation.actuator_limit_deg
-    at = per_cm * NOISE_REFERENCE_M * 100
-    ok = at < limit
+    at, at_peak = per_cm * NOISE_REFERENCE_M * 100, peak_cm * NOISE_REFERENCE_M * 100
+    ok = at_peak < limit and tf.verified      # every 1 cm error: a sinusoid at the peak's frequency too
+    where = ("at " + num(tf.peak_omega, 4, unit="rad/s") if tf.peak_omega is not None
+             else "as omega -> oo (|S| <= 1)")
     return Verdict(
-        Status.HOLDS if ok else Status.REFUTED,
-        recomputed={"deg_per_cm": per_cm, "pitch_deg_per_deg": float(n.pitch_deg_per_deg),
+        Status.HOLDS if ok else Status.REFUTED if tf.verified else Status.INCONCLUSIVE,
+        recomputed={"deg_per_cm": per_cm, "peak_deg_per_cm": peak_cm, "peak_omega_rad_s": tf.peak_omega,
+                    "pitch_deg_per_deg": float(n.pitch_deg_per_deg),
                     "rate_deg_per_deg_per_s": float(n.rate_deg_per_deg_s)},
-        finding=(f"the static noise gain is {per_cm:.4g} deg of stern plane per cm of depth error "
-                 f"(exact: n1/(sigma^3 c k) = {n.depth_rad_per_m} rad/m = {n.depth_deg_per_cm} deg/cm); "
-                 f"a {100 * NOISE_REFERENCE_M:g} cm error commands {at:.3g} deg "
-                 f"{'<' if ok else '>'} the +-{limit:g} deg limit"),
+        finding=(f"the instantaneous (high-frequency) gain from depth error to stern plane is "
+                 f"{num(per_cm)} deg/cm (exact: n1/(sigma^3 c k) = {n.depth_rad_per_m} rad/m); the "
+                 f"transfer is 0 at DC and peaks at {num(peak_cm, against=per_cm)} deg/cm {where} "
+                 f"({num(tf.sensitivity_peak, 3)} x the instantaneous gain); a {100 * NOISE_REFERENCE_M:g} cm "
+                 f"error commands {num(at, 3)} deg at once and {num(at_peak, 3)} deg at the peak "
+                 f"{'<' if ok else '>='} the +-{num(limit)} deg limit"),
         evidence={"exact_rad_per_m": str(n.depth_rad_per_m), "exact_deg_per_cm": str(n.depth_deg_per_cm),
+                  "transfer": {"definition": "|u / n_depth|(j omega) = |K0| |S(j omega)|, S = det(sI - A) / "
+                                             "det(sI - A + B K) the loop's sensitivity",
+                               "dc_deg_per_cm": tf.dc * to_deg_cm, "instantaneous_deg_per_cm": per_cm,
+                               "peak_deg_per_cm": peak_cm, "peak_omega_rad_s": tf.peak_omega,
+                               "sensitivity_peak": tf.sensitivity_peak,
+                               "method": "exact stationary points of |S|^2 in omega^2 (real-root isolation), "
+                                         f"re-checked on a {GRID_POINTS}-point log grid",
+                               "grid_max_relative_excess": tf.grid_max_excess, "verified": tf.verified},
                   "pitch_noise_deg_per_deg": str(n.pitch_deg_per_deg),
                   "rate_noise_deg_per_deg_per_s_in_s": str(n.rate_deg_per_deg_s),
                   "derivation": "d u / d x1 of (21) = n1 sigma^-3 / (c k cos x2): the value at level "
                                 "pitch; it grows as 1/cos x2 with pitch",
-                  "frequency": "(21) is a static state feedback: the same gain passes sensor noise "
-                               "above the loop's bandwidth (practice-poles) straight to the fin",
+                  "frequency": "u = -K (x + n): the depth error reaches the fin at once with gain |K0| "
+                               "(the limit at high frequency); the loop removes it at DC (the depth "
+                               "integrator) and amplifies it near the bandwidth (practice-poles)",
                   "reference_error_m": NOISE_REFERENCE_M,
                   "rerun": "reproduce claim practice-noise-gain"})
 
@@ -172,6 +194,7 @@ def ts_curve(ctx):
                  "scales with sigma.",
        printed={"claim_of_paper": False})
 def critical_ts(ctx, ts_max=TS_MAX):
+    stable_loop(ctx, "no sample period keeps it stable (there is no critical period)")
     k = k21(ctx)
     cp = critical(ctx, k, "21") if ts_max == TS_MAX else critical_period(*floats(model(ctx), k),
                                                                           ts_max=ts_max)

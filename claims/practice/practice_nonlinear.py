@@ -11,7 +11,8 @@ from analysis.simulation import disturbances as D
 from analysis.simulation import measures as C
 from claims import Inapplicable, Status, Verdict, claim, get, run
 from claims.practice.practice_linear import critical, margin_21
-from claims.practice._practice_common import k21
+from claims.practice._practice_common import k21, stable_loop
+from claims._audit import require
 
 DEPTHS = np.round(np.linspace(-0.6, 0.6, 25), 6)               # region maps: depth error [m]
 PITCHES = np.radians(np.linspace(-60.0, 60.0, 25))              # and pitch offset [rad]
@@ -64,6 +65,7 @@ def fig5_runs(ctx):
                  "(and also rate-limited at practice.rate_limit_deg_s) the Figure 5 run still tracks.",
        printed={"claim_of_paper": False}, expect="refuted")
 def saturation_fig5(ctx):
+    stable_loop(ctx, "the unsaturated Figure 5 run has no tracking for the saturation to lose")
     runs = fig5_runs(ctx)
     tol = ctx.params.practice.track_tol
     ok = {k: bool(P.tracked(tr, tol)[0]) for k, tr in runs.items()}
@@ -96,6 +98,7 @@ def saturation_fig5(ctx):
                  "offsets from which the unsaturated loop tracks.",
        printed={"claim_of_paper": False}, expect="refuted")
 def saturation_region(ctx):
+    stable_loop(ctx, "the unsaturated loop tracks from no start and the comparison would be vacuous")
     m = maps(ctx)
     free, sat = m["unsaturated"], m["saturated"]
     lost = free.tracked & ~sat.tracked
@@ -157,6 +160,7 @@ def tradeoff(ctx):
                  "track the Figure 5 task (the trade-off tail error / peak command / region across sigma).",
        printed={"claim_of_paper": False})
 def sigma_tradeoff(ctx):
+    stable_loop(ctx, "no sigma helps: the poles are eig(A_pvc)/sigma, unstable for every sigma > 0")
     rows = tradeoff(ctx)
     usable = [r for r in rows if r.tracks_saturated and r.n2_positive]
     end = n2_end(ctx)
@@ -202,6 +206,7 @@ def gain_runs(ctx):
                  "plant (60)'s values imply is on the failing side.",
        printed={"claim_of_paper": False})
 def gain_nonlinear(ctx):
+    stable_loop(ctx, "the linear threshold in k does not exist (the stable set of k is empty)")
     sweep, phys = gain_runs(ctx)
     k_star = float(margin_21(ctx).lower)
     above = sweep.values > k_star * (1 + NEAR_THRESHOLD)
@@ -242,6 +247,7 @@ def montecarlo(ctx):
                  "a, b, k differ from the model by up to +-practice.uncertainty.",
        printed="sqrt(omega2 / (2 N2 sigma delta lambda_min)) sup ||theta_d + theta_u||")
 def uncertain_47(ctx, disturbance_gain=1.0):
+    require(ctx, also="(47) does not exist")
     runs = montecarlo(ctx)
     tr = runs[True]
     k = C.constants(ctx.params, tr.batch.sigma, ctx.params.disturbance.bound)
@@ -292,6 +298,7 @@ def noise_runs(ctx):
                  "and the loop tracks.",
        printed={"claim_of_paper": False}, expect="refuted")
 def noise(ctx):
+    stable_loop(ctx, "the command under noise has no steady RMS to compare with the limit")
     s = noise_runs(ctx)
     p = ctx.params.practice
     limit = ctx.params.simulation.actuator_limit_deg
@@ -311,7 +318,7 @@ def noise(ctx):
         evidence={"rows": rows, "seeds_per_level": NOISE_SEEDS,
                   "noise": "white Gaussian on (x1, x2, x3), drawn once per sample (band-limited to the "
                            "sample rate), ZOH controller at the same period",
-                  "static_gain": "practice-noise-gain", "rerun": "reproduce claim practice-noise"},
+                  "instantaneous_gain_and_peak": "practice-noise-gain", "rerun": "reproduce claim practice-noise"},
         figures=("practice_noise",))
 
 
@@ -325,6 +332,7 @@ def period_runs(ctx):
                  "Figure 5 task for every period below the linear critical period.",
        printed={"claim_of_paper": False}, expect="refuted")
 def sampled(ctx):
+    stable_loop(ctx, "no sample period keeps it stable (there is no critical period)")
     s = period_runs(ctx)
     cp = critical(ctx, k21(ctx), "21")
     ts = cp.ts if cp.verified else None

@@ -8,8 +8,9 @@ from analysis.practice import (fuzzy_as_uncertainty, gain_margin, physics_coeffi
                                strict_feedback, zero_state_response)
 from analysis.symbolic.lyapunov import companion
 from analysis.symbolic.model import X1, X2, X3, vehicle
-from claims import Inapplicable, Status, Verdict, claim, get, run
-from claims.practice._practice_common import lqr_design, model
+from claims import Status, Verdict, claim, get, run
+from claims._audit import require
+from claims.practice._practice_common import lqr_design, model, stable_loop
 from claims.practice.practice_linear import margin_21
 from claims.proof.eq22_constants import constants
 
@@ -30,6 +31,7 @@ def _a_pvc(ctx):
                  "(Theorem 4 and the conclusion say 'globally solvable').",
        printed=DEF2_PRINTED, expect="corrected")
 def def2_global(ctx, printed=DEF2_PRINTED):
+    stable_loop(ctx, "it is input-to-state stable for no k1 > 0, locally or globally")
     p = ctx.params
     z0 = run(get("no-small-pitch"), ctx).recomputed["depth_offset_threshold_m"]  # the same linear test
     local = all(v != "oo" for v in printed.values())
@@ -61,9 +63,8 @@ def def2_global(ctx, printed=DEF2_PRINTED):
        statement="(47) and (49) have the form (20b), (20c) that Definition 3 requires.",
        printed=DEF3_PRINTED, expect="corrected")
 def def3_form(ctx, printed=DEF3_PRINTED):
+    require(ctx, also="(47), (49) do not exist")
     k = constants(ctx)
-    if k.N2 <= 0:
-        raise Inapplicable(f"N2 = {k.N2:.4g} <= 0: (47), (49) do not exist")
     p = ctx.params
     zs = zero_state_response(_a_pvc(ctx), p.controller.sigma, (p.reference.amplitude, p.reference.frequency))
     beta33_47 = float(np.sqrt(k.omega2 / (2 * p.controller.sigma * k.delta * k.lam_min)))
@@ -129,9 +130,8 @@ def backstepping(ctx, system=None):
                  "controller (56), whose fuzzy term the proof never includes.",
        printed=FUZZY_PRINTED, expect="corrected")
 def fuzzy_term(ctx, printed=FUZZY_PRINTED):
+    require(ctx, also="B_r does not exist, with or without the fuzzy term")
     k = constants(ctx)
-    if k.N2 <= 0:
-        raise Inapplicable(f"N2 = {k.N2:.4g} <= 0: B_r does not exist")
     p = ctx.params
     f = fuzzy_as_uncertainty(p.disturbance.amplitude, p.disturbance.uncertainty_bound,
                              p.model.input_gain, p.fuzzy.u_range, k.N2)
@@ -158,6 +158,7 @@ def fuzzy_term(ctx, printed=FUZZY_PRINTED):
                  "into the developing process': the design tolerates the model errors a vehicle has.",
        printed="severe model errors will not be taken into the developing process", expect="refuted")
 def model_errors(ctx):
+    stable_loop(ctx, "it tolerates no model error at all (the stable set of input-gain ratios is empty)")
     g = margin_21(ctx)
     co, phys = model(ctx), physics_coefficients(ctx.params)
     ratio = sp.nsimplify(phys.k / co.k)
