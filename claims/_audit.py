@@ -95,3 +95,50 @@ def suite_choices(ctx: Context, *keys: str) -> list[str]:
 def resting_on(choices: list[str]) -> str:
     return (f"rests on the suite's choice of {', '.join(choices)} (the paper states none; "
             "override with --params)") if choices else ""
+
+
+# -- texts from the active parameters ------------------------------------------------
+# A sentence that names a parameter renders the value in force; where it is the paper's
+# printed value it says so, and a value the user changed is called the design's.
+
+def gains_text(params: Params) -> str:
+    """'n1 = n2 = n3 = 1.5' or 'n = (1, 3, 3)' (n1, n2, n3 of (14))."""
+    from claims._format import num
+    g = params.controller.gains
+    if len(set(g)) == 1:
+        return " = ".join(f"n{i + 1}" for i in range(len(g))) + f" = {num(g[0])}"
+    return "n = (" + ", ".join(num(v) for v in g) + ")"
+
+
+def sinusoid_text(name: str, amplitude: float, frequency: float, var: str = "t") -> str:
+    """'d_q = 0.5 sin t', 'y_t = sin 0.1t', 'd_q = 0' (no disturbance), 'd_q = 0.3' (constant)."""
+    from claims._format import num
+    if amplitude == 0:
+        return f"{name} = 0"
+    amp = "" if amplitude == 1 else "−" if amplitude == -1 else f"{num(amplitude)} "
+    if frequency == 0:
+        return f"{name} = {num(amplitude)} (constant)"
+    arg = var if frequency == 1 else f"{num(frequency)}{var}"
+    return f"{name} = {amp}sin {arg}"
+
+
+def disturbance_text(params: Params) -> str:
+    d = params.disturbance
+    text = sinusoid_text("d_q", d.amplitude, d.frequency)
+    return text + (f", sup|theta_u| = {d.uncertainty_bound:g}" if d.uncertainty_bound else "")
+
+
+def reference_text(params: Params) -> str:
+    r = params.reference
+    return sinusoid_text("y_t", r.amplitude, r.frequency)
+
+
+def whose(ctx: Context, inputs) -> str:
+    """'the paper's' when every key in `inputs` has the paper's value, else 'the design's'."""
+    return "the paper's" if comparable(ctx, inputs) else "the design's"
+
+
+def for_design(inputs, text):
+    """A claim's `render`: None (the paper's statement) while every key in `inputs` has the
+    paper's value, else text(ctx), the statement for the design in force."""
+    return lambda ctx: None if comparable(ctx, inputs) else text(ctx)

@@ -79,11 +79,12 @@ class Claim:
     module: str = ""
     kind: Kind = Kind.PAPER
     where: str = ""   # where the paper states it (derived from the equations unless given)
-    render: Callable[["Context"], str] | None = None   # the statement for the active parameters
+    render: Callable[["Context"], str | None] | None = None   # the statement for ctx's parameters
 
     def statement_for(self, ctx: "Context") -> str:
-        """The statement rendered from ctx's parameters (the static text when none is given)."""
-        return self.render(ctx) if self.render is not None else self.statement
+        """The statement rendered from ctx's parameters; the static text (the paper's) when
+        there is no render or it returns None (the paper's parameters are in force)."""
+        return (self.render(ctx) if self.render is not None else None) or self.statement
 
 
 @dataclass(frozen=True)
@@ -180,10 +181,10 @@ _CLAIMS: dict[str, Claim] = {}
 
 def claim(*, id: str, equations: tuple[str, ...] | list[str], statement: str, printed: Any,
           expect: str | None = None, kind: str = "paper", where: str | None = None,
-          render: Callable[[Context], str] | None = None):
+          render: Callable[[Context], str | None] | None = None):
     """Register the decorated function `check(ctx) -> Verdict` as a claim (kind: see Kind;
     where: the place in the paper, derived from the equations unless given; render(ctx):
-    the statement for the active parameters, `statement` being the paper's text)."""
+    the statement for ctx's parameters, None to keep `statement`, the paper's text)."""
     def register(check: Callable[[Context], Verdict]) -> Callable[[Context], Verdict]:
         if id in _CLAIMS and _CLAIMS[id].module != check.__module__:
             raise ClaimError(f"claim id {id!r} defined twice")

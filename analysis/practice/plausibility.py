@@ -12,9 +12,10 @@ import tomllib
 from dataclasses import dataclass
 from importlib import resources
 
+import numpy as np
 import sympy as sp
 
-from analysis.practice.linear import S, Coefficients
+from analysis.practice.linear import S, Coefficients, hurwitz
 from analysis.symbolic.model import exact
 
 
@@ -43,9 +44,9 @@ def of_model(co: Coefficients, name: str = "(61c)") -> PitchPlane:
     return PitchPlane(name, 1 / co.a, 1 / co.b, co.k)
 
 
-def remus_values() -> dict[str, float]:
+def remus_values(table: str = "remus") -> dict[str, float]:
     text = resources.files("analysis.practice").joinpath("remus_pitch.toml").read_text()
-    return tomllib.loads(text)["remus"]
+    return tomllib.loads(text)[table]
 
 
 def remus() -> PitchPlane:
@@ -91,3 +92,62 @@ def gravity_terms(f3: sp.Expr, pitch: sp.Symbol, heave: sp.Symbol | None = None)
     e = sp.expand(f3)
     return GravityTerms(e.coeff(sp.sin(pitch)), e.coeff(sp.cos(pitch)),
                         heave is None or heave not in e.free_symbols)
+
+
+@dataclass(frozen=True)
+class HeavePitch:
+    """The coupled (w, q, theta) linearisation of REMUS 100 at u = u0 (heave kept, unlike
+    (58)): x' = A x with x = (w, q, theta), A exact (`remus_pitch.toml`, [remus_heave]).
+
+    minors : exact Hurwitz minors of det(sI - A) (all > 0 iff stable)
+    poles : eigenvalues (numpy on the exact A, sorted by real part); mode : |eigenvector|
+        of the fastest-growing pole, normalised to max 1, over (w, q, theta)
+    residual : max ||A v - lambda v|| / ||v|| of the eigenpairs (the numeric re-check)
+    without_munk_poles : the same with M_uw = 0 (the Munk moment removed)
+    """
+    a: sp.Matrix
+    minors: tuple[sp.Expr, ...]
+    poles: tuple[complex, ...]
+    mode: tuple[float, float, float]
+    residual: float
+    without_munk_poles: tuple[complex, ...]
+
+    @property
+    def stable(self) -> bool:
+        return all(m > 0 for m in self.minors)
+
+    @property
+    def growth_rate(self) -> float:
+        """max Re of the poles [1/s]."""
+        return max(z.real for z in self.poles)
+
+
+def _heave_pitch_matrix(v: dict, munk: bool = True) -> sp.Matrix:
+    inertia = sp.Matrix([[v["mass"] - v["Zwdot"], -v["Zqdot"], 0],
+                         [-v["Mwdot"], v["Iyy"] - v["Mqdot"], 0], [0, 0, 1]])
+    forces = sp.Matrix([[v["Zuw"] * v["u0"], (v["mass"] + v["Zuq"]) * v["u0"], 0],
+                        [v["Muw"] * v["u0"] if munk else 0, v["Muq"] * v["u0"], -v["zg"] * v["W"]],
+                        [0, 1, 0]])
+    return inertia.inv() * forces
+
+
+def _eig(a: sp.Matrix):
+    an = np.array(a.evalf(30), dtype=float)
+    lam, vec = np.linalg.eig(an)
+    order = np.argsort(lam.real)
+    lam, vec = lam[order], vec[:, order]
+    residual = max(float(np.linalg.norm(an @ vec[:, i] - lam[i] * vec[:, i]) / np.linalg.norm(vec[:, i]))
+                   for i in range(len(lam)))
+    return lam, vec, residual
+
+
+def remus_heave_pitch() -> HeavePitch:
+    """REMUS 100's coupled heave-pitch linearisation, and the same without the Munk moment."""
+    v = {k: exact(x) for k, x in {**remus_values(), **remus_values("remus_heave")}.items()}
+    a = _heave_pitch_matrix(v)
+    coeffs = [sp.expand(c) for c in sp.Poly(a.charpoly(S).as_expr(), S).all_coeffs()]
+    lam, vec, residual = _eig(a)
+    shape = np.abs(vec[:, -1])
+    return HeavePitch(a, tuple(hurwitz(coeffs)), tuple(complex(z) for z in lam),
+                      tuple(float(x) for x in shape / shape.max()), residual,
+                      tuple(complex(z) for z in _eig(_heave_pitch_matrix(v, munk=False))[0]))

@@ -7,7 +7,7 @@ from analysis.params import paper
 from analysis.symbolic.constants import vehicle_constants
 from analysis.fuzzy.inference import FuzzyParams, fuzzy_params
 from claims import Inapplicable, Status, Verdict, claim
-from claims._audit import paper_inputs, require
+from claims._audit import disturbance_text, paper_inputs, require
 
 RERUN = "reproduce claim {}"
 _D = FuzzyParams()
@@ -187,7 +187,7 @@ def convergence(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = N
         finding=finding,
         evidence={"measures": "decay rate: least-squares slope of -log||e_bar|| on [t1, t1 + "
                               f"{res.spec.window}] s, undisturbed; ISE: int e1^2 on the same window "
-                              "with the paper's d_q; settling: time to stay within 5 % of r",
+                              f"with {disturbance_text(ctx.params)}; settling: time to stay within 5 % of r",
                   "baseline_rate_fitted": fitted, "baseline_rate_linear": res.baseline_linear,
                   "baseline_ise": res.baseline.ise.tolist(), "choices": CHOICES,
                   "incomparable_runs": res.incomparable(),

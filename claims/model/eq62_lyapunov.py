@@ -4,7 +4,7 @@ import sympy as sp
 from analysis.symbolic.lyapunov import companion, companion_eigenvalues, eigen_bounds, hurwitz_minors, is_positive_definite, lyapunov_exact
 from analysis.symbolic.model import exact
 from claims import Status, Verdict, claim
-from claims._audit import GAINS, comparable, design, not_comparable, printed_comparison
+from claims._audit import GAINS, comparable, design, for_design, gains_text, not_comparable, printed_comparison
 
 P_PRINTED = [[3.5, 2.5, 0.25], [2.5, 4.75, 1.5], [0.25, 1.5, 1.0]]
 A_PRINTED = [[0, 1, 0], [0, 0, 1], [-1.5, -1.5, -1.5]]
@@ -21,7 +21,9 @@ def _matrix(rows):
 
 @claim(id="hurwitz-62", equations=["62", "14"],
        statement="A_pvc with n1 = n2 = n3 = 1.5 is as printed in (62) and is Hurwitz.",
-       printed=A_PRINTED)
+       printed=A_PRINTED,
+       render=for_design(GAINS, lambda ctx: f"A_pvc of (14) with the design's gains {gains_text(ctx.params)} "
+                                            "is Hurwitz (the paper prints (62) for n1 = n2 = n3 = 1.5)."))
 def hurwitz(ctx, printed=A_PRINTED):
     a = a_pvc(ctx)
     minors = hurwitz_minors([exact(n) for n in ctx.params.controller.gains])

@@ -5,7 +5,7 @@ from analysis.symbolic.lie import relative_degree, tower
 from analysis.symbolic.model import exact, vehicle
 from analysis.symbolic.printed import half_unit, parse
 from claims import Status, Verdict, claim
-from claims._audit import comparable, not_comparable, printed_comparison
+from claims._audit import comparable, for_design, not_comparable, printed_comparison, reference_text
 
 K1, K7 = sp.symbols("k1 k7", real=True)
 
@@ -62,7 +62,10 @@ REFERENCE_PRINTED = {"1": "0.1*cos(0.1*t)", "2": "-0.01*sin(0.1*t)", "3": "-0.00
 
 @claim(id="ref-64d-64e", equations=["64d", "64e"],
        statement="For y_t = sin 0.1t: y' = 0.1 cos 0.1t, y'' = -0.01 sin 0.1t, y''' = -0.001 cos 0.1t.",
-       printed=REFERENCE_PRINTED)
+       printed=REFERENCE_PRINTED,
+       render=for_design(("reference",), lambda ctx: f"For the design's reference {reference_text(ctx.params)}: its "
+                                                     "derivatives of orders 1 to 3 (the paper prints them for "
+                                                     "y_t = sin 0.1t)."))
 def reference(ctx, printed=REFERENCE_PRINTED):
     t = sp.Symbol("t", real=True)
     ref = ctx.params.reference

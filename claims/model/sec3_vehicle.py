@@ -6,6 +6,7 @@ from analysis.symbolic.linear_response import depth_threshold, first_exit
 from analysis.symbolic.lyapunov import companion, hurwitz_minors
 from analysis.symbolic.model import exact
 from claims import Status, Verdict, claim, get, run
+from claims._audit import require
 from claims.proof.eq22_constants import constants
 
 
@@ -62,6 +63,8 @@ def conditions(ctx):
                  "restricting the pitch angle.",
        printed="without restricting constraint on the small pitch angle")
 def pitch(ctx):
+    require(ctx, "hurwitz", also="the loop (34b) is not asymptotically stable and level starts leave the "
+                                 "pitch domain from every nonzero depth error")
     a, sigma, amp, freq, c = _linear(ctx)
     threshold = depth_threshold(a, sigma, amp, freq, abs(c))
     bounded = threshold is not None

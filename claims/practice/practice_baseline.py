@@ -10,6 +10,7 @@ from analysis.practice import scenarios as P
 from analysis.practice.lqr import RICCATI_TOL
 from analysis.simulation import core as S
 from claims import Status, Verdict, claim
+from claims._audit import design, disturbance_text, for_design
 from claims._format import num
 from claims.practice._practice_common import NAMES, gains, k21, k_linear, lqr_design, model
 from claims.practice.practice_linear import critical
@@ -93,7 +94,11 @@ def table(ctx):
        statement="Not a claim of the paper: on the same task (Figure 5's start and level starts, the paper's "
                  "d_q, +-simulation.actuator_limit_deg, sensor noise practice.noise_std at practice.sensor_period) "
                  "(21) does at least as well as the linear baselines in every column of the table.",
-       printed={"claim_of_paper": False}, expect="refuted")
+       printed={"claim_of_paper": False}, expect="refuted",
+       render=for_design(("disturbance",), lambda ctx: (
+           "Not a claim of the paper: on the same task (Figure 5's start and level starts, the design's "
+           f"{disturbance_text(ctx.params)}, +-simulation.actuator_limit_deg, sensor noise practice.noise_std at "
+           "practice.sensor_period) (21) does at least as well as the linear baselines in every column of the table.")))
 def baseline_table(ctx):
     rows = table(ctx)
     lin = k_linear(ctx)[0]
@@ -145,8 +150,11 @@ def intro_linear(ctx):
     width = lambda r: r["level_region_m"][1] - r["level_region_m"][0]  # noqa: E731
     solves = [n for n in NAMES[1:] if rows[n]["tracks_task"] and width(rows[n]) >= width(fl)
               and _at_most(rows[n]["gain_ratio_lower"], fl["gain_ratio_lower"])]
-    # neither (21) nor a linear design solving the task decides nothing about linear control
-    status = Status.REFUTED if solves else (Status.HOLDS if fl["tracks_task"] else Status.INCONCLUSIVE)
+    # no linear design solving the task: as far as the table goes the claim holds, against a
+    # (21) that fails the task too (conditional); against an unstable (21) it decides nothing
+    stable = design(ctx).hurwitz
+    status = (Status.REFUTED if solves else Status.HOLDS if fl["tracks_task"] else
+              Status.CONDITIONAL if stable else Status.INCONCLUSIVE)
     best = max(solves, key=lambda n: width(rows[n])) if solves else None
     return Verdict(
         status, recomputed={"linear_designs_that_solve": solves},
@@ -155,8 +163,9 @@ def intro_linear(ctx):
                  f"{num(rows[best]['level_region_m'][0])}..{num(rows[best]['level_region_m'][1])} m, k > "
                  f"{num(rows[best]['gain_ratio_lower'], 3)}) where (21) "
                  + ("also tracks" if fl["tracks_task"] else "does not track")
-                 if solves else "no linear baseline matches (21) on the table" if fl["tracks_task"] else
-                 "neither (21) nor a linear baseline tracks the task: the table decides nothing about linear control"),
+                 if solves else "no linear baseline matches (21) on the table" if stable else
+                 "no linear baseline tracks the task, and (21) with these gains is not Hurwitz (14): the "
+                 "table decides nothing about linear control"),
         evidence={"decided_by": "practice-baseline-table",
                   "criterion": "a linear design solves the problem if it tracks the task and its level region "
                                "and tolerated input-gain range are at least those of (21)",

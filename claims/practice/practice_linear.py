@@ -10,6 +10,7 @@ from analysis.practice.noise import GRID_POINTS, noise_transfer
 from analysis.practice.sampled import CHECK_MARGIN, REL_TOL
 from analysis.symbolic.model import exact
 from claims import Status, Verdict, claim
+from claims._audit import comparable, whose
 from claims._format import num
 from claims.practice._practice_common import floats, k21, lqr_design, model, stable_loop
 
@@ -96,6 +97,7 @@ def physics_plant(ctx):
     stable_loop(ctx, "the question whether (60)'s physics destabilises it does not arise")
     co, phys = model(ctx), physics_coefficients(ctx.params)
     ratio = sp.nsimplify(phys.k / co.k)
+    printed_note = " (as printed in (61c))" if comparable(ctx, ("model.input_gain",)) else ""
     others_same = (phys.c, phys.a, phys.b) == (co.c, co.a, co.b)
     acl = closed_loop(phys, k21(ctx))
     stable = is_hurwitz(acl)
@@ -106,8 +108,9 @@ def physics_plant(ctx):
     return Verdict(
         Status.HOLDS if stable else Status.REFUTED,
         recomputed={"ratio": float(ratio), "poles": [[z.real, z.imag] for z in ch.poles_float]},
-        finding=(f"(60)'s values give input gain {float(phys.k):.6g} = {float(ratio):.4g} x the printed "
-                 f"{float(co.k):.6g}; with it the linearised loop has poles {_fmt_poles(ch.poles_float)} 1/s: "
+        finding=(f"{whose(ctx, ('physical',))} (60) values give input gain {num(float(phys.k), 6)} = "
+                 f"{num(float(ratio))} x {whose(ctx, ('model.input_gain',))} model input gain "
+                 f"{num(float(co.k), 6)}{printed_note}; with it the linearised loop has poles {_fmt_poles(ch.poles_float)} 1/s: "
                  + ("stable" if stable else
                     f"unstable (pole {_fmt_poles(unstable)}), so by Lyapunov's indirect method the "
                     "nonlinear closed loop's equilibrium is unstable too")),

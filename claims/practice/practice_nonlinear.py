@@ -12,7 +12,7 @@ from analysis.simulation import measures as C
 from claims import Inapplicable, Status, Verdict, claim, get, run
 from claims.practice.practice_linear import critical, margin_21
 from claims.practice._practice_common import k21, stable_loop
-from claims._audit import require
+from claims._audit import require, whose
 
 DEPTHS = np.round(np.linspace(-0.6, 0.6, 25), 6)               # region maps: depth error [m]
 PITCHES = np.radians(np.linspace(-60.0, 60.0, 25))              # and pitch offset [rad]
@@ -179,8 +179,8 @@ def sigma_tradeoff(ctx):
         finding=(f"saturated, the task is tracked only for sigma in {[r.sigma for r in usable]} with N2 > 0 "
                  f"(N2 > 0 ends at sigma = {end:.4g}); best sigma = {best.sigma:g}: tail "
                  f"{best.tail_saturated:.2g} m, peak command {np.degrees(best.peak_command):.3g} deg, level starts "
-                 f"{best.level_range[0]:.3g}..{best.level_range[1]:.3g} m; the paper's sigma = "
-                 f"{ctx.params.controller.sigma:g} does not track saturated"
+                 f"{best.level_range[0]:.3g}..{best.level_range[1]:.3g} m; {whose(ctx, ('controller.sigma',))} "
+                 f"sigma = {ctx.params.controller.sigma:g} does not track saturated"
                  if not any(r.sigma == ctx.params.controller.sigma for r in usable) else
                  f"saturated, sigma in {[r.sigma for r in usable]} track with N2 > 0; best {best.sigma:g}"),
         evidence={"table": table, "N2_positive_ends_at_sigma": end,

@@ -9,7 +9,7 @@ from analysis.practice import (fuzzy_as_uncertainty, gain_margin, physics_coeffi
 from analysis.symbolic.lyapunov import companion
 from analysis.symbolic.model import X1, X2, X3, vehicle
 from claims import Status, Verdict, claim, get, run
-from claims._audit import require
+from claims._audit import require, whose
 from claims.practice._practice_common import lqr_design, model, stable_loop
 from claims.practice.practice_linear import margin_21
 from claims.proof.eq22_constants import constants
@@ -169,7 +169,7 @@ def model_errors(ctx):
         recomputed={"k_threshold_21": float(g.lower), "k_threshold_lqr": float(lqr_margin.lower),
                     "physics_ratio": float(ratio)},
         finding=(f"(21) cancels the model's terms exactly, so an input gain below {float(g.lower):.4g} x "
-                 f"the model's destabilises the linearised loop; the paper's own physical values (60) "
+                 f"the model's destabilises the linearised loop; {whose(ctx, ('physical',))} physical values (60) "
                  f"give {float(ratio):.4g} x, {'inside' if survives else 'outside'} that range "
                  f"(the LQR baseline tolerates down to {float(lqr_margin.lower):.3g} x)"),
         evidence={"threshold_exact": str(g.stable), "physics_plant": "practice-60-physics-plant",

@@ -8,8 +8,8 @@ from analysis.symbolic.model import exact, vehicle
 from analysis.symbolic.printed import agrees, half_unit
 from claims import Status, Verdict, claim
 from claims._audit import NOT_COMPARABLE as NOT_COMPARABLE_NOTE
-from claims._audit import (DISTURBANCE, THEOREM_CONSTANTS, comparable, not_comparable,
-                           printed_comparison, require, resting_on, suite_choices)
+from claims._audit import (DISTURBANCE, THEOREM_CONSTANTS, comparable, disturbance_text, for_design,
+                           not_comparable, printed_comparison, require, resting_on, suite_choices)
 from claims.model.eq3_normal_form import _rd, closed_loop
 from claims.model.eq62_lyapunov import P_PRINTED, _matrix
 
@@ -62,7 +62,9 @@ def phi_eta(ctx):
 
 
 @claim(id="m11-22b", equations=["22b"], statement="m11 = delta - (2 delta ||Phi_xi|| ||P_pd||)^2 - 0.25 = 1.75.",
-       printed=M11_PRINTED)
+       printed=M11_PRINTED,
+       render=for_design(THEOREM_CONSTANTS, lambda ctx: "m11 = delta - (2 delta ||Phi_xi|| ||P_pd||)^2 - 0.25 "
+                                                        "for the design's parameters (the paper prints 1.75 for its own)."))
 def m11(ctx, printed=M11_PRINTED):
     require(ctx, "hurwitz", "lyapunov_pd")  # (22b) needs ||P_pd|| of a positive definite P
     k = constants(ctx)
@@ -86,7 +88,9 @@ def m11(ctx, printed=M11_PRINTED):
                   "printed_comparison": printed_comparison(ctx, THEOREM_CONSTANTS, ok)})
 
 
-@claim(id="n2-22a", equations=["22a"], statement="N2 = min{m11, m22} = 1.75 > 0.", printed=N2_PRINTED)
+@claim(id="n2-22a", equations=["22a"], statement="N2 = min{m11, m22} = 1.75 > 0.", printed=N2_PRINTED,
+       render=for_design(THEOREM_CONSTANTS, lambda ctx: "N2 = min{m11, m22} > 0 for the design's parameters "
+                                                        "(the paper prints N2 = 1.75 for its own)."))
 def n2(ctx, printed=N2_PRINTED):
     d = require(ctx, "hurwitz", "lyapunov_pd")  # N2 of (22a) is defined for a positive definite P
     k = constants(ctx)
@@ -113,7 +117,10 @@ def n2(ctx, printed=N2_PRINTED):
                   "printed_comparison": printed_comparison(ctx, THEOREM_CONSTANTS, agree)})
 
 
-@claim(id="n1-23e", equations=["23e"], statement="N1 = (1/2)(sup ||theta_d + theta_u||)^2 = 0.125.", printed=N1_PRINTED)
+@claim(id="n1-23e", equations=["23e"], statement="N1 = (1/2)(sup ||theta_d + theta_u||)^2 = 0.125.", printed=N1_PRINTED,
+       render=for_design(DISTURBANCE, lambda ctx: "N1 = (1/2)(sup ||theta_d + theta_u||)^2 for the design's "
+                                                  f"{disturbance_text(ctx.params)} (the paper prints 0.125 for "
+                                                  "d_q = 0.5 sin t)."))
 def n1(ctx, printed=N1_PRINTED):
     value = bounds.n1(exact(ctx.params.disturbance.bound))
     ok = value == sp.Rational(repr(printed))
@@ -126,7 +133,7 @@ def n1(ctx, printed=N1_PRINTED):
     return Verdict(Status.HOLDS if ok else Status.REFUTED, recomputed=float(value),
                    finding=f"N1 = {value} exactly for sup|d| = {ctx.params.disturbance.bound}"
                            + ("" if ok else f", not the printed {printed}"),
-                   evidence={"exact": True, "disturbance": "d = 0.5 sin t, theta_u = 0 (no model uncertainty stated)",
+                   evidence={"exact": True, "disturbance": f"{disturbance_text(ctx.params)}, theta_u = 0 (no model uncertainty stated)",
                              "printed_comparison": printed_comparison(ctx, DISTURBANCE, ok)})
 
 

@@ -5,15 +5,18 @@ import sympy as sp
 
 from analysis.symbolic.constants import vehicle_constants
 from claims import Inapplicable, Status, Verdict, claim
-from claims._audit import require
+from claims._audit import for_design, require
 from claims.proof.eq22_constants import constants
 
 SIGMA_PRINTED = 0.1
 
 
 @claim(id="sigma-example", equations=["11", "22b", "64a"],
-       statement="sigma = 0.1 (or the audited sigma) is an admissible choice: Theorem 4's N2 > 0 holds with it.",
-       printed=SIGMA_PRINTED)
+       statement="sigma = 0.1 is an admissible choice: Theorem 4's N2 > 0 holds with it.",
+       printed=SIGMA_PRINTED,
+       render=for_design(("controller.sigma",), lambda ctx: f"The design's sigma = {ctx.params.controller.sigma:g} "
+                                                            "is an admissible choice: Theorem 4's N2 > 0 holds with it "
+                                                            "(the paper's sigma is 0.1)."))
 def sigma(ctx, printed=SIGMA_PRINTED):
     d = require(ctx, "hurwitz", "lyapunov_pd")  # N2 is defined for a positive definite P
     k = constants(ctx)
