@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from analysis.params import Params, load
-from analysis.symbolic.design import Design, theorem4_design
+from analysis.symbolic.design import INPUT_GAIN_CANCELS, Design, theorem4_design
 
 AUDIT_CLAIMS = ("hurwitz-62", "lambda-16", "n2-22a", "sigma-example", "reldeg-3", "diffeo-5-8",
                 "rate-23d", "proof-50-51", "no-small-pitch", "region-certified")
@@ -149,7 +149,7 @@ def design_summary(records, params: Params) -> DesignSummary:
 def _lines(params, d: Design, k, b, certified, simulated, practical, verdict, by_id) -> list[str]:
     c = params.controller
     out = [f"Theorem 4 for gains n = {list(c.gains)}, sigma = {c.sigma:g} s, delta = "
-           f"{d.delta:.4g} ({d.delta_rule}), sup|theta| = {d.disturbance_bound:g}",
+           f"{_num(d.delta)} ({d.delta_rule}), sup|theta| = {d.disturbance_bound:g}",
            "", "Hypotheses (margin > 0: holds)"]
     for h in d.hypotheses():
         out.append(f"  [{'ok' if h.holds else 'FAIL'}] {h.label}: margin {_num(h.margin)}; {h.detail}")
@@ -165,7 +165,8 @@ def _lines(params, d: Design, k, b, certified, simulated, practical, verdict, by
         return out + ["", "Guaranteed constants and bounds: none (a hypothesis fails)",
                       *_region_lines(certified, simulated, hurwitz=d.hurwitz), "",
                       f"Verdict: {verdict}"]
-    out += ["", "Guaranteed constants"]
+    out += ["", "Guaranteed constants" + (f" ({INPUT_GAIN_CANCELS}: {d.command_scale:.3g} x the paper's)"
+                                          if d.command_scale != 1 else "")]
     out.append(f"  N1 = {_num(d.N1)} (units of theta^2), N2 = {_num(d.N2)} (dimensionless), "
                f"omega1 = {_num(d.omega1, 's')}, omega2 = {_num(d.omega2, 's')}")
     out.append(f"  r = sqrt(N1/N2) = {_num(k['r_m'], 'm')}; alpha*(R) = (N2 - N1/R^2)/omega2 = "
@@ -208,7 +209,7 @@ def _region_lines(certified, simulated, hurwitz: bool = True) -> list[str]:
         out.append("  certified region: not computed in this build")
     if simulated.get("depth_interval_m"):
         out.append(f"  simulated: e1(0) in {_interval(simulated['depth_interval_m'], 'm')} ({simulated['source']})")
-    elif simulated and not hurwitz:
+    elif not hurwitz:
         out.append("  linear (34b): no threshold (A_pvc is not Hurwitz: the linear loop diverges "
                    "from every start off the reference)")
     elif simulated:

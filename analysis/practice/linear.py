@@ -177,10 +177,14 @@ def character(plant_co: Coefficients, k_row: sp.Matrix) -> Character:
     coeffs = charpoly(acl)
     poly = sp.Poly(sum(c * S**(len(coeffs) - 1 - i) for i, c in enumerate(coeffs)), S)
     poles = tuple(poly.all_roots())
-    # numeric values from the exact coefficients (np.roots: ~1e-14 relative, far below the
-    # digits reported); refining sympy's exact roots to many digits costs seconds
-    values = tuple(sorted((complex(z) for z in np.roots([float(c) for c in coeffs])),
-                          key=lambda z: (z.real, z.imag)))
+    # numeric values from the exact roots at 15 digits (a repeated or imaginary-axis root
+    # keeps its exact position; np.roots would split a triple root by ~eps^(1/3)), np.roots
+    # only should the evaluation fail
+    try:
+        raw = [complex(sp.N(z, 15)) for z in poles]
+    except Exception:   # any sympy failure: the always-defined numeric answer
+        raw = list(np.roots([float(c) for c in coeffs]))
+    values = tuple(sorted(raw, key=lambda z: (z.real, z.imag)))
     least = min(values, key=lambda z: -z.real / abs(z))
     a, b = plant(plant_co)
     # T(s) = C (sI - A_cl)^-1 B K e1: depth response to an offset in the depth measurement;

@@ -8,6 +8,12 @@ Hypotheses (each with a margin: positive means it holds, by how much):
   best delta) and of delta (at the active sigma) for which N2 stays positive;
 - (3), (5) relative degree r and the pitch domain |x2| < x2_max where L_g L_f^{r-1} h != 0.
 
+The input gain k of (61c) cancels: (21) divides by u_d = L_g L_f^2 h = -c k cos x2, so the
+error dynamics (34b) and every constant and bound here (P, Phi_xi, m11, N2, omega, r, (47),
+(49)) are the same for every k; what k changes is the command, u ~ 1/k (`command_scale`). A
+design with a smaller k has the same screen of constants and a larger actuator demand
+(`INPUT_GAIN_CANCELS` says so in words, for the audit).
+
 Units: time in s; e1 in m; e_bar = (e1, sigma e2, sigma^2 e3) is measured in m (its
 norm is the radius of B_r); sup|theta| is in the units of the disturbance of (61c).
 """
@@ -19,12 +25,15 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from analysis.params import Params
+from analysis.params import Params, paper
 from analysis.symbolic import bounds
 from analysis.symbolic.constants import VehicleConstants, vehicle_constants
 from analysis.symbolic.lie import relative_degree
 from analysis.symbolic.lyapunov import companion_eigenvalues, hurwitz_minors
 from analysis.symbolic.model import exact, vehicle
+
+INPUT_GAIN_CANCELS = ("independent of (61c)'s input gain k, which cancels in (21); the command "
+                      "scales as 1/k")
 
 
 @dataclass(frozen=True)
@@ -45,7 +54,7 @@ class Design:
     """
     gains: tuple[float, ...]
     sigma: float
-    delta: float
+    delta: float | None                # None: (16) has no unique solution, so no delta rule applies
     delta_rule: str
     disturbance_bound: float
     hurwitz_minors: tuple[float, ...]
@@ -55,6 +64,8 @@ class Design:
     lam_max: float | None
     relative_degree: int | None
     pitch_domain: float | None         # |x2| < pitch_domain [rad] where u_d != 0; None: everywhere
+    input_gain: float                  # k of (61c): cancels in every constant below (module docstring)
+    command_scale: float               # (the paper's k) / k: the command's size against the paper's
     N1: float
     m11: float | None
     N2: float | None
@@ -199,11 +210,13 @@ def theorem4_design(params: Params) -> Design:
                   disturbance_bound=params.disturbance.bound, hurwitz_minors=minors,
                   spectral_abscissa=float(eig.real.max()),
                   fastest_pole=float(np.abs(eig).max() / sigma),
-                  relative_degree=r, pitch_domain=pitch, N1=n1)
+                  relative_degree=r, pitch_domain=pitch, N1=n1,
+                  input_gain=params.model.input_gain,
+                  command_scale=abs(paper().model.input_gain / params.model.input_gain))
     try:
         k = vehicle_constants(params)
     except ValueError:   # (16) has no unique solution (eigenvalues of A_pvc summing to 0)
-        return Design(**common, delta=float("nan"), delta_rule=str(params.proof.delta),
+        return Design(**common, delta=None, delta_rule=str(params.proof.delta),
                       lam_min=None, lam_max=None, m11=None, N2=None, omega1=None, omega2=None,
                       sigma_max_at_delta=None, sigma_max_best_delta=None, delta_interval=None)
     at, best = _sigma_limits(k, sigma, params.model.depth_coef)

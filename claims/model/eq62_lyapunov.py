@@ -54,7 +54,12 @@ def hurwitz(ctx, printed=A_PRINTED):
 def lyapunov(ctx, printed=P_PRINTED):
     a = a_pvc(ctx)
     if not comparable(ctx, GAINS):  # (63) is printed for the paper's gains
-        solved = lyapunov_exact(a)
+        try:
+            solved = lyapunov_exact(a)
+        except ValueError:   # two eigenvalues of A_pvc sum to 0
+            return not_comparable(None, "for these gains (16) has no unique solution (two eigenvalues of "
+                                        "A_pvc sum to 0; claim lambda-16)",
+                                  printed_comparison(ctx, GAINS, None), exact=True)
         return not_comparable(
             [[str(v) for v in solved.row(i)] for i in range(3)],
             f"for these gains (16) is solved exactly by P = {solved.tolist()}; "
@@ -88,11 +93,20 @@ def lyapunov(ctx, printed=P_PRINTED):
        statement="P_pd is positive definite, with eigenvalues lambda_min, lambda_max used in (44), (47).",
        printed=None)
 def eigenvalues(ctx):
-    solved = lyapunov_exact(a_pvc(ctx))
+    d = design(ctx)
+    try:
+        solved = lyapunov_exact(a_pvc(ctx))
+    except ValueError:   # two eigenvalues of A_pvc sum to 0: (16) has no unique solution
+        return Verdict(
+            Status.REFUTED, recomputed={"lambda_min": None, "lambda_max": None},
+            finding=("(16) has no unique solution: two eigenvalues of A_pvc sum to 0 (A_pvc is not "
+                     f"Hurwitz: spectral abscissa {d.spectral_abscissa:.4g}), so no P_pd exists and "
+                     "Theorem 4 does not apply"),
+            evidence={"exact": True, "eigenvalues_re_im": [[z.real, z.imag] for z in
+                                                           companion_eigenvalues(ctx.params.controller.gains)]})
     eig = eigen_bounds(solved)
     printed = eigen_bounds(_matrix(P_PRINTED))
     pd = is_positive_definite(solved)
-    d = design(ctx)
     return Verdict(
         Status.HOLDS if pd else Status.REFUTED,
         recomputed={"lambda_min": eig.mid(0), "lambda_max": eig.mid(-1)},

@@ -21,8 +21,8 @@ TS_MAX = 10.0   # [s] the scan's upper end: far beyond any pole time constant of
 
 
 def _fmt_poles(values):
-    return ", ".join(f"{z.real:.4g}{z.imag:+.4g}j" if abs(z.imag) > 1e-12 else f"{z.real:.4g}"
-                     for z in values)
+    return ", ".join((f"{num(z.real)}{'+' if z.imag > 0 else '−'}{num(abs(z.imag))}j" if abs(z.imag) > 1e-12
+                      else num(z.real)) for z in values)
 
 
 def loop_character(ctx):
@@ -50,8 +50,8 @@ def poles(ctx):
         recomputed={"poles": [[z.real, z.imag] for z in ch.poles_float], "damping_ratio": ch.damping,
                     "natural_frequency_rad_s": ch.natural, "bandwidth_rad_s": ch.bandwidth_float},
         finding=(f"poles {_fmt_poles(ch.poles_float)} 1/s (sigma = {ctx.params.controller.sigma:g}): "
-                 f"{'stable' if stable else 'not stable'}, least damping ratio {ch.damping:.3g} at "
-                 f"{ch.natural:.4g} rad/s, bandwidth {ch.bandwidth_float:.4g} rad/s"),
+                 f"{'stable' if stable else 'not stable'}, least damping ratio {num(ch.damping, 3)} at "
+                 f"{num(ch.natural)} rad/s, bandwidth {num(ch.bandwidth_float)} rad/s"),
         evidence={"characteristic_polynomial": [str(c) for c in ch.charpoly],
                   "equals_eig_A_pvc_over_sigma": same,
                   "poles_exact": [str(p) for p in ch.poles],

@@ -213,3 +213,47 @@ region_seeds = st.integers(0, 2**32 - 1)   # seeds of analysis.simulation.distur
 lqr_weights = st.tuples(*[st.floats(-2.0, 3.0).map(lambda v: 10.0 ** v)] * 4)
 ratio_fractions = st.floats(0.0, 1.0, allow_nan=False)
 # ------------------------------------------------------------------------------------
+
+
+# --- designs (section owned by tests/property/test_design_fuzz.py) -------------------
+# Parameter overrides ({section: {key: value}}) a user might audit: gains from their roots
+# (distinct, repeated, near the Routh-Hurwitz boundary n1 = n2 n3, and not Hurwitz), sigma,
+# disturbance, reference, the model's input gain and delta. Every value is inside the
+# validated ranges of analysis/params.py, so each draw builds a Params.
+_root = st.sampled_from([0.5, 1.0, 1.5, 2.0, 3.0])
+
+
+@st.composite
+def design_gains(draw):
+    """(n1, n2, n3) of s^3 + n3 s^2 + n2 s + n1, and whether it is Hurwitz."""
+    kind = draw(st.sampled_from(["distinct", "repeated", "near_boundary", "not_hurwitz"]))
+    if kind == "repeated":                       # (s + a)^3: n = (a^3, 3 a^2, 3 a)
+        a = draw(_root)
+        return [a**3, 3 * a**2, 3 * a], True
+    if kind == "distinct":                       # (s + a)(s + b)(s + c)
+        a, b, c = draw(st.lists(_root, min_size=3, max_size=3, unique=True))
+        return [a * b * c, a * b + b * c + a * c, a + b + c], True
+    n2, n3 = draw(st.sampled_from([1.0, 1.5, 2.0])), draw(st.sampled_from([1.0, 1.5, 2.0]))
+    if kind == "near_boundary":                  # n1 just below n2 n3: a slow oscillatory pair
+        return [round(n2 * n3 * draw(st.sampled_from([0.9, 0.97, 0.99])), 6), n2, n3], True
+    return draw(st.sampled_from([[n2 * n3 * 1.5, n2, n3], [n2, n2, -1.0], [n2, -n2, n3]])), False
+
+
+@st.composite
+def designs(draw):
+    """({section: {key: value}}, hurwitz) overrides of the paper's parameters."""
+    gains, hurwitz = draw(design_gains())
+    out = {"controller": {"gains": gains, "sigma": draw(st.sampled_from([0.05, 0.1, 0.2, 0.4]))},
+           "simulation": {"mc_size": 100}}
+    if draw(st.booleans()):
+        out["disturbance"] = {"amplitude": draw(st.sampled_from([0.0, 0.2, 1.0])),
+                              "frequency": draw(st.sampled_from([0.0, 0.5, 3.0]))}
+    if draw(st.booleans()):                      # |amplitude * frequency| < depth_coef = 1.54
+        out["reference"] = {"amplitude": draw(st.sampled_from([0.5, 2.0])),
+                            "frequency": draw(st.sampled_from([0.05, 0.3]))}
+    if draw(st.booleans()):
+        out["model"] = {"input_gain": draw(st.sampled_from([4.41749, 30.0]))}
+    if draw(st.booleans()):
+        out["proof"] = {"delta": draw(st.sampled_from([0.5, 2.0, "maximise_N2"]))}
+    return out, hurwitz
+# ------------------------------------------------------------------------------------

@@ -33,7 +33,7 @@ TABLE = {  # claim: expected kind per file, in the order of FILES (None: not tab
     "attenuation-47-algebra": (H, H, NA, NA, H),
     "proof-50-51":            (F, F, NA, H, F),
     "lie-64b":                (H, H, H, H, H),
-    "no-small-pitch":         (H, H, H, H, H),
+    "no-small-pitch":         (H, H, NA, H, H),
     "sim-fig5-tracking":      (None, None, F, H, None),
 }
 CASES = [(f, cid, kinds[i]) for cid, kinds in TABLE.items() for i, f in enumerate(FILES)

@@ -8,6 +8,7 @@ import pytest
 from analysis.params import paper
 from claims import Context, Status, get, run
 from claims.proof import eq22_constants as k
+from claims.model import eq60_coefficients as coef
 from claims.model import eq62_lyapunov as lyap
 from claims.model import eq64_lie_derivatives as lie
 
@@ -29,6 +30,7 @@ PRINTED = [  # (check, wrong printed value, status with the wrong value)
     (k.m11, 1.85, Status.REFUTED),
     (k.n2, 1.65, Status.REFUTED),
     (k.n1, 0.25, Status.REFUTED),
+    (coef.input_gain, 4.41749, Status.HOLDS),   # the value (60)'s physics gives, had it been printed
 ]
 
 
@@ -38,7 +40,8 @@ def test_wrong_printed_value_changes_the_verdict(check, wrong, status):
 
 
 PARAMS = [  # (claim id, override, status after)
-    ("coef-61c-input-gain", {"model": {"input_gain": 4.41749}}, Status.HOLDS),
+    # the design's own input gain is not the printed one: not comparable, never "the printed"
+    ("coef-61c-input-gain", {"model": {"input_gain": 4.41749}}, Status.INCONCLUSIVE),
     ("coef-61c-disturbance", {"physical": {"m_q": 1.0}}, Status.HOLDS),
     ("coef-61c-x3", {"physical": {"theta1": 2.0}}, Status.REFUTED),
     ("hurwitz-62", {"controller": {"gains": [3.0, 1.0, 1.0]}}, Status.REFUTED),
