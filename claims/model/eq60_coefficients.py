@@ -64,7 +64,10 @@ def sin_term(ctx):
 
 @claim(id="coef-61c-input-gain", equations=["60c", "61c"],
        statement="The input gain 15.5126 of (61c) is F_q u0^2 / m_q from (60c) with the printed values.",
-       printed=INPUT_GAIN_PRINTED, expect="refuted")
+       printed=INPUT_GAIN_PRINTED, expect="refuted",
+       render=for_design(("physical", "model.input_gain"), lambda ctx: (
+           f"The design's input gain {num(ctx.params.model.input_gain, 6)} of (61c) is F_q u0^2 / m_q from "
+           f"{whose(ctx, ('physical',))} (60c) values (the paper prints 15.5126 for its own).")))
 def input_gain(ctx, printed=INPUT_GAIN_PRINTED):
     p = ctx.params.physical
     mq, fq, u0 = (exact(v) for v in (p.m_q, p.F_q, p.u0))

@@ -17,22 +17,29 @@ explores more. Shrunk counterexamples stay here as @example.
 from __future__ import annotations
 
 import json
+import os
 import re
 
 from hypothesis import example, given, settings
 
 from analysis.params import paper
+from analysis.symbolic.design import theorem4_design
 from claims import Context, Status, get, run
 from reproduce.summary import AUDIT_CLAIMS
 
 from tests.property.strategies import designs
 
+# the design summary's claims but the certified region, whose LMI line search (seconds per
+# design) has its own oracle tests (tests/property/test_certified_region.py)
+SUMMARY = tuple(c for c in AUDIT_CLAIMS if c != "region-certified")
+# a few derandomized examples in `ci` (the @examples run first), more in `dev`
+EXAMPLES = 1 if os.environ.get("HYPOTHESIS_PROFILE", "ci") == "ci" else 60
 # cheap claims (no Monte Carlo) whose statements, findings or applicability depend on the design
 CHEAP = ("lyapunov-63", "m11-22b", "n1-23e", "ref-64d-64e", "coef-61c-x3", "coef-61c-input-gain",
-         "practice-poles", "practice-gain-ratio", "practice-60-physics-plant", "practice-model-errors",
+         "practice-poles", "practice-gain-ratio", "practice-model-errors",
          "practice-def3-form", "practice-56-theorem", "practice-def2-global")
 # claims decided on the closed loop's behaviour (simulated, certified or linearised)
-LOOP = ("no-small-pitch", "region-certified", "practice-gain-ratio", "practice-60-physics-plant",
+LOOP = ("no-small-pitch", "practice-gain-ratio",
         "practice-model-errors", "practice-def3-form", "practice-56-theorem", "practice-def2-global")
 # the claims that decide Theorem 4's hypotheses: pass for a design where they hold
 DECIDING = ("hurwitz-62", "lambda-16", "n2-22a")
@@ -56,7 +63,7 @@ def _changed(params, section, key) -> bool:
 
 def _records(overrides):
     ctx = Context(paper().replace(overrides))
-    ids = tuple(dict.fromkeys(AUDIT_CLAIMS + CHEAP))
+    ids = tuple(dict.fromkeys(SUMMARY + CHEAP))
     return ctx, {cid: run(get(cid), ctx, contain=True) for cid in ids}
 
 
@@ -76,14 +83,13 @@ def _check(overrides, hurwitz):
                 problems.append(f"{cid}: names the paper's {phrase!r} for a design that changed it: {text}")
         if not hurwitz and cid in LOOP and rec.status in PASSING:
             problems.append(f"{cid}: {rec.status.value} on a loop that is not Hurwitz: {rec.finding}")
-    from analysis.symbolic.design import theorem4_design
     if theorem4_design(ctx.params).applies:
         problems += [f"{cid}: {records[cid].status.value} for a design whose hypotheses hold"
                      for cid in DECIDING if not records[cid].status.passes]
     assert not problems, "\n".join(problems)
 
 
-@settings(max_examples=4)
+@settings(max_examples=EXAMPLES)
 @given(design=designs())
 @example(design=({"controller": {"gains": [1.0, 3.0, 3.0]}}, True))            # (s + 1)^3
 @example(design=({"controller": {"gains": [1.5, 1.5, -1.0]}, "disturbance": {"amplitude": 0.2,

@@ -18,23 +18,32 @@ from claims import Context, Status, get, run
 
 AUDITS = Path(__file__).parents[1] / "fixtures" / "audits"
 ROOT = Path(__file__).parents[2]
-FILES = ("hurwitz_gains", "sigma_0.3_best_delta", "not_hurwitz", "no_disturbance", "sigma_0.05")
+FILES = ("hurwitz_gains", "sigma_0.3_best_delta", "not_hurwitz", "no_disturbance", "sigma_0.05",
+         "repeated_root", "not_hurwitz_negative", "other_disturbance", "other_input_gain")
 H, F, NA, NC = "holds", "fails", "not applicable", "not comparable"
 TABLE = {  # claim: expected kind per file, in the order of FILES (None: not tabled)
-    "hurwitz-62":             (H, H, F, H, H),
-    "lambda-16":              (H, H, F, H, H),
-    "lyapunov-63":            (NC, F, NC, F, F),
-    "m11-22b":                (NC, NC, NA, H, NC),
-    "n2-22a":                 (H, H, NA, H, H),
-    "n1-23e":                 (H, H, H, NC, H),
-    "rate-23d":               (F, F, NA, F, F),
-    "sigma-example":          (H, H, NA, H, H),
-    "iss-41":                 (H, H, NA, H, H),
-    "attenuation-47-algebra": (H, H, NA, NA, H),
-    "proof-50-51":            (F, F, NA, H, F),
-    "lie-64b":                (H, H, H, H, H),
-    "no-small-pitch":         (H, H, NA, H, H),
-    "sim-fig5-tracking":      (None, None, F, H, None),
+    "hurwitz-62":             (H, H, F, H, H, H, F, H, H),
+    "lambda-16":              (H, H, F, H, H, H, F, H, H),
+    "lyapunov-63":            (NC, F, NC, F, F, NC, NC, F, F),
+    "m11-22b":                (NC, NC, NA, H, NC, NC, NA, H, H),
+    "n2-22a":                 (H, H, NA, H, H, H, NA, H, H),
+    "n1-23e":                 (H, H, H, NC, H, H, H, NC, H),
+    "rate-23d":               (F, F, NA, F, F, F, NA, F, F),
+    "sigma-example":          (H, H, NA, H, H, H, NA, H, H),
+    "iss-41":                 (H, H, NA, H, H, H, NA, H, H),
+    "attenuation-47-algebra": (H, H, NA, NA, H, H, NA, H, H),
+    "proof-50-51":            (F, F, NA, H, F, F, NA, F, F),
+    "lie-64b":                (H, H, H, H, H, H, H, H, NC),
+    "no-small-pitch":         (H, H, NA, H, H, H, NA, H, H),
+    "sim-fig5-tracking":      (None, None, F, H, None, H, F, H, H),
+    # practice findings: a loop that is not Hurwitz makes them not applicable (never holds)
+    "practice-poles":         (None, None, None, None, None, H, F, H, H),
+    "practice-gain-ratio":    (None, None, None, None, None, H, NA, H, H),
+    "practice-noise-gain":    (None, None, None, None, None, F, NA, F, F),
+    "practice-def2-global":   (None, None, None, None, None, F, NA, F, F),
+    "practice-56-theorem":    (None, None, None, None, None, F, NA, F, F),
+    # the design's own input gain is not the printed one: not comparable
+    "coef-61c-input-gain":    (None, None, None, None, None, F, F, F, NC),
 }
 CASES = [(f, cid, kinds[i]) for cid, kinds in TABLE.items() for i, f in enumerate(FILES)
          if kinds[i] is not None]
@@ -85,8 +94,9 @@ def _pytest(*args) -> subprocess.CompletedProcess:
                           cwd=ROOT, capture_output=True, text=True, timeout=600)
 
 
-def test_pytest_params_passes_a_good_design():
-    done = _pytest("--params", str(AUDITS / "hurwitz_gains.toml"), "claims/model/eq62_lyapunov.py",
+@pytest.mark.parametrize("design", ["hurwitz_gains", "repeated_root"])
+def test_pytest_params_passes_a_good_design(design):
+    done = _pytest("--params", str(AUDITS / f"{design}.toml"), "claims/model/eq62_lyapunov.py",
                    "claims/proof/eq22_constants.py", "claims/proof/eq41_iss.py")
     assert (done.returncode, re.search(r"\b\d+ failed", done.stdout.splitlines()[-1])) == (0, None), \
         done.stdout[-2000:]
