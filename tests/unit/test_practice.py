@@ -193,3 +193,38 @@ def test_bad_practice_key_names_the_key(tmp_path, text, message):
     path.write_text(text)
     with pytest.raises(ParameterError, match=re.escape(message)):
         load(path)
+
+
+def test_noise_transfer_peak_agrees_with_a_dense_frequency_response():
+    """The exact peak of |u / n_depth| against numpy's state-space response (independent:
+    -K0 + K (j w I - A_cl)^-1 B K0 on a fine grid), 0 at DC, the instantaneous gain at
+    high frequency."""
+    import numpy as np
+    from analysis.practice import gain_21, model_coefficients, noise_transfer, plant
+    p = paper()
+    co = model_coefficients(p)
+    k = gain_21(co, p.controller.gains, p.controller.sigma)
+    tf = noise_transfer(co, k)
+    a, b = (np.array(m.evalf(), dtype=float) for m in plant(co))
+    kf = np.array(k.evalf(), dtype=float)
+    acl = a - b @ kf
+    w = np.linspace(0.5 * tf.peak_omega, 2 * tf.peak_omega, 20001)
+    g = np.abs([-kf[0, 0] + (kf @ np.linalg.solve(1j * x * np.eye(3) - acl, b))[0, 0] * kf[0, 0] for x in w])
+    assert (abs(g.max() / tf.peak - 1) < 1e-6, tf.dc, tf.peak > tf.instantaneous, tf.verified) == (
+        True, 0.0, True, True)
+
+
+def test_noise_transfer_refuses_an_unstable_loop():
+    from analysis.practice import gain_21, model_coefficients, noise_transfer
+    co = model_coefficients(paper())
+    with pytest.raises(ValueError, match="not Hurwitz"):
+        noise_transfer(co, gain_21(co, [1.5, 1.5, -1.0], 0.1))
+
+
+def test_remus_heave_pitch_is_unstable_through_the_munk_moment():
+    """Exact Routh-Hurwitz of the coupled (w, q, theta) linearisation, the eigenpairs'
+    residual, and stability once M_uw = 0."""
+    from analysis.practice.plausibility import remus_heave_pitch
+    h = remus_heave_pitch()
+    assert (h.stable, h.growth_rate > 0, h.residual < 1e-12,
+            max(z.real for z in h.without_munk_poles) < 0) == (False, True, True, True)

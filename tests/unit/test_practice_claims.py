@@ -86,3 +86,32 @@ def test_wrong_parameters_change_the_verdict(claim_id, override, status):
     ctx = _past_validation(**override) if claim_id in PAST else _with(override)
     after = run(get(claim_id), ctx).status
     assert (before != status, after) == (True, status)
+
+
+# Practice findings that compare a practical variant with the nominal loop: for gains that
+# are not Hurwitz (14) the nominal loop itself diverges, so each is not applicable, naming
+# (14), and says so before anything is simulated.
+GATED = ("practice-gain-ratio", "practice-60-physics-plant", "practice-noise-gain",
+         "practice-critical-ts", "practice-saturation-fig5", "practice-saturation-region",
+         "practice-sigma-tradeoff", "practice-gain-nonlinear", "practice-47-uncertain",
+         "practice-noise", "practice-sampled-nonlinear", "practice-def2-global",
+         "practice-def3-form", "practice-56-theorem", "practice-model-errors")
+UNSTABLE = _with({"controller": {"gains": [1.5, 1.5, -1.0]}})
+
+
+@pytest.mark.parametrize("claim_id", GATED)
+def test_a_loop_that_is_not_hurwitz_makes_the_finding_not_applicable(claim_id):
+    record = run(get(claim_id), UNSTABLE, contain=True)
+    names = [h["name"] for h in record.evidence["not_applicable"]["failing_hypotheses"]]
+    assert (record.status, "hurwitz" in names) == (Status.INCONCLUSIVE, True)
+
+
+def test_the_noise_record_reports_the_transfer_peak_above_the_instantaneous_gain():
+    rc = run(get("practice-noise-gain"), CTX).recomputed
+    assert rc["peak_deg_per_cm"] > rc["deg_per_cm"] and "static" not in run(get("practice-noise-gain"), CTX).finding
+
+
+def test_the_remus_record_reports_the_coupled_heave_pitch_mode():
+    heave = run(get("practice-61-remus"), CTX).evidence["heave_kept"]
+    assert (heave["stable"], heave["growth_rate_1_s"] > 0,
+            all(re < 0 for re, _ in heave["poles_without_munk_moment"])) == (False, True, True)

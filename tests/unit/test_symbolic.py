@@ -1,4 +1,5 @@
 """The symbolic machinery on systems whose answers are known."""
+import pytest
 import sympy as sp
 
 from analysis.symbolic.diffeo import analyse
@@ -61,3 +62,27 @@ def test_eigen_bounds_enclose_known_eigenvalues():
 
 def test_positive_definiteness_is_exact():
     assert not is_positive_definite(sp.Matrix([[1, 2], [2, 1]]))
+
+
+@pytest.mark.parametrize("gains, expected", [
+    ([1, 3, 3], [-1, -1, -1]),                 # (s + 1)^3: a triple root, where nroots fails
+    ([8, 12, 6], [-2, -2, -2]),                # (s + 2)^3
+    ([3, 3, 1], [-1, -1.7320508075688772j, 1.7320508075688772j]),   # (s + 1)(s^2 + 3)
+])
+def test_companion_eigenvalues_cannot_fail_on_repeated_or_imaginary_roots(gains, expected):
+    from analysis.symbolic.lyapunov import companion_eigenvalues
+    got = companion_eigenvalues(gains)
+    assert max(abs(a - b) for a, b in zip(got, sorted(expected, key=lambda z: (complex(z).real, complex(z).imag)))) < 1e-12
+
+
+def test_the_spectral_abscissa_of_an_imaginary_axis_pair_is_exactly_zero():
+    from analysis.symbolic.lyapunov import spectral_abscissa
+    assert spectral_abscissa([3, 3, 1]) == 0.0
+
+
+def test_the_statement_follows_the_design_in_force():
+    from analysis.params import paper
+    from claims import Context, get, run
+    ctx = Context(paper().replace({"controller": {"gains": [1.0, 3.0, 3.0]}}))
+    design, printed = run(get("hurwitz-62"), ctx), run(get("hurwitz-62"), Context(paper()))
+    assert ("n = (1, 3, 3)" in design.statement, printed.statement) == (True, get("hurwitz-62").statement)
