@@ -245,5 +245,11 @@ def linearisation_unstable(nf: NormalForm) -> tuple[bool, list[str]]:
     """
     syms = nf.eta_symbols
     jac = nf.q22_zero.jacobian(syms).subs({s: 0 for s in syms})
-    eig = [sp.nsimplify(e) for e in jac.eigenvals(multiple=True)]
-    return any(sp.re(e) > 0 for e in eig), [str(e) for e in eig]
+    try:   # exact roots of the characteristic polynomial (repeated roots included)
+        lam = sp.Symbol("lam")
+        eig = list(sp.Poly(jac.charpoly(lam).as_expr(), lam).all_roots())
+        return any(sp.re(sp.N(e, 30)) > 0 for e in eig), [str(e) for e in eig]
+    except Exception:   # non-rational entries: numpy's eigenvalues, which cannot fail to converge
+        import numpy as np
+        values = np.linalg.eigvals(np.array(jac.evalf(), dtype=float))
+        return bool((values.real > 0).any()), [str(complex(v)) for v in values]

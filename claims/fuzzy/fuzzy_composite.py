@@ -72,6 +72,17 @@ def _incomparable(ctx, res) -> str:
             f"for the paper's sigma and rescaled for sigma = {ctx.params.controller.sigma}")
 
 
+def _sign_note(ctx) -> str:
+    """How Table 1's servo sign (e > 0 -> u < 0) meets the sign of u_d = -c k cos x2 for the
+    model in force."""
+    m = ctx.params.model
+    ud = -m.depth_coef * m.input_gain
+    lowers, raises = ("lowers", "raises") if ud < 0 else ("raises", "lowers")
+    return (f"L_g L_f^2 h = {ud:.5g} cos x2 {'<' if ud < 0 else '>'} 0 while Table 1 has the servo sign "
+            f"(e > 0 -> u < 0): with sign +1 the fuzzy term {lowers} the loop's gains on e1 and e1', "
+            f"with sign -1 it {raises} them")
+
+
 def _config(fp: FuzzyParams) -> dict:
     return {"sign": fp.sign, "u_range": fp.u_range, "e_range": fp.e_range,
             "edot_range": fp.edot_range}
@@ -197,8 +208,6 @@ def convergence(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = N
                   "table": "the exact map tabulated on a uniform grid plus geometric points "
                            "toward 0 (analysis.fuzzy.composite.grid); rates checked against the exact "
                            "map by solve_ivp in tests/unit/test_fuzzy_composite.py",
-                  "sign_note": "L_g L_f^2 h = -23.889 cos x2 < 0 while Table 1 has the servo sign "
-                               "(e > 0 -> u < 0): with sign +1 the fuzzy term lowers the loop's "
-                               "gains on e1 and e1', with sign -1 it raises them",
+                  "sign_note": _sign_note(ctx),
                   "scalings": rows, "rerun": RERUN.format("fuzzy-56-convergence")},
         figures=("fuzzy_tracking", "fuzzy_sweep"))

@@ -28,6 +28,7 @@ def _exit(ctx, z0):
        printed="It can be verified that the related conditions of Theorem 4 are satisfied", expect="refuted")
 def conditions(ctx):
     k = constants(ctx)
+    c = ctx.params.model.depth_coef
     hurwitz = all(m > 0 for m in hurwitz_minors([exact(n) for n in ctx.params.controller.gains]))
     rd = run(get("reldeg-3"), ctx).status
     dif = run(get("diffeo-5-8"), ctx).status
@@ -52,7 +53,7 @@ def conditions(ctx):
                                      "peak_demanded_depth_rate": exit_.peak_xi2,
                                      "rerun": "reproduce claim global-thm4-vehicle"},
                   "argument": "while u_d != 0 the closed loop is exactly the linear (34b) (claim errdyn-34b); "
-                              "xi2 = -1.54 sin x2 cannot exceed 1.54 (claim diffeo-5-8); theta = 0 is an "
+                              f"xi2 = {-c:g} sin x2 cannot exceed {abs(c):g} (claim diffeo-5-8); theta = 0 is an "
                               "admissible bounded disturbance",
                   "tolerance": "grid dt = 1e-3 s; the linear solution's rounding error is ~1e-13, "
                                "far below the margin to u0"})
@@ -76,7 +77,7 @@ def pitch(ctx):
                  "stay inside (-90, 90) degrees, and from a level start an initial depth error above "
                  f"{threshold:.3g} m already drives it there (sigma = {sigma})" if bounded else
                  "the model keeps sin x2 and cos x2, but (21) is singular at |x2| = pi/2"),
-        evidence={"domain": "|x2| < pi/2 (u_d = -23.889 cos x2 != 0)",
+        evidence={"domain": f"|x2| < pi/2 (u_d = {-c * ctx.params.model.input_gain:.5g} cos x2 != 0)",
                   "threshold_method": "smallest positive root in z0 of |xi2(t; z0)| = u0 over a 1e-3 s grid on "
                                       "[0, 30] s of the linear closed loop from X0 = (z0, 0, 0), theta = 0",
                   "threshold_depends_on": "sigma, gains, reference; try --params with larger sigma"})

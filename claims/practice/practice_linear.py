@@ -208,7 +208,7 @@ def critical_ts(ctx, ts_max=TS_MAX):
                                f"(scan of {len(cp.scan)} periods; re-check below/above: "
                                f"{cp.radius_below}, {cp.radius_above})",
                        evidence={"scan_max_radius": max(r for _, r in cp.scan)})
-    ratios = [c.ts / s for s, c in curve if c.verified]
+    ratios = [c.ts / s for s, c in curve if c.verified] or [cp.ts / ctx.params.controller.sigma]
     sigma = ctx.params.controller.sigma
     return Verdict(
         Status.CONDITIONAL,

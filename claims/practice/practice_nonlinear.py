@@ -13,6 +13,7 @@ from claims import Inapplicable, Status, Verdict, claim, get, run
 from claims.practice.practice_linear import critical, margin_21
 from claims.practice._practice_common import k21, stable_loop
 from claims._audit import require, whose
+from claims._format import num
 
 DEPTHS = np.round(np.linspace(-0.6, 0.6, 25), 6)               # region maps: depth error [m]
 PITCHES = np.radians(np.linspace(-60.0, 60.0, 25))              # and pitch offset [rad]
@@ -103,13 +104,15 @@ def saturation_region(ctx):
     free, sat = m["unsaturated"], m["saturated"]
     lost = free.tracked & ~sat.tracked
     status = Status.HOLDS if not lost.any() else Status.REFUTED
+    vacuous = {} if free.tracked.any() else {
+        "vacuous": "the unsaturated loop tracks from none of the starts: nothing to lose, so 'holds' promises nothing"}
     where = np.argwhere(lost)
     pick = where[np.argmin(np.abs(DEPTHS[where[:, 0]]) + np.abs(PITCHES[where[:, 1]]))] if len(where) else None
     summary = {k: {"tracked_fraction": v.fraction, "level_start_range_m": list(v.level())} for k, v in m.items()}
     robust = _phase_check(ctx, sat)
     return Verdict(
         status, recomputed=summary,
-        finding=(f"on {len(DEPTHS)} x {len(PITCHES)} starts (depth error x pitch), unsaturated tracks "
+        finding=("vacuous: " if vacuous else "") + (f"on {len(DEPTHS)} x {len(PITCHES)} starts (depth error x pitch), unsaturated tracks "
                  f"{100 * free.fraction:.1f}% (level starts {free.level()[0]:.3g}..{free.level()[1]:.3g} m), "
                  f"saturated {100 * sat.fraction:.1f}% (level {sat.level()[0]:.3g}..{sat.level()[1]:.3g} m), "
                  f"saturated and rate-limited {100 * m['saturated and rate-limited'].fraction:.1f}%"
@@ -121,7 +124,7 @@ def saturation_region(ctx):
                   {"X0": [float(DEPTHS[pick[0]]), float(PITCHES[pick[1]]), 0.0],
                    "unsaturated": "tracks", "saturated": "does not track"},
                   "saturated_cells_under_other_disturbance": robust,
-                  "horizon_s": P.T_REGION, "rerun": "reproduce claim practice-saturation-region"},
+                  "horizon_s": P.T_REGION, "rerun": "reproduce claim practice-saturation-region", **vacuous},
         figures=("practice_region_maps",))
 
 
@@ -177,7 +180,7 @@ def sigma_tradeoff(ctx):
     return Verdict(
         Status.CONDITIONAL, recomputed=table,
         finding=(f"saturated, the task is tracked only for sigma in {[r.sigma for r in usable]} with N2 > 0 "
-                 f"(N2 > 0 ends at sigma = {end:.4g}); best sigma = {best.sigma:g}: tail "
+                 f"(N2 > 0 ends at sigma = {num(end)}); best sigma = {best.sigma:g}: tail "
                  f"{best.tail_saturated:.2g} m, peak command {np.degrees(best.peak_command):.3g} deg, level starts "
                  f"{best.level_range[0]:.3g}..{best.level_range[1]:.3g} m; {whose(ctx, ('controller.sigma',))} "
                  f"sigma = {ctx.params.controller.sigma:g} does not track saturated"
@@ -212,6 +215,8 @@ def gain_nonlinear(ctx):
     above = sweep.values > k_star * (1 + NEAR_THRESHOLD)
     below = sweep.values < k_star * (1 - NEAR_THRESHOLD)
     agree = bool(np.all(sweep.tracked[above]) and not np.any(sweep.tracked[below]))
+    vacuous = {} if above.any() and below.any() else {
+        "vacuous": "the sweep's ratios lie on one side of the threshold only: one side is not tested"}
     phys_ok = bool(P.tracked(phys, ctx.params.practice.track_tol)[0])
     rows = [{"k": float(v), "tracks": bool(t), "tail_m": None if np.isnan(e) else float(e),
              "exit": S.REASONS[int(r)]} for v, t, e, r in zip(sweep.values, sweep.tracked, sweep.tail, sweep.reason)]
@@ -226,7 +231,7 @@ def gain_nonlinear(ctx):
         evidence={"sweep": rows, "threshold": k_star, "near_band": NEAR_THRESHOLD,
                   "physics_plant": {"tracks": phys_ok, "exit": ex.reason, "t_exit": ex.time,
                                     "tail_max_abs_e1": float(phys.monitor("tail_max_abs_e1")[0])},
-                  "rerun": "reproduce claim practice-gain-nonlinear"},
+                  "rerun": "reproduce claim practice-gain-nonlinear", **vacuous},
         figures=("practice_gain_ratio",))
 
 
@@ -308,13 +313,14 @@ def noise(ctx):
     rows = [{"scale": float(v), "tracks_all_seeds": bool(t), "worst_tail_m": None if np.isnan(e) else float(e),
              "peak_command_deg": float(np.degrees(u)), "rms_applied_deg": float(r)}
             for v, t, e, u, r in zip(s.values, s.tracked, s.tail, s.peak, rms)]
+    rows = [{k: (None if isinstance(v, float) and not np.isfinite(v) else v) for k, v in r.items()} for r in rows]
     return Verdict(
         Status.HOLDS if ok else Status.REFUTED, recomputed=rows,
         finding=(f"at {s.values[nominal]:g} x noise_std = {list(p.noise_std)} (depth m, pitch rad, rate rad/s) "
                  f"sampled every {p.sensor_period:g} s, the command's RMS is {rms[nominal]:.3g} deg and its peak "
-                 f"{np.degrees(s.peak[nominal]):.3g} deg (limit +-{limit:g}); RMS grows "
-                 f"{rms[0]:.3g} -> {rms[-1]:.3g} deg over scales {s.values[0]:g}..{s.values[-1]:g}, worst tail "
-                 f"error {np.nanmax(s.tail):.3g} m"),
+                 f"{num(np.degrees(s.peak[nominal]), 3)} deg (limit +-{limit:g}); RMS grows "
+                 f"{num(rms[0], 3)} -> {num(rms[-1], 3)} deg over scales {s.values[0]:g}..{s.values[-1]:g}, worst tail "
+                 f"error {num(np.nanmax(s.tail) if np.isfinite(s.tail).any() else None, 3)} m"),
         evidence={"rows": rows, "seeds_per_level": NOISE_SEEDS,
                   "noise": "white Gaussian on (x1, x2, x3), drawn once per sample (band-limited to the "
                            "sample rate), ZOH controller at the same period",
@@ -341,6 +347,7 @@ def sampled(ctx):
                        evidence={})
     below = s.values < ts
     ok = bool(np.all(s.tracked[below]))
+    vacuous = {} if below.any() else {"vacuous": f"no sample period of the sweep lies below the critical {ts:.4g} s"}
     fails = [float(v) for v in s.values[below & ~s.tracked]]
     last = max((float(v) for v in s.values[s.tracked]), default=None)
     rows = [{"Ts": float(v), "tracks": bool(t), "exit": S.REASONS[int(r)]} for v, t, r in zip(s.values, s.tracked, s.reason)]
@@ -349,5 +356,6 @@ def sampled(ctx):
         finding=(f"linear critical Ts = {ts:.4g} s; the nonlinear task tracks up to Ts = {last} s "
                  + (f"but fails at {fails} s, below it: the transient's large commands need a margin the "
                     "linear test does not see" if fails else "and every period below the critical one tracks")),
-        evidence={"rows": rows, "linear_critical_ts": ts, "rerun": "reproduce claim practice-sampled-nonlinear"},
+        evidence={"rows": rows, "linear_critical_ts": ts, "rerun": "reproduce claim practice-sampled-nonlinear",
+                  **vacuous},
         figures=("practice_ts",))
