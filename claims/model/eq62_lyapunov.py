@@ -1,10 +1,10 @@
 """(62), (63), (16): A_pvc Hurwitz, P_pd solves the Lyapunov equation, its eigenvalues."""
 import sympy as sp
 
-from analysis.symbolic.lyapunov import companion, eigen_bounds, hurwitz_minors, is_positive_definite, lyapunov_exact
+from analysis.symbolic.lyapunov import companion, companion_eigenvalues, eigen_bounds, hurwitz_minors, is_positive_definite, lyapunov_exact
 from analysis.symbolic.model import exact
 from claims import Status, Verdict, claim
-from claims._audit import GAINS, comparable, design, not_comparable, printed_comparison
+from claims._audit import GAINS, comparable, design, for_design, gains_text, not_comparable, printed_comparison
 
 P_PRINTED = [[3.5, 2.5, 0.25], [2.5, 4.75, 1.5], [0.25, 1.5, 1.0]]
 A_PRINTED = [[0, 1, 0], [0, 0, 1], [-1.5, -1.5, -1.5]]
@@ -21,13 +21,15 @@ def _matrix(rows):
 
 @claim(id="hurwitz-62", equations=["62", "14"],
        statement="A_pvc with n1 = n2 = n3 = 1.5 is as printed in (62) and is Hurwitz.",
-       printed=A_PRINTED)
+       printed=A_PRINTED,
+       render=for_design(GAINS, lambda ctx: f"A_pvc of (14) with the design's gains {gains_text(ctx.params)} "
+                                            "is Hurwitz (the paper prints (62) for n1 = n2 = n3 = 1.5)."))
 def hurwitz(ctx, printed=A_PRINTED):
     a = a_pvc(ctx)
     minors = hurwitz_minors([exact(n) for n in ctx.params.controller.gains])
     stable = all(m > 0 for m in minors)
     matches = a == _matrix(printed)
-    eig = [complex(v) for v in sp.Poly(a.charpoly().as_expr()).nroots(n=30)]
+    eig = companion_eigenvalues(ctx.params.controller.gains)   # exact roots, repeated ones too
     against_print = comparable(ctx, GAINS)  # (62) is printed for n = (1.5, 1.5, 1.5)
     ok = stable and (matches or not against_print)
     abscissa = design(ctx).spectral_abscissa
@@ -52,7 +54,12 @@ def hurwitz(ctx, printed=A_PRINTED):
 def lyapunov(ctx, printed=P_PRINTED):
     a = a_pvc(ctx)
     if not comparable(ctx, GAINS):  # (63) is printed for the paper's gains
-        solved = lyapunov_exact(a)
+        try:
+            solved = lyapunov_exact(a)
+        except ValueError:   # two eigenvalues of A_pvc sum to 0
+            return not_comparable(None, "for these gains (16) has no unique solution (two eigenvalues of "
+                                        "A_pvc sum to 0; claim lambda-16)",
+                                  printed_comparison(ctx, GAINS, None), exact=True)
         return not_comparable(
             [[str(v) for v in solved.row(i)] for i in range(3)],
             f"for these gains (16) is solved exactly by P = {solved.tolist()}; "
@@ -86,11 +93,20 @@ def lyapunov(ctx, printed=P_PRINTED):
        statement="P_pd is positive definite, with eigenvalues lambda_min, lambda_max used in (44), (47).",
        printed=None)
 def eigenvalues(ctx):
-    solved = lyapunov_exact(a_pvc(ctx))
+    d = design(ctx)
+    try:
+        solved = lyapunov_exact(a_pvc(ctx))
+    except ValueError:   # two eigenvalues of A_pvc sum to 0: (16) has no unique solution
+        return Verdict(
+            Status.REFUTED, recomputed={"lambda_min": None, "lambda_max": None},
+            finding=("(16) has no unique solution: two eigenvalues of A_pvc sum to 0 (A_pvc is not "
+                     f"Hurwitz: spectral abscissa {d.spectral_abscissa:.4g}), so no P_pd exists and "
+                     "Theorem 4 does not apply"),
+            evidence={"exact": True, "eigenvalues_re_im": [[z.real, z.imag] for z in
+                                                           companion_eigenvalues(ctx.params.controller.gains)]})
     eig = eigen_bounds(solved)
     printed = eigen_bounds(_matrix(P_PRINTED))
     pd = is_positive_definite(solved)
-    d = design(ctx)
     return Verdict(
         Status.HOLDS if pd else Status.REFUTED,
         recomputed={"lambda_min": eig.mid(0), "lambda_max": eig.mid(-1)},

@@ -6,6 +6,7 @@ from analysis.symbolic.linear_response import first_exit, linear_interval
 from analysis.symbolic.lyapunov import companion, hurwitz_minors
 from analysis.symbolic.model import exact
 from claims import Status, Verdict, claim, get, run
+from claims._audit import require
 from claims.proof.eq22_constants import constants
 
 
@@ -27,6 +28,7 @@ def _exit(ctx, z0):
        printed="It can be verified that the related conditions of Theorem 4 are satisfied", expect="refuted")
 def conditions(ctx):
     k = constants(ctx)
+    c = ctx.params.model.depth_coef
     hurwitz = all(m > 0 for m in hurwitz_minors([exact(n) for n in ctx.params.controller.gains]))
     rd = run(get("reldeg-3"), ctx).status
     dif = run(get("diffeo-5-8"), ctx).status
@@ -51,7 +53,7 @@ def conditions(ctx):
                                      "peak_demanded_depth_rate": exit_.peak_xi2,
                                      "rerun": "reproduce claim global-thm4-vehicle"},
                   "argument": "while u_d != 0 the closed loop is exactly the linear (34b) (claim errdyn-34b); "
-                              "xi2 = -1.54 sin x2 cannot exceed 1.54 (claim diffeo-5-8); theta = 0 is an "
+                              f"xi2 = {-c:g} sin x2 cannot exceed {abs(c):g} (claim diffeo-5-8); theta = 0 is an "
                               "admissible bounded disturbance",
                   "tolerance": "grid dt = 1e-3 s; the linear solution's rounding error is ~1e-13, "
                                "far below the margin to u0"})
@@ -62,6 +64,8 @@ def conditions(ctx):
                  "restricting the pitch angle.",
        printed="without restricting constraint on the small pitch angle")
 def pitch(ctx):
+    require(ctx, "hurwitz", also="the loop (34b) is not asymptotically stable and level starts leave the "
+                                 "pitch domain from every nonzero depth error")
     from claims._format import num, start_set
     from claims.dynamic._sim_common import linear_starts
     a, sigma, amp, freq, c = _linear(ctx)
@@ -90,7 +94,7 @@ def pitch(ctx):
                     "level_starts_linear_m": [list(iv) for iv in starts.intervals],
                     "closed_form_interval_m": None if closed is None else list(closed)},
         finding=finding if agree else f"the scan {text} and the closed form {closed} disagree",
-        evidence={"domain": "|x2| < pi/2 (u_d = -23.889 cos x2 != 0)",
+        evidence={"domain": f"|x2| < pi/2 (u_d = {-ctx.params.model.depth_coef * ctx.params.model.input_gain:.5g} cos x2 != 0)",
                   "level_starts": starts.to_json(),
                   "depth_offset_threshold_m": "the upper edge of the component containing 0 "
                                               "(none when 0 is not in the set)",

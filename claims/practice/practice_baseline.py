@@ -11,8 +11,8 @@ from analysis.practice.lqr import RICCATI_TOL
 from analysis.simulation import core as S
 from analysis.startset import start_set
 from claims import Status, Verdict, claim
-from claims import _format as fmt
-from claims._format import union
+from claims._audit import design, disturbance_text, for_design
+from claims._format import num, union
 from claims.practice._practice_common import NAMES, gains, k21, k_linear, lqr_design, model
 from claims.practice.practice_linear import critical
 
@@ -43,6 +43,17 @@ def lqr_design_claim(ctx):
                   "S_eigenvalues": list(d.s_eigs), "closed_loop_hurwitz_exact": d.hurwitz_exact,
                   "weights": "Bryson's rule, see analysis/paper.toml [practice]",
                   "rerun": "reproduce claim practice-lqr-design"})
+
+
+def _lower(margin):
+    """The lower end of the stable input-gain ratios; None when no ratio is stable (the
+    nominal loop itself is unstable), never an infinite number."""
+    return None if margin.stable == sp.S.EmptySet else float(margin.lower)
+
+
+def _at_most(a, b):
+    """a <= b for lower ends of stable sets, None (no stable ratio) counting as the worst."""
+    return b is None or (a is not None and a <= b)
 
 
 def _level_set(ctx, name, k_row):
@@ -93,7 +104,7 @@ def table(ctx):
                           "rms_command_deg": float(np.degrees(rms[0])) if alive[0] else None,
                           "level_region_m": [list(iv) for iv in _level_set(ctx, name, k_row).intervals],
                           "critical_ts_s": cp.ts if cp.verified else None,
-                          "gain_ratio_lower": float(gain_margin(model(ctx), k_row).lower)}
+                          "gain_ratio_lower": _lower(gain_margin(model(ctx), k_row))}
         return rows
     return ctx.memo("practice.table", build)
 
@@ -102,7 +113,11 @@ def table(ctx):
        statement="Not a claim of the paper: on the same task (Figure 5's start and level starts, the paper's "
                  "d_q, +-simulation.actuator_limit_deg, sensor noise practice.noise_std at practice.sensor_period) "
                  "(21) does at least as well as the linear baselines in every column of the table.",
-       printed={"claim_of_paper": False}, expect="refuted")
+       printed={"claim_of_paper": False}, expect="refuted",
+       render=for_design(("disturbance",), lambda ctx: (
+           "Not a claim of the paper: on the same task (Figure 5's start and level starts, the design's "
+           f"{disturbance_text(ctx.params)}, +-simulation.actuator_limit_deg, sensor noise practice.noise_std at "
+           "practice.sensor_period) (21) does at least as well as the linear baselines in every column of the table.")))
 def baseline_table(ctx):
     rows = table(ctx)
     lin = k_linear(ctx)[0]
@@ -115,17 +130,17 @@ def baseline_table(ctx):
             worse.append(f"{name} tracks the task, (21) does not")
         if _width(r) > _width(fl):
             worse.append(f"{name} has the larger level region")
-        if r["gain_ratio_lower"] < fl["gain_ratio_lower"]:
+        if _at_most(r["gain_ratio_lower"], fl["gain_ratio_lower"]) and r["gain_ratio_lower"] != fl["gain_ratio_lower"]:
             worse.append(f"{name} tolerates a lower input gain")
         if (r["critical_ts_s"] or 0) > (fl["critical_ts_s"] or 0):
             worse.append(f"{name} tolerates a longer sample period")
     line = "; ".join(f"{n}: {'tracks' if r['tracks_task'] else 'fails'}"
-                     + (f" (tail {r['tail_error_m']:.2g} m)" if r["tracks_task"] else "")
-                     + f", peak {r['peak_command_deg']:.3g} deg, RMS "
-                     + (fmt.NA if r["rms_command_deg"] is None else f"{r['rms_command_deg']:.3g} deg")
-                     + f", level starts {union(r['level_region_m'], unit='m')}, "
-                     f"Ts* {r['critical_ts_s']:.3g} s, "
-                     f"k > {r['gain_ratio_lower']:.3g}" for n, r in rows.items())
+                     + (f" (tail {num(r['tail_error_m'], 2)} m)" if r["tracks_task"] else "")
+                     + f", peak {num(r['peak_command_deg'], 3)} deg, RMS {num(r['rms_command_deg'], 3)}"
+                     + f" deg, level starts {union(r['level_region_m'], unit='m')}, "
+                     f"Ts* {num(r['critical_ts_s'], 3)} s, "
+                     + (f"k > {num(r['gain_ratio_lower'], 3)}" if r["gain_ratio_lower"] is not None
+                        else "unstable for every k") for n, r in rows.items())
     return Verdict(
         Status.REFUTED if worse else Status.HOLDS, recomputed=rows,
         finding=line,
@@ -156,17 +171,23 @@ def intro_linear(ctx):
     fl = rows["(21)"]
     width = _width
     solves = [n for n in NAMES[1:] if rows[n]["tracks_task"] and width(rows[n]) >= width(fl)
-              and rows[n]["gain_ratio_lower"] <= fl["gain_ratio_lower"]]
-    status = Status.REFUTED if solves else (Status.HOLDS if fl["tracks_task"] else Status.CONDITIONAL)
+              and _at_most(rows[n]["gain_ratio_lower"], fl["gain_ratio_lower"])]
+    # no linear design solving the task: as far as the table goes the claim holds, against a
+    # (21) that fails the task too (conditional); against an unstable (21) it decides nothing
+    stable = design(ctx).hurwitz
+    status = (Status.REFUTED if solves else Status.HOLDS if fl["tracks_task"] else
+              Status.CONDITIONAL if stable else Status.INCONCLUSIVE)
     best = max(solves, key=lambda n: width(rows[n])) if solves else None
     return Verdict(
         status, recomputed={"linear_designs_that_solve": solves},
         finding=(f"the {best} design on the small-angle linearisation tracks the task with the actuator limit, "
-                 f"disturbance and noise (tail {rows[best]['tail_error_m']:.2g} m, level starts "
+                 f"disturbance and noise (tail {num(rows[best]['tail_error_m'], 2)} m, level starts "
                  f"{union(rows[best]['level_region_m'], unit='m')}, k > "
-                 f"{rows[best]['gain_ratio_lower']:.3g}) where (21) "
+                 f"{num(rows[best]['gain_ratio_lower'], 3)}) where (21) "
                  + ("also tracks" if fl["tracks_task"] else "does not track")
-                 if solves else "no linear baseline matches (21) on the table"),
+                 if solves else "no linear baseline matches (21) on the table" if stable else
+                 "no linear baseline tracks the task, and (21) with these gains is not Hurwitz (14): the "
+                 "table decides nothing about linear control"),
         evidence={"decided_by": "practice-baseline-table",
                   "criterion": "a linear design solves the problem if it tracks the task and its level region "
                                "and tolerated input-gain range are at least those of (21)",

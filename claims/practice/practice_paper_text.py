@@ -8,9 +8,10 @@ from analysis.practice import (fuzzy_as_uncertainty, gain_margin, physics_coeffi
                                strict_feedback, zero_state_response)
 from analysis.symbolic.lyapunov import companion
 from analysis.symbolic.model import X1, X2, X3, vehicle
-from claims import Inapplicable, Status, Verdict, claim
+from claims import Status, Verdict, claim
 from claims import _format as fmt
-from claims.practice._practice_common import lqr_design, model
+from claims._audit import require, whose
+from claims.practice._practice_common import lqr_design, model, stable_loop
 from claims.practice.practice_linear import margin_21
 from claims.proof.eq22_constants import constants
 
@@ -31,6 +32,7 @@ def _a_pvc(ctx):
                  "(Theorem 4 and the conclusion say 'globally solvable').",
        printed=DEF2_PRINTED, expect="corrected")
 def def2_global(ctx, printed=DEF2_PRINTED):
+    stable_loop(ctx, "it is input-to-state stable for no k1 > 0, locally or globally")
     p = ctx.params
     from claims.dynamic._sim_common import linear_starts, outside_start
     starts = linear_starts(ctx)   # the same linear test as no-small-pitch, computed once per run
@@ -73,9 +75,8 @@ def _edge(starts, z0):
        statement="(47) and (49) have the form (20b), (20c) that Definition 3 requires.",
        printed=DEF3_PRINTED, expect="corrected")
 def def3_form(ctx, printed=DEF3_PRINTED):
+    require(ctx, also="(47), (49) do not exist")
     k = constants(ctx)
-    if k.N2 <= 0:
-        raise Inapplicable(f"N2 = {k.N2:.4g} <= 0: (47), (49) do not exist")
     p = ctx.params
     zs = zero_state_response(_a_pvc(ctx), p.controller.sigma, (p.reference.amplitude, p.reference.frequency))
     beta33_47 = float(np.sqrt(k.omega2 / (2 * p.controller.sigma * k.delta * k.lam_min)))
@@ -141,9 +142,8 @@ def backstepping(ctx, system=None):
                  "controller (56), whose fuzzy term the proof never includes.",
        printed=FUZZY_PRINTED, expect="corrected")
 def fuzzy_term(ctx, printed=FUZZY_PRINTED):
+    require(ctx, also="B_r does not exist, with or without the fuzzy term")
     k = constants(ctx)
-    if k.N2 <= 0:
-        raise Inapplicable(f"N2 = {k.N2:.4g} <= 0: B_r does not exist")
     p = ctx.params
     f = fuzzy_as_uncertainty(p.disturbance.amplitude, p.disturbance.uncertainty_bound,
                              p.model.input_gain, p.fuzzy.u_range, k.N2)
@@ -170,6 +170,7 @@ def fuzzy_term(ctx, printed=FUZZY_PRINTED):
                  "into the developing process': the design tolerates the model errors a vehicle has.",
        printed="severe model errors will not be taken into the developing process", expect="refuted")
 def model_errors(ctx):
+    stable_loop(ctx, "it tolerates no model error at all (the stable set of input-gain ratios is empty)")
     g = margin_21(ctx)
     co, phys = model(ctx), physics_coefficients(ctx.params)
     ratio = sp.nsimplify(phys.k / co.k)
@@ -180,7 +181,7 @@ def model_errors(ctx):
         recomputed={"k_threshold_21": float(g.lower), "k_threshold_lqr": float(lqr_margin.lower),
                     "physics_ratio": float(ratio)},
         finding=(f"(21) cancels the model's terms exactly, so an input gain below {float(g.lower):.4g} x "
-                 f"the model's destabilises the linearised loop; the paper's own physical values (60) "
+                 f"the model's destabilises the linearised loop; {whose(ctx, ('physical',))} physical values (60) "
                  f"give {float(ratio):.4g} x, {'inside' if survives else 'outside'} that range "
                  f"(the LQR baseline tolerates down to {float(lqr_margin.lower):.3g} x)"),
         evidence={"threshold_exact": str(g.stable), "physics_plant": "practice-60-physics-plant",
