@@ -1,7 +1,6 @@
 """Build the report: run every claim, draw every figure, write report/ atomically."""
 from __future__ import annotations
 
-import io
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -14,6 +13,7 @@ from claims import Context, all_claims, get, run  # noqa: E402
 from reproduce import page, writers  # noqa: E402
 from reproduce._progress import progress  # noqa: E402
 from reproduce.figures import all_figures  # noqa: E402
+from reproduce.images import SVG_RC, _image, figure_bytes  # noqa: E402,F401 (re-exported)
 from reproduce import outdir  # noqa: E402
 from reproduce.paths import README, ROOT, Layout  # noqa: E402
 from reproduce.provenance import provenance  # noqa: E402
@@ -28,36 +28,8 @@ class Build:
     layout: Layout
     records: tuple
     figures: tuple
-
-
-# a fixed salt for the SVG element ids and no date: a rebuild is byte-identical
-SVG_RC = {"svg.hashsalt": "uuv-diving-report", "svg.fonttype": "path"}
-
-
-def figure_bytes(fig) -> bytes:
-    """The figure as SVG (text as paths, so it looks the same without the fonts); artists
-    marked rasterized (dense filled contours) are embedded at 200 dpi."""
-    buf = io.BytesIO()
-    with matplotlib.rc_context(SVG_RC):
-        fig.savefig(buf, format="svg", dpi=200, metadata={"Date": None, "Creator": None})
-    return buf.getvalue()
-
-
-def _image(fig, ctx) -> bytes:
-    """The figure as SVG; in an audit of other parameters, a figure that cannot be drawn
-    or rendered there (e.g. a raster overflow at extreme scales) is replaced by a panel
-    that says why (on the paper's defaults every figure must draw)."""
-    try:
-        return figure_bytes(fig.draw(ctx))
-    except Exception as exc:
-        if ctx.is_default:
-            raise
-        from matplotlib.figure import Figure
-        out = Figure(figsize=(8, 2))
-        out.text(0.02, 0.5, f"{fig.name}: not drawn for these parameters\n"
-                            f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}",
-                 va="center", fontsize=9)
-        return figure_bytes(out)
+    cached: int = 0       # records and figures read from the result cache
+    invalid: int = 0      # cache entries that did not verify (recomputed)
 
 
 def _seeds(records, params) -> dict:
@@ -68,21 +40,26 @@ def _seeds(records, params) -> dict:
     return seeds
 
 
-def build_all(params_path: str | None, out: Path, ctx: Context | None = None) -> Build:
+def build_all(params_path: str | None, out: Path, ctx: Context | None = None, *,
+              cache_dir: Path | None = None, fresh: bool = False, jobs: int = 1) -> Build:
     """Check `out` and validate parameters first (OutDirError, ParameterError before any
     computing), then build into a staging folder and swap it in (reproduce.outdir), so a
     failure or a kill leaves the previous report complete.
 
     `ctx` lets a caller reuse claim results already computed for the same parameters.
+    cache_dir : the result cache (reproduce.cache), or None to compute everything
+    fresh : recompute everything (and refresh the cache entries)
+    jobs : worker processes for the claims and figures not cached (reproduce.evaluate)
     """
+    from reproduce.evaluate import evaluate
     out = outdir.check(out, ROOT)
     outdir.recover(out)   # a killed run's leftovers, before the long computation
     ctx = ctx or Context(load(params_path), progress=progress)
     params = ctx.params
-    records = tuple(run(c, ctx, contain=not ctx.is_default)
-                    for c in progress(all_claims(), "claims "))
     figures = tuple(all_figures())
-    images = {f.name: _image(f, ctx) for f in progress(figures, "figures")}
+    done = evaluate(all_claims(), figures, ctx, contain=not ctx.is_default, store_root=cache_dir,
+                    fresh=fresh, jobs=jobs, progress=progress)
+    records, images = done.records, done.images
     prov = provenance(params, _seeds(records, params), ctx.is_default)
 
     def write(staging: Path) -> None:
@@ -94,7 +71,8 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None) ->
         layout.report_md.write_text(writers.markdown(records, figures, params, prov, TITLE))
         layout.index_html.write_text(page.index_html(records, figures, params, prov, TITLE))
 
-    return Build(Layout(outdir.replace(out, write)), records, figures)
+    return Build(Layout(outdir.replace(out, write)), records, figures,
+                 done.counts.hits, done.counts.invalid)
 
 
 def update_readme(records, readme: Path = README) -> bool:

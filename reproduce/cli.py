@@ -38,6 +38,9 @@ def _parser() -> argparse.ArgumentParser:
                                  "--params; in the checkout, else the current directory)")
     everything.add_argument("--force", action="store_true",
                             help="run even if the estimate exceeds an hour or the memory")
+    everything.add_argument("--fresh", action="store_true",
+                            help="recompute every claim and figure, ignoring the result cache "
+                                 "(docs/benchmarks.md: where it lives)")
     one = sub.add_parser("claim", help="run one claim and print its evidence")
     one.add_argument("id")
     one.add_argument("--params", metavar="FILE")
@@ -82,11 +85,16 @@ def _all(args) -> None:
     if why:
         raise ParameterError(why)
     _warm()   # after every input check: a bad input is refused before any compiling
-    result = build_all(args.params, out)
+    from reproduce.cache import default_dir
+    from reproduce.evaluate import default_jobs
+    result = build_all(args.params, out, cache_dir=default_dir(), fresh=args.fresh,
+                       jobs=default_jobs())
     if args.params is None and args.out is None and SOURCE_TREE:
         update_readme(result.records)
+    invalid = f", {result.invalid} cache entries did not verify and were recomputed" if result.invalid else ""
     print(f"wrote {result.layout.out}: {len(result.records)} records "
-          f"({counts_line(count_by_kind(result.records))}), {len(result.figures)} figures")
+          f"({counts_line(count_by_kind(result.records))}), {len(result.figures)} figures; "
+          f"{'--fresh: nothing' if args.fresh else result.cached} from the cache{invalid}")
 
 
 def _claim(args) -> None:

@@ -12,6 +12,7 @@ paths, quoted TOML values and claim ids are kept verbatim.
 from __future__ import annotations
 
 import html as _html
+import functools
 import re
 from typing import Callable, Iterable
 
@@ -90,14 +91,19 @@ def _minus(text: str, start: int) -> str:
     return "−"
 
 
+@functools.lru_cache(maxsize=8)
+def _id_pattern(known: tuple[str, ...]) -> re.Pattern:
+    """One pattern per id list (a report renders thousands of texts against the same ids)."""
+    return re.compile(r"(?<![\w-])(" + "|".join(map(re.escape, known)) + r")(?![\w-])")
+
+
 def segments(text: str, ids: Iterable[str] = ()) -> list[Segment]:
     """`text` as a list of (kind, piece); `ids` are claim ids to keep and mark."""
     text = _unrepr(str(text))
-    known = sorted(set(ids), key=len, reverse=True)
+    known = tuple(sorted(set(ids), key=lambda i: (-len(i), i)))
     out: list[Segment] = []
     if known:
-        pattern = re.compile(r"(?<![\w-])(" + "|".join(map(re.escape, known)) + r")(?![\w-])")
-        pieces = pattern.split(text)
+        pieces = _id_pattern(known).split(text)
     else:
         pieces = [text]
     for k, piece in enumerate(pieces):

@@ -10,6 +10,7 @@ Monte Carlo when asked).
 """
 from __future__ import annotations
 
+import functools
 import json
 import math
 from dataclasses import dataclass, field
@@ -114,9 +115,15 @@ def _verdict(d: Design, certified: dict, simulated: dict) -> str:
             f"|e1| -> at most {_num(d.ultimate_e1_47, 'm', 3)}; {where}")
 
 
+@functools.lru_cache(maxsize=4)
+def _design(params: Params) -> Design:
+    """theorem4_design, once per parameter set (the report's pages both print the summary)."""
+    return theorem4_design(params)
+
+
 def design_summary(records, params: Params) -> DesignSummary:
     """The one-screen summary for `params` from the run's `records` (Records)."""
-    d = theorem4_design(params)
+    d = _design(params)
     by_id = _records_by_id(records)
     certified = _certified(by_id.get("region-certified"))
     simulated = _simulated(by_id)

@@ -9,6 +9,7 @@ colour-blind-safe palette, readable type).
 """
 from __future__ import annotations
 
+import functools
 import importlib
 import pkgutil
 from dataclasses import dataclass
@@ -37,6 +38,7 @@ _FIGURES: dict[str, Figure] = {}
 
 def figure(name: str, caption: str, *, alt: str = "", claims: tuple[str, ...] = ()):
     def register(draw):
+        @functools.wraps(draw)   # keeps draw's module: the result cache keys figures by it
         def styled(ctx):
             with matplotlib.rc_context(STYLE):
                 return draw(ctx)

@@ -2,21 +2,21 @@
 depends on, written atomically so sweeps running at once never see half a file.
 
 key = sha256 of the canonical JSON of {the full parameter set, the claim list, the
-measure function's name, the suite's source hash}; the source hash covers every
-source file of analysis/ and claims/ and this package's point evaluation, so any
-change to the suite makes earlier entries stale (they are ignored, never deleted).
+measure function's name, the suite's source hash, the numerical libraries' versions};
+the source hash covers every source file of analysis/ and claims/ and this package's
+point evaluation, so any change to the suite makes earlier entries stale (they are
+ignored, never deleted). Entries are verified on reading (reproduce.cache.Store).
 """
 from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 from pathlib import Path
-from typing import Any, Callable
+from typing import Callable
 
 import analysis
 import claims
+from reproduce.cache import Store, versions
 from reproduce.sweep import point
 
 SUFFIXES = (".py", ".toml")
@@ -39,36 +39,19 @@ def point_key(params, claim_ids, measure: Callable, source: str) -> str:
     """The cache key of one point (see the module docstring)."""
     text = json.dumps({"params": params.to_dict(), "claims": list(claim_ids),
                        "measure": f"{measure.__module__}.{measure.__qualname__}",
-                       "source": source}, sort_keys=True, separators=(",", ":"))
+                       "source": source, "versions": versions()}, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-class Cache:
-    """Rows by key under `root` (<root>/<key[:2]>/<key>.json)."""
+def _row(value) -> bool:
+    return isinstance(value, dict) and all(isinstance(k, str) for k in value)
+
+
+class Cache(Store):
+    """Rows by key under `root` (<root>/<key[:2]>/<key>.json): verified entries of the
+    one result cache (reproduce.cache.Store): an entry whose hash, key or shape does not
+    verify (an edited row, a changed coordinate or status, a string, list, directory or
+    FIFO in its place) is recomputed and counted in `counts.invalid`, never trusted."""
 
     def __init__(self, root: Path):
-        self.root = Path(root)
-
-    def path(self, key: str) -> Path:
-        return self.root / key[:2] / f"{key}.json"
-
-    def get(self, key: str) -> dict[str, Any] | None:
-        try:
-            entry = json.loads(self.path(key).read_text())
-        except (OSError, ValueError):
-            return None
-        return entry["row"] if isinstance(entry, dict) and entry.get("key") == key else None
-
-    def put(self, key: str, row: dict[str, Any]) -> None:
-        """Write to a temporary file in the entry's folder, then os.replace it into place:
-        a reader sees the old entry, the new one or none, never a partial file."""
-        target = self.path(key)
-        target.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{key[:8]}-", suffix=".tmp", dir=target.parent)
-        try:
-            with os.fdopen(fd, "w") as f:
-                json.dump({"key": key, "row": row}, f, sort_keys=True, allow_nan=True)
-            os.replace(tmp, target)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        super().__init__(Path(root), "", _row)

@@ -146,7 +146,8 @@ def run_sweep(spec: Spec, out: Path | None = None, *, scheduler: str | None = No
     point cache .sweep-cache/. Nothing outside `out` is written or deleted."""
     from reproduce.sweep import charts
     layout = SweepLayout(Path(out)) if out is not None else SweepLayout.default(spec.path)
-    rows, computed = compute(spec, Cache(layout.cache), scheduler=scheduler, workers=workers,
+    cache = Cache(layout.cache)
+    rows, computed = compute(spec, cache, scheduler=scheduler, workers=workers,
                              measure=measure, progress=progress)
     errors = sum(r.get("error") is not None for r in rows)
     layout.out.mkdir(parents=True, exist_ok=True)
@@ -154,7 +155,8 @@ def run_sweep(spec: Spec, out: Path | None = None, *, scheduler: str | None = No
     tables.write_csv(rows, layout.csv)
     figures = charts.write_all(rows, spec, layout)
     manifest = {**spec.to_json(), "source_sha256": source_hash(), "computed": computed,
-                "cached": len(rows) - computed, "errors": errors, "figures": list(figures),
+                "cached": len(rows) - computed, "errors": errors,
+                "cache_invalid": cache.counts.invalid, "figures": list(figures),
                 "packages": tables.versions()}
     tables.write_text(layout.manifest, json.dumps(manifest, indent=2, sort_keys=True) + "\n")
     return SweepResult(layout, tuple(rows), computed, len(rows) - computed, errors, tuple(figures))

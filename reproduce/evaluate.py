@@ -1,0 +1,196 @@
+"""Evaluate claims and draw figures: from the result cache where an entry verifies, the
+rest in parallel worker processes, grouped so that memoised simulations are computed once.
+
+Groups: the claims of one subject (`claims.<subject>`, e.g. every dynamic claim shares
+the Monte Carlo of `dynamic/_sim_common.py` through `Context.memo`) run in one worker with
+one Context; modules in SEPARATE, whose memos no other module reads, are groups of their
+own so the two cores stay busy. A figure goes to the group of the first claims subject its
+module imports (it reads the same memos). The workers are spawned (numba's threads and
+fork do not mix) and each runs numba on cores // workers threads.
+
+The records do not depend on the grouping: every memo is a pure function of the
+parameters and its key, so a group's fresh Context computes what the one shared Context
+of a serial run would (`tests/unit/test_evaluate.py` compares claims.json serial vs
+parallel).
+"""
+from __future__ import annotations
+
+import os
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from multiprocessing import get_context
+
+from claims import Context, Kind, Record, Status, get, run
+from reproduce import cache as C
+
+# dynamic/region_certified reads only sim.depth_limits besides its own LMI memo
+SEPARATE = ("claims.dynamic.region_certified",)
+# an order of the groups, longest first, so the longest is never started last
+WEIGHT = {"dynamic": 40, "practice": 30, "systems": 20, "claims.dynamic.region_certified": 15,
+          "fuzzy": 12}
+
+
+def group_of_claim(c) -> str:
+    return c.module if c.module in SEPARATE else c.module.split(".")[1]
+
+
+def group_of_figure(fig) -> str:
+    """The first claims subject the figure's module imports (see the module docstring)."""
+    module = fig_module(fig)
+    for name in sorted(C.reached(module)):
+        if name in SEPARATE:
+            return name
+    subjects = [n.split(".")[1] for n in sorted(C.reached(module))
+                if n.startswith("claims.") and n.count(".") >= 2 and not n.split(".")[1].startswith("_")]
+    return subjects[0] if subjects else "figures"
+
+
+def fig_module(fig) -> str:
+    return getattr(fig.draw, "__module__", "reproduce.figures")
+
+
+def record_from_json(value: dict) -> Record:
+    return Record(id=value["id"], equations=tuple(value["equations"]), statement=value["statement"],
+                  printed=value["printed"], recomputed=value["recomputed"],
+                  status=Status(value["status"]), evidence=value["evidence"],
+                  kind=Kind(value["kind"]), where=value["where"])
+
+
+RECORD_FIELDS = {"id", "kind", "where", "equations", "statement", "printed", "recomputed",
+                 "status", "evidence"}
+
+
+def _record_shape(value) -> bool:
+    try:
+        return (isinstance(value, dict) and set(value) == RECORD_FIELDS
+                and isinstance(value["evidence"], dict) and isinstance(value["equations"], list)
+                and isinstance(value["evidence"].get("finding"), str)
+                and record_from_json(value) is not None)
+    except (ValueError, KeyError, TypeError):
+        return False
+
+
+def _image_shape(value) -> bool:
+    return isinstance(value, str)
+
+
+@dataclass
+class Outcome:
+    """Records in registry order, images by figure name, and what the cache did."""
+    records: tuple
+    images: dict
+    counts: C.Counts = field(default_factory=C.Counts)
+    computed: int = 0
+
+
+def _cacheable(record: Record) -> bool:
+    """A contained exception (a MemoryError, a solver crash) may not recur: not cached."""
+    return "error" not in record.evidence
+
+
+def _draw(fig, ctx):
+    from reproduce.images import _image
+    return _image(fig, ctx)
+
+
+def _task(params, is_default, contain, claim_ids, figure_names, seeded, threads):
+    """One group in a worker: its claims, then its figures, on one fresh Context (records
+    already known, from the cache, seeded into its memo so figures reading them agree)."""
+    if threads:
+        import numba
+        numba.set_num_threads(threads)
+    from reproduce.figures import all_figures
+    ctx = Context(params, is_default=is_default)
+    for record in seeded:
+        ctx._memo[f"record:{record.id}"] = record
+    records = [run(get(cid), ctx, contain=contain) for cid in claim_ids]
+    figures = {f.name: f for f in all_figures()}
+    images = {name: _draw(figures[name], ctx) for name in figure_names}
+    return records, images
+
+
+def evaluate(claims, figures, ctx: Context, *, contain: bool, store_root=None, fresh=False,
+             jobs: int = 1, progress=None) -> Outcome:
+    """Every claim's record and every figure's SVG for ctx.params.
+
+    store_root : the cache folder, or None for no cache (every result computed)
+    fresh : compute everything, then refresh the cache entries
+    jobs : worker processes (1: in this process, on `ctx` itself)
+    """
+    progress = progress or (lambda items, label, total=None: items)
+    params, is_default = ctx.params, ctx.is_default
+    records: dict[str, Record] = {}
+    images: dict[str, bytes] = {}
+    claim_store = fig_store = None
+    keys: dict[str, str] = {}
+    counts = C.Counts()
+    if store_root is not None:
+        claim_store = C.Store(store_root, "claims", _record_shape)
+        fig_store = C.Store(store_root, "figures", _image_shape)
+        for c in claims:
+            keys[f"claim:{c.id}"] = C.result_key(f"claim:{c.id}", [c.module], params, is_default)
+        for f in figures:
+            keys[f"figure:{f.name}"] = C.result_key(f"figure:{f.name}", [fig_module(f), "reproduce.images"],
+                                                    params, is_default)
+        if not fresh:
+            for c in claims:
+                value = claim_store.get(keys[f"claim:{c.id}"])
+                if value is not None and value["id"] == c.id:
+                    records[c.id] = record_from_json(value)
+            for f in figures:
+                value = fig_store.get(keys[f"figure:{f.name}"])
+                if value is not None:
+                    images[f.name] = value.encode("latin-1")
+            for s in (claim_store, fig_store):
+                counts.hits += s.counts.hits
+                counts.misses += s.counts.misses
+                counts.invalid += s.counts.invalid
+                counts.invalid_paths += s.counts.invalid_paths
+    todo_claims = [c for c in claims if c.id not in records]
+    todo_figs = [f for f in figures if f.name not in images]
+    if jobs <= 1 or len(todo_claims) + len(todo_figs) <= 1:
+        for record in records.values():
+            ctx._memo.setdefault(f"record:{record.id}", record)
+        for c in progress(todo_claims, "claims "):
+            records[c.id] = run(c, ctx, contain=contain)
+        for f in progress(todo_figs, "figures"):
+            images[f.name] = _draw(f, ctx)
+    else:
+        _parallel(todo_claims, todo_figs, records, images, ctx, contain, jobs, progress)
+    if store_root is not None:
+        for c in todo_claims:
+            if _cacheable(records[c.id]):
+                claim_store.put(keys[f"claim:{c.id}"], records[c.id].to_json())
+        for f in todo_figs:
+            fig_store.put(keys[f"figure:{f.name}"], images[f.name].decode("latin-1"))
+    return Outcome(tuple(records[c.id] for c in claims),
+                   {f.name: images[f.name] for f in figures}, counts,
+                   len(todo_claims) + len(todo_figs))
+
+
+def _parallel(todo_claims, todo_figs, records, images, ctx, contain, jobs, progress):
+    groups: dict[str, tuple[list, list]] = {}
+    for c in todo_claims:
+        groups.setdefault(group_of_claim(c), ([], []))[0].append(c.id)
+    for f in todo_figs:
+        groups.setdefault(group_of_figure(f), ([], []))[1].append(f.name)
+    order = sorted(groups, key=lambda g: (-WEIGHT.get(g, 0), -sum(map(len, groups[g])), g))
+    jobs = min(jobs, len(order))
+    threads = max(1, (os.cpu_count() or 1) // jobs)
+    seeded = tuple(records.values())
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("spawn")) as pool:
+        futures = [pool.submit(_task, ctx.params, ctx.is_default, contain, groups[g][0],
+                               groups[g][1], seeded, threads) for g in order]
+        for fut in progress(as_completed(futures), "claims and figures", total=len(futures)):
+            got, drawn = fut.result()
+            for record in got:
+                records[record.id] = record
+            images.update(drawn)
+
+
+def default_jobs() -> int:
+    """One worker per core (REPRODUCE_JOBS overrides; 1 runs everything in-process)."""
+    try:
+        return max(1, int(os.environ.get("REPRODUCE_JOBS", "")))
+    except ValueError:
+        return max(1, os.cpu_count() or 1)

@@ -1,0 +1,40 @@
+"""A figure as deterministic SVG bytes (its own module: the result cache keys a figure's
+image by the code that draws and renders it, and nothing else of the build)."""
+from __future__ import annotations
+
+import io
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+# a fixed salt for the SVG element ids and no date: a rebuild is byte-identical
+SVG_RC = {"svg.hashsalt": "uuv-diving-report", "svg.fonttype": "path"}
+
+
+def figure_bytes(fig) -> bytes:
+    """The figure as SVG (text as paths, so it looks the same without the fonts); artists
+    marked rasterized (dense filled contours) are embedded at 200 dpi."""
+    buf = io.BytesIO()
+    with matplotlib.rc_context(SVG_RC):
+        fig.savefig(buf, format="svg", dpi=200, metadata={"Date": None, "Creator": None})
+    return buf.getvalue()
+
+
+def _image(fig, ctx) -> bytes:
+    """The figure as SVG; in an audit of other parameters, a figure that cannot be drawn
+    or rendered there (e.g. a raster overflow at extreme scales) is replaced by a panel
+    that says why (on the paper's defaults every figure must draw)."""
+    try:
+        return figure_bytes(fig.draw(ctx))
+    except Exception as exc:
+        if ctx.is_default:
+            raise
+        from matplotlib.figure import Figure
+        out = Figure(figsize=(8, 2))
+        out.text(0.02, 0.5, f"{fig.name}: not drawn for these parameters\n"
+                            f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}",
+                 va="center", fontsize=9)
+        return figure_bytes(out)
+
+

@@ -1,0 +1,97 @@
+"""reproduce.evaluate: claims in parallel worker processes and from the result cache give
+the records a serial, uncached run gives (claims.json and report.md byte-identical), and
+a rerun recomputes only what changed."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from analysis.params import paper
+from claims import Context, all_claims
+from reproduce import writers
+from reproduce.evaluate import evaluate, group_of_claim
+from reproduce.provenance import provenance
+
+TITLE = "t"
+
+
+@pytest.fixture(scope="module")
+def subset():
+    """Cheap claims of two subjects (two groups, so two workers run at once)."""
+    wanted = ("claims.model.eq3_normal_form", "claims.model.eq64_lie_derivatives",
+              "claims.proof.eq22_constants")
+    chosen = [c for c in all_claims() if c.module in wanted]
+    assert len({group_of_claim(c) for c in chosen}) == 2
+    return chosen
+
+
+def _texts(records):
+    params = paper()
+    prov = provenance(params, {}, True)
+    return (writers.claims_json(records, params, prov),
+            writers.markdown(records, (), params, prov, TITLE))
+
+
+@pytest.fixture(scope="module")
+def serial(subset):
+    return evaluate(subset, (), Context(paper()), contain=False, jobs=1).records
+
+
+def test_parallel_records_equal_the_serial_ones(subset, serial):
+    parallel = evaluate(subset, (), Context(paper()), contain=False, jobs=2).records
+    assert _texts(parallel) == _texts(serial)
+
+
+def test_cached_records_render_byte_identically(subset, serial, tmp_path):
+    first = evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
+    again = evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
+    assert first.computed == len(subset) and first.counts.hits == 0
+    assert again.computed == 0 and again.counts.hits == len(subset)
+    assert _texts(again.records) == _texts(serial)
+
+
+def test_fresh_recomputes_everything(subset, tmp_path):
+    evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
+    fresh = evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path, fresh=True)
+    assert fresh.computed == len(subset) and fresh.counts.hits == 0
+
+
+def test_an_entry_that_does_not_verify_is_recomputed_and_counted(subset, serial, tmp_path):
+    evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
+    entry = next((tmp_path / "claims").rglob("*.json"))
+    data = json.loads(entry.read_text())
+    data["value"]["status"] = "refuted" if data["value"]["status"] != "refuted" else "holds"
+    entry.write_text(json.dumps(data))
+    again = evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
+    assert again.counts.invalid == 1 and again.computed == 1
+    assert _texts(again.records) == _texts(serial)
+
+
+def test_a_changed_module_recomputes_only_its_claims(subset, tmp_path, monkeypatch):
+    """Editing analysis.symbolic.diffeo (its digest changes) recomputes exactly the claims
+    of the subset whose code reaches it."""
+    from reproduce import cache as C
+    evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
+    reaching = [c for c in subset if "analysis.symbolic.diffeo" in C.reached(c.module)]
+    assert 0 < len(reaching) < len(subset)
+    real = C.file_digest
+    monkeypatch.setattr(C, "file_digest", lambda m: "edited" if m == "analysis.symbolic.diffeo" else real(m))
+    again = evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
+    assert again.computed == len(reaching)
+    assert again.counts.hits == len(subset) - len(reaching)
+
+
+def test_every_record_of_the_report_survives_the_cache(fresh_report):
+    """All 88 records of the session's report, stored and read back as the cache does,
+    render claims.json and report.md byte-identically."""
+    from reproduce.evaluate import _record_shape, record_from_json
+    stored = [json.loads(json.dumps(r.to_json(), allow_nan=False)) for r in fresh_report.records]
+    assert all(_record_shape(v) for v in stored)
+    params = paper()
+    prov = provenance(params, {}, True)
+    back = tuple(record_from_json(v) for v in stored)
+    figures = fresh_report.figures
+    assert writers.claims_json(back, params, prov) == writers.claims_json(fresh_report.records, params, prov)
+    assert (writers.markdown(back, figures, params, prov, TITLE)
+            == writers.markdown(fresh_report.records, figures, params, prov, TITLE))
