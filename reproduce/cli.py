@@ -139,14 +139,15 @@ def _sweep(args) -> None:
 
 
 def _warmup(args) -> None:
-    due = _warm()
+    due = _warm(every=True)
     print("simulation kernel " + ("compiled" if due else "loaded from numba's cache"))
 
 
-def _warm() -> bool:
-    """Compile (or load) the simulation kernel up front, saying so on stderr when due."""
+def _warm(every: bool = False) -> bool:
+    """Compile (or load) the simulation kernel up front, saying so on stderr when due: its
+    plain specialisation (the others compile on first use, announced), or every one."""
     from analysis.simulation.core import warmup
-    return warmup(notify=lambda message: print(message, file=sys.stderr, flush=True))
+    return warmup(notify=lambda message: print(message, file=sys.stderr, flush=True), every=every)
 
 
 def _list(args) -> None:

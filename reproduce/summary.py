@@ -224,14 +224,19 @@ def _region_lines(certified, simulated, hurwitz: bool = True) -> list[str]:
 
 
 def audit_records(params_path: str | None, simulate: bool = False, progress=None):
-    """(params, records) of the claims the summary reads, evaluated once each."""
-    from claims import Context, all_claims, run
+    """(params, records) of the claims the summary reads, evaluated once each; from the
+    result cache where an entry for these parameters verifies (reproduce.cache), so
+    auditing a file again costs only reading it."""
+    from claims import Context, all_claims
     from claims._registry import silent
+    from reproduce.cache import default_dir
+    from reproduce.evaluate import evaluate
     params = load(params_path)
     ctx = Context(params, progress=progress or silent)
     wanted = set(AUDIT_CLAIMS) | (set(SIMULATED_CLAIMS) if simulate else set())
-    records = tuple(run(c, ctx, contain=True) for c in all_claims() if c.id in wanted)
-    return params, records
+    chosen = [c for c in all_claims() if c.id in wanted]
+    done = evaluate(chosen, (), ctx, contain=True, store_root=default_dir(), progress=progress)
+    return params, done.records
 
 
 def audit(params_path: str | None, simulate: bool = False, as_json: bool = False,

@@ -25,6 +25,13 @@ def fresh_report(request, tmp_path_factory):
     return build_all(None, tmp_path_factory.mktemp("report") / "report", ctx=shared_context(None))
 
 
+def pytest_configure(config):
+    """The result cache of every command the tests run (reproduce.cache) goes to a folder
+    of this session, so tests never read a user's cached results nor write beside them."""
+    import tempfile
+    os.environ["REPRODUCE_CACHE_DIR"] = tempfile.mkdtemp(prefix="uuv-test-cache-")
+
+
 def pytest_sessionstart(session):
     """Compile the simulation kernel before the first test, saying so when it is due,
     so no test's time hides a one-off numba compilation."""

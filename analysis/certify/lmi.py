@@ -61,26 +61,33 @@ def _floats(problem: RegionProblem):
     return A, start
 
 
-def solve_sdp(problem: RegionProblem, multiplier: float, linear_budget: float | None = None,
-              slab: float | None = None, offset=None,
-              margin: tuple[float, float] | None = None) -> SdpPoint:
-    """maximise hi - lo over Q for a fixed multiplier (see the module docstring).
+@dataclass(frozen=True)
+class _Program:
+    """The SDP of `solve_sdp` with the multiplier as a cvxpy Parameter: built and
+    canonicalised once, then re-solved per multiplier (cvxpy's DPP path skips the
+    canonicalisation, which costs more than clarabel's solve at this size)."""
+    problem: cp.Problem
+    Q: cp.Variable
+    lo: cp.Variable
+    hi: cp.Variable
+    multiplier: cp.Parameter
 
-    linear_budget : bound on |n . e_bar| over the set (actuator constraint), or None
-    slab : bound on |e_bar2| over the set (default the problem's pitch slab)
-    offset : (e_bar2, e_bar3) of the segment's line (default the level start's)
-    margin : (top-left, bottom-right) strict margins of the LMI, default MARGIN for both
-    """
+
+def _program(problem: RegionProblem, linear_budget: float | None = None,
+             slab: float | None = None, offset=None,
+             margin: tuple[float, float] | None = None) -> _Program:
+    """The SDP for the constraints (see solve_sdp), the multiplier left as a parameter."""
     A, start = _floats(problem)
     start = start if offset is None else np.asarray(offset, float)
     wb = float(problem.w_bar)
     slab = float(problem.slab) if slab is None else slab
     Q = cp.Variable((3, 3), PSD=True)
     lo, hi = cp.Variable(), cp.Variable()
-    lyap = Q @ A.T + A @ Q + multiplier * Q
+    lam = cp.Parameter(nonneg=True)
+    lyap = Q @ A.T + A @ Q + lam * Q
     if wb > 0:
         b = np.array([[0.0], [0.0], [1.0]])
-        lmi = cp.bmat([[lyap, b], [b.T, np.array([[-multiplier / wb**2]])]])
+        lmi = cp.bmat([[lyap, b], [b.T, cp.reshape(-lam / wb**2, (1, 1), order="F")]])
     else:
         lmi = lyap
     size = lmi.shape[0]
@@ -93,16 +100,34 @@ def solve_sdp(problem: RegionProblem, multiplier: float, linear_budget: float | 
     if linear_budget is not None:
         n = np.array([float(v) for v in problem.gains])
         cons.append(cp.quad_form(n, Q) <= linear_budget**2 * (1 - BACKOFF))
-    prob = cp.Problem(cp.Maximize(hi - lo), cons)
+    return _Program(cp.Problem(cp.Maximize(hi - lo), cons), Q, lo, hi, lam)
+
+
+def _solve(program: _Program, multiplier: float) -> SdpPoint:
+    program.multiplier.value = multiplier
     with warnings.catch_warnings():
         # "solution may be inaccurate" is cvxpy's word for status optimal_inaccurate,
         # which is rejected below; the warning itself adds nothing
         warnings.simplefilter("ignore", UserWarning)
-        out = solve(prob)
+        out = solve(program.problem)
+    Q, lo, hi = program.Q, program.lo, program.hi
     if out.status != "optimal" or Q.value is None:
         return SdpPoint(multiplier, out.status, -math.inf, None, None)
     return SdpPoint(multiplier, out.status, float(hi.value - lo.value),
                     (float(lo.value), float(hi.value)), 0.5 * (Q.value + Q.value.T))
+
+
+def solve_sdp(problem: RegionProblem, multiplier: float, linear_budget: float | None = None,
+              slab: float | None = None, offset=None,
+              margin: tuple[float, float] | None = None) -> SdpPoint:
+    """maximise hi - lo over Q for a fixed multiplier (see the module docstring).
+
+    linear_budget : bound on |n . e_bar| over the set (actuator constraint), or None
+    slab : bound on |e_bar2| over the set (default the problem's pitch slab)
+    offset : (e_bar2, e_bar3) of the segment's line (default the level start's)
+    margin : (top-left, bottom-right) strict margins of the LMI, default MARGIN for both
+    """
+    return _solve(_program(problem, linear_budget, slab, offset, margin), multiplier)
 
 
 def relative_margins(problem: RegionProblem, point: SdpPoint):
@@ -124,14 +149,15 @@ def search(problem: RegionProblem, grid: int = GRID, golden: int = GOLDEN_STEPS,
            **constraints) -> tuple[SdpPoint, list[SdpPoint]]:
     """The best SDP over the multiplier (`grid` geometric points, `golden` refinements),
     and every point solved (in order); constraints go to `solve_sdp`."""
+    program = _program(problem, **constraints)
     if problem.w_bar == 0:
-        point = solve_sdp(problem, 0.0, **constraints)
+        point = _solve(program, 0.0)
         return point, [point]
     top = decay_bound(problem)
     if top <= 0:
         return SdpPoint(0.0, "A_pvc not Hurwitz", -math.inf, None, None), []
     values = top * np.geomspace(1e-4, 0.999, grid)
-    points = [solve_sdp(problem, float(x), **constraints) for x in values]
+    points = [_solve(program, float(x)) for x in values]
     k = int(np.argmax([p.width for p in points]))
     if not math.isfinite(points[k].width):
         return points[k], points
@@ -140,18 +166,18 @@ def search(problem: RegionProblem, grid: int = GRID, golden: int = GOLDEN_STEPS,
     ratio = (math.sqrt(5) - 1) / 2
     best = points[k]
     x1, x2 = b - ratio * (b - a), a + ratio * (b - a)
-    f1, f2 = solve_sdp(problem, x1, **constraints), solve_sdp(problem, x2, **constraints)
+    f1, f2 = _solve(program, x1), _solve(program, x2)
     points += [f1, f2]
     for _ in range(golden):
         if f1.width >= f2.width:
             b, x2, f2 = x2, x1, f1
             x1 = b - ratio * (b - a)
-            f1 = solve_sdp(problem, x1, **constraints)
+            f1 = _solve(program, x1)
             points.append(f1)
         else:
             a, x1, f1 = x1, x2, f2
             x2 = a + ratio * (b - a)
-            f2 = solve_sdp(problem, x2, **constraints)
+            f2 = _solve(program, x2)
             points.append(f2)
     best = max([best, f1, f2], key=lambda p: p.width)
     return best, points

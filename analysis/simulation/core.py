@@ -364,7 +364,7 @@ def simulate(b: Batch) -> Trajectories:
 
     The first call of a process whose kernel is not in numba's cache warns
     (KernelCompiling) before compiling, so a caller can say why it waits."""
-    announce_compile()
+    announce_compile(_kind(b))
     n, nsave = b.size, b.nsteps // b.save_every + 1
     d = b.disturbance
     env = np.ascontiguousarray(b.envelopes if b.envelopes.size else np.zeros((n, 0, 4)))
@@ -391,47 +391,72 @@ def simulate(b: Batch) -> Trajectories:
                         uas, lyap_out)
 
 
-# the kernel compiles once per (lookup term or not) x (options or not); warmup compiles the
-# three the suite runs (both together compile on first use)
+# the kernel compiles once per (lookup term or not) x (options or not); the suite runs
+# three of them: the plain Monte Carlo, the practical options, the lookup term
 SPECIALISATIONS = 3
+KINDS = {(False, False): "plain", (False, True): "practical-options", (True, False): "lookup-term",
+         (True, True): "lookup-term and practical-options"}
+_TABLE_ARG, _OPTS_ARG = 9, 13   # positions of `table` and `opts` in K.integrate's signature
 
 
 class KernelCompiling(UserWarning):
     """The kernel is about to be compiled (about a minute, once per install and source)."""
 
 
-@functools.lru_cache(maxsize=1)
-def announce_compile() -> None:
-    """Warn once per process, before the first simulation, when numba must compile."""
-    if not kernel_cached():
-        warnings.warn("compiling the simulation kernel (once; numba caches it) ...",
-                      KernelCompiling, stacklevel=3)
+def _kind(b: Batch) -> tuple[bool, bool]:
+    return (_table(b) is not None, _options(b) is not None)
 
 
-def kernel_cached() -> bool:
-    """Whether numba's on-disk cache holds every specialisation of the kernel for the
-    current source (False when it cannot tell: then warmup may announce a compilation
-    that turns out to be a cache load)."""
+def _cached_kinds() -> set[tuple[bool, bool]] | None:
+    """The specialisations in numba's on-disk cache for the current source (None when it
+    cannot tell)."""
     try:
-        return len(K.integrate._cache._cache_file._load_index()) >= SPECIALISATIONS
+        index = K.integrate._cache._cache_file._load_index()
+        return {(str(sig[_TABLE_ARG]) != "none", str(sig[_OPTS_ARG]) != "none")
+                for sig, *_ in index}
     except Exception:  # noqa: BLE001 - numba internals; unknown means "not cached"
-        return False
+        return None
 
 
-def warmup(notify=None) -> bool:
-    """Compile every specialisation of the kernel, or load it from numba's cache (about a
-    second). notify(message) is called first when a compilation is due (about a minute,
-    once per install and source change), so a caller can say so instead of a claim
-    stalling silently. Returns whether a compilation was due."""
-    due = not kernel_cached()
-    if due and notify is not None:
-        notify("compiling the simulation kernel (once; numba caches it) ...")
+@functools.lru_cache(maxsize=None)
+def announce_compile(kind: tuple[bool, bool] = (False, False)) -> None:
+    """Warn once per process and specialisation, before its first simulation, when numba
+    must compile it (each compiles on first use; `warmup` compiles them ahead)."""
+    cached = _cached_kinds()
+    if cached is not None and kind in cached:
+        return
+    warnings.warn(f"compiling the simulation kernel ({KINDS[kind]} specialisation; once, numba "
+                  "caches it) ...", KernelCompiling, stacklevel=3)
+
+
+def kernel_cached(kinds=None) -> bool:
+    """Whether numba's on-disk cache holds the kernel's specialisations `kinds` (default:
+    every one the suite runs) for the current source (False when it cannot tell: then
+    warmup may announce a compilation that turns out to be a cache load)."""
+    cached = _cached_kinds()
+    wanted = set(KINDS) - {(True, True)} if kinds is None else set(kinds)
+    return cached is not None and wanted <= cached
+
+
+def warmup(notify=None, every: bool = True) -> bool:
+    """Compile the kernel's specialisations, or load them from numba's cache (about a
+    second): every one the suite runs, or with every=False only the plain Monte Carlo's
+    (the others compile on first use, announced by `simulate`). notify(message) is called
+    first when a compilation is due (tens of seconds per specialisation, once per install
+    and source change), so a caller can say so instead of a claim stalling silently.
+    Returns whether a compilation was due."""
     from analysis.params import paper
     p = paper()
     table = LookupTable(np.array([-1.0, 1.0]), np.array([-1.0, 1.0]), np.zeros((2, 2)))
+    extras = ({}, {"actuator_limit": 1.0}, {"lookup": table, "switch_radius": 0.0})
+    kinds = [(False, False), (False, True), (True, False)][:3 if every else 1]
+    due = not kernel_cached(kinds)
+    if due and notify is not None:
+        names = ", ".join(KINDS[k] for k in kinds if k not in (_cached_kinds() or set()))
+        notify(f"compiling the simulation kernel ({names}; once, numba caches it) ...")
     with warnings.catch_warnings():   # announced above, through notify
         warnings.simplefilter("ignore", KernelCompiling)
-        for extra in ({}, {"actuator_limit": 1.0}, {"lookup": table, "switch_radius": 0.0}):
+        for extra in extras[:len(kinds)]:
             simulate(batch(p, t_final=0.02, **extra))
     K.gaussian3(np.uint64(0), 0, 0)
     return due
