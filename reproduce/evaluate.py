@@ -157,6 +157,8 @@ def evaluate(claims, figures, ctx: Context, *, contain: bool, store_root=None, f
             images[f.name] = _draw(f, ctx)
     else:
         _parallel(todo_claims, todo_figs, records, images, ctx, contain, jobs, progress)
+        for record in records.values():   # later readers of ctx (pytest's claim items) reuse them
+            ctx._memo.setdefault(f"record:{record.id}", record)
     if store_root is not None:
         for c in todo_claims:
             if _cacheable(records[c.id]):

@@ -22,7 +22,11 @@ def fresh_report(request, tmp_path_factory):
         pytest.skip("the committed report is for the paper's defaults")
     from claims import shared_context
     from reproduce.build import build_all
-    return build_all(None, tmp_path_factory.mktemp("report") / "report", ctx=shared_context(None))
+    from reproduce.evaluate import default_jobs
+    # fresh (no result cache), on every core; the records land in the shared context, so
+    # the claim items collected from claims/ reuse them instead of computing them again
+    return build_all(None, tmp_path_factory.mktemp("report") / "report", ctx=shared_context(None),
+                     jobs=default_jobs())
 
 
 def pytest_configure(config):

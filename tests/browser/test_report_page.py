@@ -4,6 +4,8 @@ import pytest
 
 from claims import Status
 
+pytestmark = pytest.mark.slow   # CI (.ci/run) runs it; `-m "not slow"` leaves it out locally
+
 DESKTOP, PHONE = 1400, 390   # px: a desktop window and a phone held upright
 
 STATUSES = [s.value for s in Status]

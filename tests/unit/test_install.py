@@ -11,6 +11,8 @@ import pytest
 
 from reproduce.paths import ROOT
 
+pytestmark = pytest.mark.slow   # CI (.ci/run) runs it; `-m "not slow"` leaves it out locally
+
 
 def _run(*cmd, cwd, timeout=180):
     return subprocess.run([str(c) for c in cmd], cwd=cwd, capture_output=True, text=True,

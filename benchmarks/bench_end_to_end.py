@@ -1,0 +1,149 @@
+"""What a user waits for, each against the previous serial, uncached path, in one run.
+
+Rows (each a command run as a user runs it, in a subprocess, wall and CPU seconds):
+
+  reproduce all, cold      serial uncached (REPRODUCE_JOBS=1, --fresh) vs parallel, empty cache
+  reproduce all, warm      serial uncached vs parallel, every entry cached
+  reproduce audit          empty cache vs cached
+  audit --simulate         empty cache vs cached
+  one sweep point          default claims, mc_size 100 (reproduce.sweep.point, in one process)
+  region search            one multiplier search: an SDP built per multiplier vs one
+                           parametrised SDP (analysis.certify.lmi)
+  example sweep (--sweep)  examples/sigma_gain_small.toml, cold and cached
+  pytest (--pytest)        the README's test command
+  first compile (--compile) numba with an empty cache (NUMBA_CACHE_DIR in a temporary
+                           folder): every specialisation vs the plain one only
+
+CPU seconds are the children's user + system time: on shared cores the wall-time
+ratio moves with other users' load, the CPU ratio much less. The load average is printed
+before and after each row. Usage: python benchmarks/bench_end_to_end.py [--sweep]
+[--pytest] [--compile]
+"""
+from __future__ import annotations
+
+import os
+import platform
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def load() -> str:
+    return "%.1f" % os.getloadavg()[0]
+
+
+def timed(cmd, env=None, cwd=None) -> tuple[float, float]:
+    """(wall, CPU) seconds of one subprocess; a failure stops the benchmark."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    out = subprocess.run(cmd, env={**os.environ, **(env or {})}, cwd=cwd or ROOT,
+                         capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if out.returncode not in (0, 1):
+        sys.exit(f"failed ({out.returncode}): {' '.join(map(str, cmd))}\n{out.stderr[-2000:]}")
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu
+
+
+def row(name: str, old, new, old_label: str, new_label: str, note: str = "") -> None:
+    (ow, oc), (nw, nc) = old, new
+    print(f"{name:24s} {old_label:>22s} {ow:7.1f} s wall {oc:7.1f} s CPU | {new_label:>18s} "
+          f"{nw:7.1f} s wall {nc:7.1f} s CPU | {ow / nw:5.1f}x wall {oc / max(nc, 1e-9):5.1f}x CPU"
+          f"  (load {load()}){note}", flush=True)
+
+
+def reproduce(*args):
+    return [sys.executable, "-m", "reproduce.cli", *args]
+
+
+def python(code: str):
+    return [sys.executable, "-c", code]
+
+
+POINT = """
+import time
+from dataclasses import replace
+from analysis.params import paper
+from reproduce.sweep.point import DEFAULT_CLAIMS, evaluate_point
+p = paper()
+p = replace(p, simulation=replace(p.simulation, mc_size=100))
+evaluate_point(p, DEFAULT_CLAIMS)
+"""
+
+SEARCH = """
+import sys
+from analysis.params import paper
+from analysis.certify import lmi
+from analysis.certify.problem import region_problem
+problem = region_problem(paper())
+if sys.argv[1] == "old":
+    lmi._solve = lambda program, x, _p=problem: lmi.solve_sdp(_p, x)   # one SDP built per value
+for _ in range(3):
+    lmi.search(problem)
+"""
+
+
+def main(argv) -> None:
+    env = {"PYTHONPATH": str(ROOT), "PYTHONWARNINGS": "ignore"}
+    print(f"machine: nproc {os.cpu_count()}, {cpu_model()}, Python {platform.python_version()}, "
+          f"load {load()}")
+    subprocess.run(reproduce("warmup"), env={**os.environ, **env}, cwd=ROOT, capture_output=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        (tmp / "out").mkdir()
+        out = str(tmp / "out" / "report")
+        serial = {**env, "REPRODUCE_JOBS": "1", "REPRODUCE_CACHE_DIR": str(tmp / "serial-cache")}
+        new = {**env, "REPRODUCE_CACHE_DIR": str(tmp / "cache")}
+        old_all = timed(reproduce("all", "--out", out, "--fresh"), serial)
+        cold = timed(reproduce("all", "--out", out), new)
+        row("reproduce all, cold", old_all, cold, "serial, uncached", "parallel, cold")
+        warm = timed(reproduce("all", "--out", out), new)
+        row("reproduce all, warm", old_all, warm, "serial, uncached", "cached")
+        audit_env = {**env, "REPRODUCE_CACHE_DIR": str(tmp / "audit-cache")}
+        first = timed(reproduce("audit", "paper"), audit_env)
+        again = timed(reproduce("audit", "paper"), audit_env)
+        row("reproduce audit", first, again, "uncached", "cached")
+        first = timed(reproduce("audit", "paper", "--simulate"), audit_env)
+        again = timed(reproduce("audit", "paper", "--simulate"), audit_env)
+        row("audit --simulate", first, again, "uncached (claims)", "cached")
+        point = timed(python(POINT), env)
+        print(f"{'one sweep point':24s} default claims, mc_size 100: {point[0]:.1f} s wall "
+              f"{point[1]:.1f} s CPU, imports included  (load {load()})", flush=True)
+        old = timed(python(SEARCH) + ["old"], env)
+        new_search = timed(python(SEARCH) + ["new"], env)
+        row("region search x3", old, new_search, "SDP built per value", "one parametrised SDP",
+            "  (imports included on both sides)")
+        if "--sweep" in argv:
+            spec = str(ROOT / "examples" / "sigma_gain_small.toml")
+            (tmp / "sweep").mkdir()
+            first = timed(reproduce("sweep", spec, "--out", str(tmp / "sweep" / "s")), env)
+            again = timed(reproduce("sweep", spec, "--out", str(tmp / "sweep" / "s")), env)
+            row("example sweep (30)", first, again, "cold", "cached")
+        if "--pytest" in argv:
+            took = timed([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"], env)
+            print(f"{'pytest':24s} {took[0]:.1f} s wall {took[1]:.1f} s CPU  (load {load()})")
+        if "--compile" in argv:
+            every = timed(reproduce("warmup"), {**env, "NUMBA_CACHE_DIR": str(tmp / "nb1")})
+            plain = timed(python("from analysis.simulation.core import warmup; warmup(every=False)"),
+                          {**env, "NUMBA_CACHE_DIR": str(tmp / "nb2")})
+            row("first compile", every, plain, "every specialisation", "plain only")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
