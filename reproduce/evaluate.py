@@ -180,7 +180,9 @@ def _parallel(todo_claims, todo_figs, records, images, ctx, contain, jobs, progr
     jobs = min(jobs, len(order))
     threads = max(1, (os.cpu_count() or 1) // jobs)
     seeded = tuple(records.values())
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("spawn")) as pool:
+    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("spawn"),
+                               initializer=_quiet_worker)
+    try:
         futures = [pool.submit(_task, ctx.params, ctx.is_default, contain, groups[g][0],
                                groups[g][1], seeded, threads) for g in order]
         for fut in progress(as_completed(futures), "claims and figures", total=len(futures)):
@@ -188,11 +190,34 @@ def _parallel(todo_claims, todo_figs, records, images, ctx, contain, jobs, progr
             for record in got:
                 records[record.id] = record
             images.update(drawn)
+    except BaseException:
+        # Ctrl-C, SIGTERM or a failing claim: stop the workers now, not after their groups
+        for proc in list(getattr(pool, "_processes", {}).values()):
+            proc.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
+
+
+def _quiet_worker() -> None:
+    """Workers leave Ctrl-C to the parent, which stops them (one line, not one traceback
+    per worker)."""
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def default_jobs() -> int:
-    """One worker per core (REPRODUCE_JOBS overrides; 1 runs everything in-process)."""
+    """One worker per idle core (REPRODUCE_JOBS overrides; 1 runs everything in-process).
+
+    A worker costs its imports (seconds of CPU) and repeats the memos its group shares
+    with others; on cores already busy with other work that costs more than it saves
+    (docs/benchmarks.md: 0.7x on 2 cores at load 15), so the load average decides."""
     try:
         return max(1, int(os.environ.get("REPRODUCE_JOBS", "")))
     except ValueError:
-        return max(1, os.cpu_count() or 1)
+        cores = os.cpu_count() or 1
+        try:
+            busy = os.getloadavg()[0]
+        except OSError:
+            busy = 0.0
+        return max(1, min(cores, int(cores - busy + 1.5)))
