@@ -46,7 +46,7 @@ LIBRARIES = ("numpy", "scipy", "sympy", "cvxpy", "clarabel", "matplotlib", "numb
              "scikit-fuzzy", "pyarrow")
 DATA_SUFFIXES = (".toml", ".json", ".csv")
 MAX_ENTRY = 64 * 2**20   # bytes: far above any record or figure (~1 MB), below a memory risk
-SCHEMA = 1   # bump when the entry layout or a key's ingredients change
+SCHEMA = 2   # bump when the entry layout or a key's ingredients change
 
 
 def default_dir() -> Path:
