@@ -15,6 +15,7 @@ parallel).
 """
 from __future__ import annotations
 
+import json
 import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
@@ -84,8 +85,17 @@ class Outcome:
 
 
 def _cacheable(record: Record) -> bool:
-    """A contained exception (a MemoryError, a solver crash) may not recur: not cached."""
-    return "error" not in record.evidence
+    """Whether the record may be cached: not a contained exception (a MemoryError, a
+    solver crash may not recur), and its JSON form reads back equal (a tuple or a
+    non-string key in its evidence would come back as a list or a string and could
+    render differently, so such a record is recomputed instead)."""
+    if "error" in record.evidence:
+        return False
+    try:
+        back = record_from_json(json.loads(json.dumps(record.to_json(), allow_nan=False)))
+    except (TypeError, ValueError):
+        return False
+    return back == record
 
 
 def _draw(fig, ctx):

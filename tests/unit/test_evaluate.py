@@ -82,15 +82,22 @@ def test_a_changed_module_recomputes_only_its_claims(subset, tmp_path, monkeypat
     assert again.counts.hits == len(subset) - len(reaching)
 
 
-def test_every_record_of_the_report_survives_the_cache(fresh_report):
-    """All 88 records of the session's report, stored and read back as the cache does,
+def test_every_cached_record_of_the_report_renders_byte_identically(fresh_report):
+    """The records of the session's report that the cache would keep (reproduce.evaluate.
+    _cacheable), stored and read back as the cache does, with the others as computed,
     render claims.json and report.md byte-identically."""
-    from reproduce.evaluate import _record_shape, record_from_json
-    stored = [json.loads(json.dumps(r.to_json(), allow_nan=False)) for r in fresh_report.records]
-    assert all(_record_shape(v) for v in stored)
+    from reproduce.evaluate import _cacheable, _record_shape, record_from_json
+    back = []
+    for r in fresh_report.records:
+        if _cacheable(r):
+            stored = json.loads(json.dumps(r.to_json(), allow_nan=False))
+            assert _record_shape(stored)
+            back.append(record_from_json(stored))
+        else:
+            back.append(r)
     params = paper()
     prov = provenance(params, {}, True)
-    back = tuple(record_from_json(v) for v in stored)
+    back = tuple(back)
     figures = fresh_report.figures
     assert writers.claims_json(back, params, prov) == writers.claims_json(fresh_report.records, params, prov)
     assert (writers.markdown(back, figures, params, prov, TITLE)
