@@ -41,6 +41,9 @@ def _parser() -> argparse.ArgumentParser:
                             help="output folder (default report/, or audit/<params-stem>/ with "
                                  "--params; in the checkout, else the current directory)")
     everything.add_argument("--force", action="store_true", help=FORCE_HELP)
+    everything.add_argument("--fresh", action="store_true",
+                            help="recompute every claim and figure, ignoring the result cache "
+                                 "(docs/benchmarks.md: where it lives)")
     one = sub.add_parser("claim", help="run one claim and print its evidence")
     one.add_argument("id")
     one.add_argument("--params", metavar="FILE")
@@ -106,11 +109,16 @@ def _all(args) -> None:
     _warm()   # after every input check: a bad input is refused before any compiling
     from claims._registry import count_by_kind, counts_line
     from reproduce.build import build_all, update_readme
-    result = build_all(args.params, out)
+    from reproduce.cache import default_dir
+    from reproduce.evaluate import default_jobs
+    result = build_all(args.params, out, cache_dir=default_dir(), fresh=args.fresh,
+                       jobs=default_jobs())
     if args.params is None and args.out is None and SOURCE_TREE:
         update_readme(result.records)
+    invalid = f", {result.invalid} cache entries did not verify and were recomputed" if result.invalid else ""
     print(f"wrote {result.layout.out}: {len(result.records)} records "
-          f"({counts_line(count_by_kind(result.records))}), {len(result.figures)} figures")
+          f"({counts_line(count_by_kind(result.records))}), {len(result.figures)} figures; "
+          f"{'--fresh: nothing' if args.fresh else result.cached} from the cache{invalid}")
 
 
 def _claim(args) -> None:
@@ -173,7 +181,7 @@ def _sweep(args) -> None:
 
 
 def _warmup(args) -> None:
-    due = _warm()
+    due = _warm(every=True)
     print("simulation kernel " + ("compiled" if due else "loaded from numba's cache"))
 
 
@@ -186,10 +194,11 @@ def _announce(message: str) -> None:
         print(f"reproduce: {message}", file=sys.stderr, flush=True)
 
 
-def _warm() -> bool:
-    """Compile (or load) the simulation kernel up front, saying so on stderr when due."""
+def _warm(every: bool = False) -> bool:
+    """Compile (or load) the simulation kernel up front, saying so on stderr when due: its
+    plain specialisation (the others compile on first use, announced), or every one."""
     from analysis.simulation.core import warmup
-    return warmup(notify=_announce)
+    return warmup(notify=_announce, every=every)
 
 
 def _list(args) -> None:

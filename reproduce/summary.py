@@ -10,6 +10,7 @@ Monte Carlo when asked).
 """
 from __future__ import annotations
 
+import functools
 import json
 import math
 from dataclasses import dataclass, field
@@ -150,10 +151,16 @@ def _verdict(d: Design, certified: dict, simulated: dict) -> str:
             f"|e1| -> at most {_num(d.ultimate_e1_47, 'm', 3)}; {where}")
 
 
+@functools.lru_cache(maxsize=4)
+def _design(params: Params) -> Design:
+    """theorem4_design, once per parameter set (the report's pages both print the summary)."""
+    return theorem4_design(params)
+
+
 def design_summary(records, params: Params, demand: dict | None = None) -> DesignSummary:
     """The one-screen summary for `params` from the run's `records` (Records) and the Fig. 5
     run's stern-plane demand (claims.dynamic.sim_global_findings.demand), if given."""
-    d = theorem4_design(params)
+    d = _design(params)
     by_id = _records_by_id(records)
     certified = _certified(by_id.get("region-certified"))
     simulated = _simulated(by_id)
@@ -282,14 +289,19 @@ def _region_lines(certified, simulated, hurwitz: bool = True) -> list[str]:
 
 
 def audit_records(params_path: str | None, simulate: bool = False, progress=None):
-    """(params, records) of the claims the summary reads, evaluated once each."""
-    from claims import Context, all_claims, run
+    """(params, records) of the claims the summary reads, evaluated once each; from the
+    result cache where an entry for these parameters verifies (reproduce.cache), so
+    auditing a file again costs only reading it."""
+    from claims import Context, all_claims
     from claims._registry import silent
+    from reproduce.cache import default_dir
+    from reproduce.evaluate import evaluate
     params = load(params_path)
     ctx = Context(params, progress=progress or silent)
     wanted = set(AUDIT_CLAIMS) | (set(SIMULATED_CLAIMS) if simulate else set())
-    records = tuple(run(c, ctx, contain=True) for c in all_claims() if c.id in wanted)
-    return params, records, ctx
+    chosen = [c for c in all_claims() if c.id in wanted]
+    done = evaluate(chosen, (), ctx, contain=True, store_root=default_dir(), progress=progress)
+    return params, done.records, ctx
 
 
 def fig5_demand(ctx) -> dict:
