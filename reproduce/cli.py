@@ -61,6 +61,13 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--out", metavar="DIR", help="output folder (default sweep-out/<spec stem>/)")
     sw.add_argument("--scheduler", metavar="ADDRESS", help="an existing dask scheduler")
     sw.add_argument("--workers", metavar="N", type=int, help="local workers (default: one per core)")
+    dg = sub.add_parser("design", help="search certified designs of (21) and the LQR under the "
+                                       "vehicle's limits (docs/design.md)")
+    dg.add_argument("spec", help="design spec TOML (layout: analysis/design/spec.py, examples/design.toml)")
+    dg.add_argument("--out", metavar="DIR", help="output folder (default design-out/<spec stem>/)")
+    dg.add_argument("--scheduler", metavar="ADDRESS", help="an existing dask scheduler")
+    dg.add_argument("--workers", metavar="N", type=int, help="local workers (default: one per core)")
+    dg.add_argument("--local", action="store_true", help="evaluate in this process, no dask")
     sub.add_parser("warmup", help="compile the simulation kernel now (otherwise the first "
                                   "simulating command does, once)")
     listing = sub.add_parser("list", help="list the claims (id, equations, module)")
@@ -130,6 +137,14 @@ def _sweep(args) -> None:
           f"{r.cached} cached, {r.errors} with errors), {len(r.figures)} figures")
 
 
+def _design(args) -> None:
+    from reproduce.design import design
+    r = design(args.spec, args.out, scheduler=args.scheduler, workers=args.workers, local=args.local)
+    feasible = sum(bool(row.get("feasible")) for row in r.rows)
+    print(f"wrote {r.out}: {len(r.rows)} designs evaluated, {feasible} feasible, "
+          f"{len(r.front)} in the Pareto set ({len(r.files)} parameter files)")
+
+
 def _warmup(args) -> None:
     due = _warm()
     print("simulation kernel " + ("compiled" if due else "loaded from numba's cache"))
@@ -151,7 +166,7 @@ def _list(args) -> None:
 
 
 COMMANDS = {"all": _all, "claim": _claim, "system": _system, "audit": _audit,
-            "compare": _compare, "sweep": _sweep, "warmup": _warmup, "list": _list}
+            "compare": _compare, "sweep": _sweep, "design": _design, "warmup": _warmup, "list": _list}
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):

@@ -213,3 +213,10 @@ region_seeds = st.integers(0, 2**32 - 1)   # seeds of analysis.simulation.distur
 lqr_weights = st.tuples(*[st.floats(-2.0, 3.0).map(lambda v: 10.0 ** v)] * 4)
 ratio_fractions = st.floats(0.0, 1.0, allow_nan=False)
 # ------------------------------------------------------------------------------------
+
+
+# --- saturated certificate (tests/property/test_saturated_region.py) ------------------
+# one example = one seed: a batch of starts drawn inside the certified set, each with its
+# own admissible disturbance (a sinusoid sum and a random piecewise-constant part whose
+# sizes add up to at most the bound) and its own true input-gain ratio in the range
+saturated_seeds = st.integers(0, 2**32 - 1)

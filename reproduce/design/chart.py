@@ -1,0 +1,65 @@
+"""The Pareto chart of a design search: both controllers on the same axes (SVG, deterministic)."""
+from __future__ import annotations
+
+import io
+import math
+
+import matplotlib
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from reproduce.figures._style import GREY, OKABE_ITO, STYLE
+
+SVG_RC = {"svg.hashsalt": "uuv-design", "svg.fonttype": "path"}
+COLOURS = {"(21)": OKABE_ITO[0], "LQR": OKABE_ITO[1]}
+MARKERS = {"(21)": "o", "LQR": "s"}
+
+
+def _finite(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def pareto_figure(rows: list[dict], front: list[int], title: str = "") -> Figure:
+    """(a) tail tracking error against RMS stern-plane use, (b) certified level-start width
+    against the robustness margin; feasible designs hollow, the Pareto set filled,
+    infeasible ones as grey crosses (where their numbers exist)."""
+    with matplotlib.rc_context(STYLE):
+        fig = Figure(figsize=(10, 4.2), layout="constrained")
+        axes = [fig.add_subplot(1, 2, k + 1) for k in range(2)]
+        panels = (("mc_rms_u_deg", "mc_tail_error_m", "RMS stern-plane angle [deg]",
+                   "worst tail |e1| over the Monte Carlo [m]"),
+                  ("robust_margin", "cert_width_m", "robustness margin (gain range, ZOH period) [-]",
+                   "certified level-start width, limit binding [m]"))
+        on_front = set(front)
+        for ax, (xc, yc, xl, yl) in zip(axes, panels):
+            for i, r in enumerate(rows):
+                x, y = r.get(xc), r.get(yc)
+                if not (_finite(x) and _finite(y)):
+                    continue
+                name = r.get("controller", "(21)")
+                if not r.get("feasible"):
+                    ax.plot(x, y, "x", color=GREY, ms=4, alpha=0.6)
+                elif i in on_front:
+                    ax.plot(x, y, MARKERS.get(name, "o"), color=COLOURS.get(name), ms=7)
+                else:
+                    ax.plot(x, y, MARKERS.get(name, "o"), mfc="none", color=COLOURS.get(name), ms=5)
+            ax.set_xlabel(xl)
+            ax.set_ylabel(yl)
+        axes[0].set_title("(a) tracking against actuator use", loc="left")
+        axes[1].set_title("(b) certificate against robustness", loc="left")
+        handles = [Line2D([], [], marker=MARKERS[n], color=COLOURS[n], ls="", label=f"{n}, Pareto set")
+                   for n in COLOURS]
+        handles += [Line2D([], [], marker=MARKERS[n], mfc="none", color=COLOURS[n], ls="",
+                           label=f"{n}, feasible") for n in COLOURS]
+        handles.append(Line2D([], [], marker="x", color=GREY, ls="", label="infeasible"))
+        fig.legend(handles=handles, loc="outside lower center", ncol=5, fontsize=8)
+        if title:
+            fig.suptitle(title, fontsize=10)
+    return fig
+
+
+def svg_bytes(fig: Figure) -> bytes:
+    buf = io.BytesIO()
+    with matplotlib.rc_context(SVG_RC):
+        fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None})
+    return buf.getvalue()
