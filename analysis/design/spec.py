@@ -252,6 +252,15 @@ def _base(data: Mapping, path: Path | None) -> Params:
 
 def from_mapping(data: Mapping, path: Path | None = None) -> DesignSpec:
     """Validate a parsed spec (raises DesignSpecError naming the field)."""
+    try:
+        return _from_mapping(data, path)
+    except DesignSpecError:
+        raise
+    except ParameterError as exc:   # a value checker of analysis._checks: it names the field
+        raise DesignSpecError(str(exc)) from None
+
+
+def _from_mapping(data: Mapping, path: Path | None) -> DesignSpec:
     if not isinstance(data, Mapping):
         raise DesignSpecError(f"a design spec must be a table, got {data!r}"[:200])
     _check_keys(data)

@@ -1,0 +1,29 @@
+"""The Pareto chart of the design search on the default spec (claims design-default-spec)."""
+from __future__ import annotations
+
+from matplotlib.figure import Figure
+
+from claims.design.design_findings import comparison
+from reproduce.design.chart import pareto_figure
+from reproduce.figures import figure
+
+
+@figure("design_pareto", caption="Design search on the default spec (the paper's vehicle, +-20 deg "
+        "stern plane at 40 deg/s, 50 Hz sampling, sensor noise, true input gain from the ratio (60) "
+        "implies to the model's): every candidate of (21) (circles) and of the LQR baseline (squares) "
+        "the search evaluated, the Pareto set filled, infeasible designs as grey crosses; (a) worst "
+        "tail tracking error against RMS stern-plane use in the Monte Carlo, (b) the certified "
+        "level-start width with the limit binding against the robustness margin. Rows as the "
+        "stored search reported them (claims/design/default_search.json); claim "
+        "design-default-spec re-verifies the best of each.",
+        alt="Two scatter plots. Left: tracking error in metres against RMS stern-plane angle in "
+            "degrees; only LQR squares appear among the feasible designs, circles of (21) are grey "
+            "crosses or absent because their runs do not all track. Right: certified width against "
+            "robustness margin; the LQR squares lie at zero certified width (no certificate of this "
+            "kind exists for a linear law).",
+        claims=("design-default-spec",))
+def design_pareto(ctx) -> Figure:
+    rows = comparison(ctx)["data"]["rows"]
+    front = [i for i, r in enumerate(rows) if r.get("pareto")]
+    return pareto_figure(rows, front, "Design search on the default spec: (21) and the LQR under "
+                                      "the vehicle's limits")

@@ -1,0 +1,30 @@
+"""The design findings re-verify their stored inputs: a tampered certificate or another
+vehicle changes the verdict."""
+import json
+
+import pytest
+
+from analysis.params import paper
+from claims import Context, get, run
+from claims.design import design_findings as F
+
+
+def test_the_certified_design_record_holds_on_the_paper():
+    rec = run(get("design-certified-saturated"), Context(paper()))
+    assert rec.status.value == "holds", rec.finding
+    assert "limit binding" in rec.finding
+
+
+def test_a_tampered_stored_certificate_is_not_trusted(monkeypatch):
+    good = F._stored("certified_design.json")
+    bad = json.loads(json.dumps(good))
+    bad["certificate"]["T"] = "-" + bad["certificate"]["T"]
+    monkeypatch.setattr(F, "_stored", lambda name: bad if name == "certified_design.json" else good)
+    rec = run(get("design-certified-saturated"), Context(paper()))
+    assert rec.status.value == "inconclusive" and "does not re-verify" in rec.finding
+
+
+def test_another_vehicle_is_not_answered_by_the_stored_search():
+    other = paper().replace({"model": {"input_gain": 10.0}})
+    rec = run(get("design-certified-saturated"), Context(other), contain=True)
+    assert rec.not_applicable and "reproduce design" in rec.finding
