@@ -18,7 +18,6 @@ import warnings
 from dataclasses import dataclass
 from typing import Any, Callable
 
-import numpy as np
 from scipy.stats import qmc
 
 from analysis.design.spec import OBJECTIVES, DesignSpec, log_or_linear

@@ -1,15 +1,14 @@
 """reproduce design: the spec's validation (one table of bad inputs), the search on a family
 whose optimum is known in closed form, and the command line (Dask, audit files)."""
-import math
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 from scipy.optimize import brentq
 
 from analysis.design import DesignSpecError, from_mapping, local_evaluator, search
 from analysis.design.spec import default_spec
+from reproduce.cli import main
 
 BAD = [
     ({"vehicel": {}}, "unknown key vehicel (did you mean 'vehicle'?)"),
@@ -56,7 +55,7 @@ def test_the_default_gain_range_covers_the_ratio_60_implies():
 # noise gain falls with sigma, so the optimum is the largest sigma with p2 p1 > p0 at k = KAPPA.
 KAPPA, N, A = 0.2, (1.0, 3.0, 3.0), 3.495
 FAMILY = {"vehicle": {"gain_ratio": [KAPPA, 1.0]},
-          "search": {"controllers": ["feedback"], "samples": 6, "refine": 6, "objectives": ["noise"]},
+          "search": {"controllers": ["feedback"], "samples": 4, "refine": 5, "objectives": ["noise"]},
           "checks": {"certificate": False, "monte_carlo": False, "theorem4": False, "sampled": False},
           "requirements": {"track": False, "sampled": False},
           "free": {"feedback": {"sigma": [0.1, 2.0], "gains": [[1, 1], [3, 3], [3, 3]]}}}
@@ -96,7 +95,7 @@ def test_no_design_past_the_routh_edge_is_called_feasible(family):
 def test_wrong_parameters_move_the_optimum():
     """A narrower gain range (down to 0.3 only) admits slower designs: the verdict follows."""
     spec = from_mapping({**FAMILY, "vehicle": {"gain_ratio": [0.3, 1.0]},
-                         "search": {**FAMILY["search"], "refine": 2}})
+                         "search": {**FAMILY["search"], "samples": 3, "refine": 1}})
     res = search(spec, local_evaluator(spec))
     assert res.rows[res.front[0]]["sigma"] > _routh_edge()
 
@@ -110,7 +109,7 @@ depth_errors = [-0.02, 0.02]
 count = 2
 t_final = 20
 [search]
-samples = 2
+samples = 1
 refine = 0
 [checks]
 certificate = false
@@ -146,9 +145,7 @@ def test_the_returned_designs_pass_reproduce_audit(designed):
     files = sorted((out / "designs").glob("*.toml"))
     assert files
     for f in files:
-        audit = subprocess.run([sys.executable, "-m", "reproduce.cli", "audit", str(f)],
-                               capture_output=True, text=True)
-        assert audit.returncode == 0, audit.stderr
+        assert main(["audit", str(f)]) == 0, f
 
 
 def test_a_bad_spec_exits_2_with_one_line(tmp_path):

@@ -2,7 +2,6 @@
 vehicle changes the verdict."""
 import json
 
-import pytest
 
 from analysis.params import paper
 from claims import Context, get, run

@@ -1,7 +1,6 @@
 """The saturated-region certificate (analysis.certify.saturated): exact re-verification,
 verdicts that follow the parameters, and fixtures where the certificate must be empty."""
 import math
-from fractions import Fraction
 
 import numpy as np
 import pytest
