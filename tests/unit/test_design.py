@@ -111,8 +111,14 @@ t_final = 20
 [search]
 samples = 1
 refine = 0
-[checks]
+[checks]                 # the cheap judgements only: this tests the Dask path and the files
 certificate = false
+monte_carlo = false
+theorem4 = false
+sampled = false
+[requirements]
+track = false
+sampled = false
 [free.feedback]
 sigma = [0.1, 0.3]
 gains = [[1, 1], [3, 3], [3, 3]]
@@ -128,7 +134,7 @@ def designed(tmp_path_factory):
     (root / "small.toml").write_text(SMALL)
     out = root / "out"
     run = subprocess.run([sys.executable, "-m", "reproduce.cli", "design", str(root / "small.toml"),
-                          "--out", str(out), "--workers", "2"], capture_output=True, text=True)
+                          "--out", str(out), "--workers", "1"], capture_output=True, text=True)
     return run, out
 
 
