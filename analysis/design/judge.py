@@ -13,8 +13,8 @@ the linearisation, analysis.practice.lqr), with the vehicle's limits in the Para
   certificate is for (21)'s error dynamics (34b), the LQR has none of this kind);
 - a Monte Carlo of the saturated, rate-limited, sampled, noisy loop over the spec's level
   starts x both ends of the gain range x the disturbance and its sign (the batch kernel for
-  (21); analysis.practice.baseline_sim for the LQR, which models no rate limit: that
-  favours the LQR, and the row says so).
+  (21); analysis.practice.baseline_sim for the LQR, with the same limit, rate limit, ZOH and
+  noise draws; its rate limiter holds the angle over a step where the kernel ramps it).
 """
 from __future__ import annotations
 
@@ -136,7 +136,7 @@ def _monte_carlo(params: Params, controller: str, k_row, settings: dict) -> dict
             "mc_tail_error_m": float(np.max(tail)) if ok.all() else math.inf,
             "mc_rms_u_deg": float(np.degrees(np.max(np.where(np.isfinite(rms), rms, np.inf)))),
             "mc_peak_u_deg": float(np.degrees(np.max(peak))),
-            "mc_rate_limit_modelled": controller != "lqr"}
+            "mc_rate_limit_modelled": True}
 
 
 def judge(params: Params, controller: str, settings: dict) -> dict[str, Any]:

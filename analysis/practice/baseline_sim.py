@@ -9,8 +9,10 @@ kernel (initial states, true plant, disturbance, actuator limit, sample period, 
 semantics follow the kernel's (see `analysis/simulation/core.py`): the law is evaluated at
 every stage (continuous control) or held over each sample period (zero-order hold); the
 applied angle is the command clipped to +-actuator_limit; the measurement noise is the
-kernel's own draws (`measurement_noise`), held over a step or a sample. The rate limit is
-not modelled here. `law_21` is (21) written for this integrator: the tests run it against
+kernel's own draws (`measurement_noise`), held over a step or a sample. The rate limit
+(`actuator_rate`) is modelled with a sample period only: the applied angle moves towards the
+clipped command by at most rate x dt per step (held over the step; the kernel ramps it
+inside the step), starting at the clipped initial command as the kernel's default does. `law_21` is (21) written for this integrator: the tests run it against
 the kernel to show that both integrate the same scenario.
 """
 from __future__ import annotations
@@ -116,6 +118,10 @@ def simulate(b: Batch, law: Callable, progress=None, noise=None) -> BaselineRun:
     if len(set(steps_per.tolist())) > 1:
         raise ValueError("baseline runs need one sample period per batch")
     msamp = int(steps_per[0])
+    rate = None if b.actuator_rate is None else np.asarray(b.actuator_rate, float) * h
+    if rate is not None and msamp == 0:
+        raise ValueError("baseline runs model the rate limit only with a sample period")
+    delta = None
     noisy = b.noise_std is not None and np.any(np.asarray(b.noise_std) != 0)
     x = np.array(b.x0, dtype=float)
     alive = np.ones(n, dtype=bool)
@@ -143,6 +149,9 @@ def simulate(b: Batch, law: Callable, progress=None, noise=None) -> BaselineRun:
         if msamp == 0 or sample:
             hold = law(t, x + noise, b.ref)
         ua = np.clip(hold, -lim, lim)
+        if rate is not None:
+            delta = ua if delta is None else delta + np.clip(ua - delta, -rate, rate)
+            ua = delta
         e1 = np.abs(x[:, 0] - b.ref[:, 0] * np.sin(b.ref[:, 1] * t))
         out["x2"] = np.where(alive, np.maximum(out["x2"], np.abs(x[:, 1])), out["x2"])
         out["u"] = np.where(alive, np.maximum(out["u"], np.abs(hold)), out["u"])

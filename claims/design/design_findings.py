@@ -112,7 +112,10 @@ def comparison(ctx):
             p = spec.base.replace({"controller": {"gains": [best21[f"gains[{i}]"] for i in range(3)],
                                                   "sigma": best21["sigma"]}})
             out["feedback"] = (best21, judge(p, "feedback", settings))
-        out["paper"] = judge(ctx.params, "feedback", settings)
+        c = ctx.params.controller
+        out["paper"] = judge(spec.base.replace({"controller": {"gains": list(c.gains), "sigma": c.sigma},
+                                                "proof": {"delta": ctx.params.proof.delta}}),
+                             "feedback", settings)
         return out
     return ctx.memo("design.comparison", build)
 
@@ -139,11 +142,20 @@ def default_spec_finding(ctx):
              f"met the spec (as the search reported, design.csv)"]
     ev = {"stored_search": "claims/design/default_search.json (reproduce design examples/design.toml)",
           "settings": c["settings"], "paper_design": _slim(paper_row)}
-    parts.append(f"the paper's design (n = {', '.join(num(g) for g in ctx.params.controller.gains)}, "
-                 f"sigma = {num(ctx.params.controller.sigma)}) is Hurwitz only for input-gain ratios "
-                 f"above {num(paper_row['gain_ratio_lower'], against=lo_k)} (exact Routh-Hurwitz), "
-                 f"so not down to {num(lo_k)}, and tracks in "
-                 f"{num(100 * paper_row['mc_tracked_fraction'])} % of the Monte-Carlo runs")
+    own = ctx.params.controller == paper().controller
+    name = "the paper's design" if own else "the design in force"
+    gains = ", ".join(num(g) for g in ctx.params.controller.gains)
+    lower = paper_row["gain_ratio_lower"]
+    if not math.isfinite(lower):
+        robust = "is Hurwitz for no input-gain ratio (exact Routh-Hurwitz)"
+    elif paper_row["robust_stable"]:
+        robust = (f"is Hurwitz over the whole range: for ratios above {num(lower, against=lo_k)} "
+                  f"(exact Routh-Hurwitz)")
+    else:
+        robust = (f"is Hurwitz only for input-gain ratios above {num(lower, against=lo_k)} "
+                  f"(exact Routh-Hurwitz), so not down to {num(lo_k)}")
+    parts.append(f"{name} (n = {gains}, sigma = {num(ctx.params.controller.sigma)}) {robust}, and "
+                 f"tracks in {num(100 * paper_row['mc_tracked_fraction'])} % of the Monte-Carlo runs")
     agree = True
     if "lqr" in c:
         stored, fresh = c["lqr"]
@@ -153,7 +165,7 @@ def default_spec_finding(ctx):
                      f"{num(stored['q[2]'])}), R = {num(stored['r'])}) recomputed: robust over the "
                      f"range {fresh['robust_stable']}, tracks {num(100 * fresh['mc_tracked_fraction'])} % "
                      f"of runs, worst tail |e1| {num(fresh['mc_tail_error_m'], unit='m')}, RMS stern "
-                     f"plane {num(fresh['mc_rms_u_deg'], unit='deg')} (no rate limit in its run)")
+                     f"plane {num(fresh['mc_rms_u_deg'], unit='deg')} (with the same rate limit, ZOH and noise)")
     if "feedback" in c:
         stored, fresh = c["feedback"]
         agree &= fresh["feasible"] == stored["feasible"]
