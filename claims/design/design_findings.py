@@ -89,8 +89,12 @@ def certified_saturated(ctx):
 
 
 def _best(rows, controller):
-    ok = [r for r in rows if r["controller"] == controller and r["feasible"]]
-    return min(ok, key=lambda r: r["mc_tail_error_m"]) if ok else None
+    """The feasible row with the least tail error, else the row that tracked most often."""
+    mine = [r for r in rows if r["controller"] == controller]
+    ok = [r for r in mine if r["feasible"]]
+    if ok:
+        return min(ok, key=lambda r: r["mc_tail_error_m"])
+    return max(mine, key=lambda r: r["mc_tracked_fraction"] or 0.0, default=None)
 
 
 def comparison(ctx):
@@ -106,8 +110,7 @@ def comparison(ctx):
             p = spec.base.replace({"practice": {"lqr_q": [lqr["q[0]"], lqr["q[1]"], lqr["q[2]"]],
                                                 "lqr_r": lqr["r"]}})
             out["lqr"] = (lqr, judge(p, "lqr", settings))
-        best21 = max((r for r in rows if r["controller"] == "(21)"),
-                     key=lambda r: (r["mc_tracked_fraction"] or 0.0), default=None)
+        best21 = _best(rows, "(21)")
         if best21 is not None:
             p = spec.base.replace({"controller": {"gains": [best21[f"gains[{i}]"] for i in range(3)],
                                                   "sigma": best21["sigma"]}})
@@ -159,18 +162,21 @@ def default_spec_finding(ctx):
     agree = True
     if "lqr" in c:
         stored, fresh = c["lqr"]
-        agree &= bool(fresh["feasible"])
+        agree &= fresh["feasible"] == stored["feasible"]
         ev["lqr"] = {"stored": _slim(stored), "recomputed": _slim(fresh)}
-        parts.append(f"the best LQR (Q = diag({num(stored['q[0]'])}, {num(stored['q[1]'])}, "
+        parts.append(f"the {'best' if stored['feasible'] else 'most often tracking'} LQR (Q = diag({num(stored['q[0]'])}, {num(stored['q[1]'])}, "
                      f"{num(stored['q[2]'])}), R = {num(stored['r'])}) recomputed: robust over the "
                      f"range {fresh['robust_stable']}, tracks {num(100 * fresh['mc_tracked_fraction'])} % "
-                     f"of runs, worst tail |e1| {num(fresh['mc_tail_error_m'], unit='m')}, RMS stern "
-                     f"plane {num(fresh['mc_rms_u_deg'], unit='deg')} (with the same rate limit, ZOH and noise)")
+                     f"of runs (fails: {fresh['fails'] or 'none'}), worst tail |e1| "
+                     f"{num(fresh['mc_tail_error_m'], unit='m')}, RMS stern plane "
+                     f"{num(fresh['mc_rms_u_deg'], unit='deg')} (same limit, rate limit, ZOH and noise)")
     if "feedback" in c:
         stored, fresh = c["feedback"]
         agree &= fresh["feasible"] == stored["feasible"]
         ev["best_feedback"] = {"stored": _slim(stored), "recomputed": _slim(fresh)}
-        parts.append(f"the (21) design that tracked most often (sigma = {num(stored['sigma'])}) "
+        parts.append(f"the {'best' if stored['feasible'] else 'most often tracking'} (21) design "
+                     f"(n = ({', '.join(num(stored[f'gains[{i}]']) for i in range(3))}), "
+                     f"sigma = {num(stored['sigma'])}) "
                      f"recomputed tracks {num(100 * fresh['mc_tracked_fraction'])} % of runs"
                      f" (fails: {fresh['fails'] or 'none'}); its saturated certificate over the "
                      f"whole range was {stored['cert_status']} in the search")

@@ -16,11 +16,11 @@ from reproduce.figures import figure
         "level-start width with the limit binding against the robustness margin. Rows as the "
         "stored search reported them (claims/design/default_search.json); claim "
         "design-default-spec re-verifies the best of each.",
-        alt="Two scatter plots. Left: tracking error in metres against RMS stern-plane angle in "
-            "degrees; only LQR squares appear among the feasible designs, circles of (21) are grey "
-            "crosses or absent because their runs do not all track. Right: certified width against "
-            "robustness margin; the LQR squares lie at zero certified width (no certificate of this "
-            "kind exists for a linear law).",
+        alt="Two scatter plots of the candidates the default search evaluated. Left: worst tail "
+            "tracking error in metres against RMS stern-plane angle in degrees. Right: certified "
+            "level-start width in metres against the robustness margin. (21) designs are circles, "
+            "LQR designs squares, the Pareto set filled, feasible designs hollow, infeasible ones grey "
+            "crosses; a design with no finite value for an axis (no run tracked) is not drawn there.",
         claims=("design-default-spec",))
 def design_pareto(ctx) -> Figure:
     rows = comparison(ctx)["data"]["rows"]
