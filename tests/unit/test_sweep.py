@@ -91,7 +91,8 @@ def test_bad_spec_one_line_naming_the_field_exit_2_nothing_written(tmp_path, cap
 
 def test_the_shipped_examples_are_valid_specs():
     from reproduce.paths import ROOT
-    sizes = {p.name: len(load_spec(p).points) for p in sorted((ROOT / "examples").glob("*.toml"))}
+    sizes = {p.name: len(load_spec(p).points) for p in sorted((ROOT / "examples").glob("*.toml"))
+             if p.name != "design.toml"}   # a design spec (reproduce design), not a sweep
     assert sizes == {"sigma_gain_full.toml": 400, "sigma_gain_small.toml": 30}
 
 
