@@ -2,6 +2,8 @@
 that differs from the model, sensor noise and a sampled-data controller (the compiled
 kernel's practical options). None is claimed by the paper (kind = finding), except (47)
 with a model uncertainty theta_u, which Theorem 4 claims."""
+import dataclasses
+
 import numpy as np
 
 from analysis.practice import physics_coefficients
@@ -10,8 +12,11 @@ from analysis.simulation import core as S
 from analysis.simulation import disturbances as D
 from analysis.simulation import measures as C
 from claims import Inapplicable, Status, Verdict, claim, get, run
+from claims import _format as fmt
 from claims.practice.practice_linear import critical, margin_21
-from claims.practice._practice_common import k21
+from claims.practice._practice_common import k21, stable_loop
+from claims._audit import require, whose
+from claims._format import num
 
 DEPTHS = np.round(np.linspace(-0.6, 0.6, 25), 6)               # region maps: depth error [m]
 PITCHES = np.radians(np.linspace(-60.0, 60.0, 25))              # and pitch offset [rad]
@@ -45,7 +50,11 @@ def maps(ctx):
                                         ("saturated and rate-limited",
                                          {"actuator_limit": _limit(ctx), "actuator_rate": _rate(ctx)})],
                                        "region maps"):
-            out[name] = P.region_map(ctx.params, DEPTHS, PITCHES, tol, **opts)
+            out[name] = P.region_map(ctx.params, DEPTHS, PITCHES, tol, level=bool(opts), **opts)
+        # one boundary, one method: the unsaturated loop's level starts are the run's shared set
+        from claims.dynamic._sim_common import level_starts
+        out["unsaturated"] = dataclasses.replace(out["unsaturated"],
+                                                 level_starts=level_starts(ctx).starts)
         return out
     return ctx.memo("practice.maps", build)
 
@@ -64,6 +73,7 @@ def fig5_runs(ctx):
                  "(and also rate-limited at practice.rate_limit_deg_s) the Figure 5 run still tracks.",
        printed={"claim_of_paper": False}, expect="refuted")
 def saturation_fig5(ctx):
+    stable_loop(ctx, "the unsaturated Figure 5 run has no tracking for the saturation to lose")
     runs = fig5_runs(ctx)
     tol = ctx.params.practice.track_tol
     ok = {k: bool(P.tracked(tr, tol)[0]) for k, tr in runs.items()}
@@ -96,19 +106,24 @@ def saturation_fig5(ctx):
                  "offsets from which the unsaturated loop tracks.",
        printed={"claim_of_paper": False}, expect="refuted")
 def saturation_region(ctx):
+    stable_loop(ctx, "the unsaturated loop tracks from no start and the comparison would be vacuous")
     m = maps(ctx)
     free, sat = m["unsaturated"], m["saturated"]
     lost = free.tracked & ~sat.tracked
     status = Status.HOLDS if not lost.any() else Status.REFUTED
+    vacuous = {} if free.tracked.any() else {
+        "vacuous": "the unsaturated loop tracks from none of the starts: nothing to lose, so 'holds' promises nothing"}
     where = np.argwhere(lost)
     pick = where[np.argmin(np.abs(DEPTHS[where[:, 0]]) + np.abs(PITCHES[where[:, 1]]))] if len(where) else None
-    summary = {k: {"tracked_fraction": v.fraction, "level_start_range_m": list(v.level())} for k, v in m.items()}
+    summary = {k: {"tracked_fraction": v.fraction,
+                   "level_starts_m": [list(iv) for iv in v.level().intervals],
+                   "level_starts_resolution_m": v.level().resolution} for k, v in m.items()}
     robust = _phase_check(ctx, sat)
     return Verdict(
         status, recomputed=summary,
-        finding=(f"on {len(DEPTHS)} x {len(PITCHES)} starts (depth error x pitch), unsaturated tracks "
-                 f"{100 * free.fraction:.1f}% (level starts {free.level()[0]:.3g}..{free.level()[1]:.3g} m), "
-                 f"saturated {100 * sat.fraction:.1f}% (level {sat.level()[0]:.3g}..{sat.level()[1]:.3g} m), "
+        finding=("vacuous: " if vacuous else "") + (f"on {len(DEPTHS)} x {len(PITCHES)} starts (depth error x pitch), unsaturated tracks "
+                 f"{100 * free.fraction:.1f}% (level starts {fmt.start_set(free.level())}), "
+                 f"saturated {100 * sat.fraction:.1f}% (level starts {fmt.start_set(sat.level())}), "
                  f"saturated and rate-limited {100 * m['saturated and rate-limited'].fraction:.1f}%"
                  + (f"; the {robust['tracked_cells']} saturated cells keep {robust['still_tracked']} under "
                     f"theta = {robust['disturbance']}" if robust.get("tracked_cells") else "")),
@@ -118,7 +133,13 @@ def saturation_region(ctx):
                   {"X0": [float(DEPTHS[pick[0]]), float(PITCHES[pick[1]]), 0.0],
                    "unsaturated": "tracks", "saturated": "does not track"},
                   "saturated_cells_under_other_disturbance": robust,
-                  "horizon_s": P.T_REGION, "rerun": "reproduce claim practice-saturation-region"},
+                  "level_starts_method": {
+                      "unsaturated": "the run's shared tracked level-start set (sim-global-solvable: "
+                                     "kernel, RK4, 30 s, scan of [-2, 2] m at 0.02 m)",
+                      "saturated": f"analysis.practice.scenarios.level_set: scan of "
+                                   f"{P.LEVEL_POINTS} starts on [-{P.LEVEL_SPAN:g}, {P.LEVEL_SPAN:g}] m, "
+                                   f"edges bisected to {P.LEVEL_TOL:g} m, RK4 at {P.DT:g} s and half"},
+                  "horizon_s": P.T_REGION, "rerun": "reproduce claim practice-saturation-region", **vacuous},
         figures=("practice_region_maps",))
 
 
@@ -157,25 +178,27 @@ def tradeoff(ctx):
                  "track the Figure 5 task (the trade-off tail error / peak command / region across sigma).",
        printed={"claim_of_paper": False})
 def sigma_tradeoff(ctx):
+    stable_loop(ctx, "no sigma helps: the poles are eig(A_pvc)/sigma, unstable for every sigma > 0")
     rows = tradeoff(ctx)
     usable = [r for r in rows if r.tracks_saturated and r.n2_positive]
     end = n2_end(ctx)
     table = [{"sigma": r.sigma, "tail_saturated_m": None if not r.tracks_saturated else r.tail_saturated,
               "peak_command_deg": float(np.degrees(r.peak_command)),
-              "level_range_saturated_m": list(r.level_range), "N2_positive": r.n2_positive} for r in rows]
+              "level_starts_saturated_m": [list(iv) for iv in r.level_starts.intervals],
+              "N2_positive": r.n2_positive} for r in rows]
     if not usable:
         return Verdict(Status.REFUTED, recomputed=table,
                        finding=f"no sigma of {list(ctx.params.practice.sigma_grid)} with N2 > 0 tracks the "
                                "saturated Figure 5 task",
                        evidence={"table": table, "N2_positive_ends_at_sigma": end},
                        figures=("practice_sigma_tradeoff",))
-    best = max(usable, key=lambda r: r.level_range[1] - r.level_range[0])
+    best = max(usable, key=lambda r: r.level_starts.measure)
     return Verdict(
         Status.CONDITIONAL, recomputed=table,
         finding=(f"saturated, the task is tracked only for sigma in {[r.sigma for r in usable]} with N2 > 0 "
-                 f"(N2 > 0 ends at sigma = {end:.4g}); best sigma = {best.sigma:g}: tail "
+                 f"(N2 > 0 ends at sigma = {num(end)}); best sigma = {best.sigma:g}: tail "
                  f"{best.tail_saturated:.2g} m, peak command {np.degrees(best.peak_command):.3g} deg, level starts "
-                 f"{best.level_range[0]:.3g}..{best.level_range[1]:.3g} m; the paper's sigma = "
+                 f"{fmt.start_set(best.level_starts)}; {whose(ctx, ('controller.sigma',))} sigma = "
                  f"{ctx.params.controller.sigma:g} does not track saturated"
                  if not any(r.sigma == ctx.params.controller.sigma for r in usable) else
                  f"saturated, sigma in {[r.sigma for r in usable]} track with N2 > 0; best {best.sigma:g}"),
@@ -202,11 +225,14 @@ def gain_runs(ctx):
                  "plant (60)'s values imply is on the failing side.",
        printed={"claim_of_paper": False})
 def gain_nonlinear(ctx):
+    stable_loop(ctx, "the linear threshold in k does not exist (the stable set of k is empty)")
     sweep, phys = gain_runs(ctx)
     k_star = float(margin_21(ctx).lower)
     above = sweep.values > k_star * (1 + NEAR_THRESHOLD)
     below = sweep.values < k_star * (1 - NEAR_THRESHOLD)
     agree = bool(np.all(sweep.tracked[above]) and not np.any(sweep.tracked[below]))
+    vacuous = {} if above.any() and below.any() else {
+        "vacuous": "the sweep's ratios lie on one side of the threshold only: one side is not tested"}
     phys_ok = bool(P.tracked(phys, ctx.params.practice.track_tol)[0])
     rows = [{"k": float(v), "tracks": bool(t), "tail_m": None if np.isnan(e) else float(e),
              "exit": S.REASONS[int(r)]} for v, t, e, r in zip(sweep.values, sweep.tracked, sweep.tail, sweep.reason)]
@@ -221,7 +247,7 @@ def gain_nonlinear(ctx):
         evidence={"sweep": rows, "threshold": k_star, "near_band": NEAR_THRESHOLD,
                   "physics_plant": {"tracks": phys_ok, "exit": ex.reason, "t_exit": ex.time,
                                     "tail_max_abs_e1": float(phys.monitor("tail_max_abs_e1")[0])},
-                  "rerun": "reproduce claim practice-gain-nonlinear"},
+                  "rerun": "reproduce claim practice-gain-nonlinear", **vacuous},
         figures=("practice_gain_ratio",))
 
 
@@ -242,6 +268,7 @@ def montecarlo(ctx):
                  "a, b, k differ from the model by up to +-practice.uncertainty.",
        printed="sqrt(omega2 / (2 N2 sigma delta lambda_min)) sup ||theta_d + theta_u||")
 def uncertain_47(ctx, disturbance_gain=1.0):
+    require(ctx, also="(47) does not exist")
     runs = montecarlo(ctx)
     tr = runs[True]
     k = C.constants(ctx.params, tr.batch.sigma, ctx.params.disturbance.bound)
@@ -292,6 +319,7 @@ def noise_runs(ctx):
                  "and the loop tracks.",
        printed={"claim_of_paper": False}, expect="refuted")
 def noise(ctx):
+    stable_loop(ctx, "the command under noise has no steady RMS to compare with the limit")
     s = noise_runs(ctx)
     p = ctx.params.practice
     limit = ctx.params.simulation.actuator_limit_deg
@@ -301,17 +329,18 @@ def noise(ctx):
     rows = [{"scale": float(v), "tracks_all_seeds": bool(t), "worst_tail_m": None if np.isnan(e) else float(e),
              "peak_command_deg": float(np.degrees(u)), "rms_applied_deg": float(r)}
             for v, t, e, u, r in zip(s.values, s.tracked, s.tail, s.peak, rms)]
+    rows = [{k: (None if isinstance(v, float) and not np.isfinite(v) else v) for k, v in r.items()} for r in rows]
     return Verdict(
         Status.HOLDS if ok else Status.REFUTED, recomputed=rows,
         finding=(f"at {s.values[nominal]:g} x noise_std = {list(p.noise_std)} (depth m, pitch rad, rate rad/s) "
                  f"sampled every {p.sensor_period:g} s, the command's RMS is {rms[nominal]:.3g} deg and its peak "
-                 f"{np.degrees(s.peak[nominal]):.3g} deg (limit +-{limit:g}); RMS grows "
-                 f"{rms[0]:.3g} -> {rms[-1]:.3g} deg over scales {s.values[0]:g}..{s.values[-1]:g}, worst tail "
-                 f"error {np.nanmax(s.tail):.3g} m"),
+                 f"{num(np.degrees(s.peak[nominal]), 3)} deg (limit +-{limit:g}); RMS grows "
+                 f"{num(rms[0], 3)} -> {num(rms[-1], 3)} deg over scales {s.values[0]:g}..{s.values[-1]:g}, worst tail "
+                 f"error {num(np.nanmax(s.tail) if np.isfinite(s.tail).any() else None, 3)} m"),
         evidence={"rows": rows, "seeds_per_level": NOISE_SEEDS,
                   "noise": "white Gaussian on (x1, x2, x3), drawn once per sample (band-limited to the "
                            "sample rate), ZOH controller at the same period",
-                  "static_gain": "practice-noise-gain", "rerun": "reproduce claim practice-noise"},
+                  "instantaneous_gain_and_peak": "practice-noise-gain", "rerun": "reproduce claim practice-noise"},
         figures=("practice_noise",))
 
 
@@ -325,6 +354,7 @@ def period_runs(ctx):
                  "Figure 5 task for every period below the linear critical period.",
        printed={"claim_of_paper": False}, expect="refuted")
 def sampled(ctx):
+    stable_loop(ctx, "no sample period keeps it stable (there is no critical period)")
     s = period_runs(ctx)
     cp = critical(ctx, k21(ctx), "21")
     ts = cp.ts if cp.verified else None
@@ -333,13 +363,15 @@ def sampled(ctx):
                        evidence={})
     below = s.values < ts
     ok = bool(np.all(s.tracked[below]))
+    vacuous = {} if below.any() else {"vacuous": f"no sample period of the sweep lies below the critical {ts:.4g} s"}
     fails = [float(v) for v in s.values[below & ~s.tracked]]
     last = max((float(v) for v in s.values[s.tracked]), default=None)
     rows = [{"Ts": float(v), "tracks": bool(t), "exit": S.REASONS[int(r)]} for v, t, r in zip(s.values, s.tracked, s.reason)]
     return Verdict(
         Status.HOLDS if ok else Status.REFUTED, recomputed=rows,
         finding=(f"linear critical Ts = {ts:.4g} s; the nonlinear task tracks up to Ts = {last} s "
-                 + (f"but fails at {fails} s, below it: the transient's large commands need a margin the "
+                 + (f"but fails at Ts = {fmt.choice(fails, unit='s')}, below it: the transient's large commands need a margin the "
                     "linear test does not see" if fails else "and every period below the critical one tracks")),
-        evidence={"rows": rows, "linear_critical_ts": ts, "rerun": "reproduce claim practice-sampled-nonlinear"},
+        evidence={"rows": rows, "linear_critical_ts": ts, "rerun": "reproduce claim practice-sampled-nonlinear",
+                  **vacuous},
         figures=("practice_ts",))

@@ -8,8 +8,10 @@ from analysis.practice import (fuzzy_as_uncertainty, gain_margin, physics_coeffi
                                strict_feedback, zero_state_response)
 from analysis.symbolic.lyapunov import companion
 from analysis.symbolic.model import X1, X2, X3, vehicle
-from claims import Inapplicable, Status, Verdict, claim, get, run
-from claims.practice._practice_common import lqr_design, model
+from claims import Status, Verdict, claim
+from claims import _format as fmt
+from claims._audit import require, whose
+from claims.practice._practice_common import lqr_design, model, stable_loop
 from claims.practice.practice_linear import margin_21
 from claims.proof.eq22_constants import constants
 
@@ -30,23 +32,28 @@ def _a_pvc(ctx):
                  "(Theorem 4 and the conclusion say 'globally solvable').",
        printed=DEF2_PRINTED, expect="corrected")
 def def2_global(ctx, printed=DEF2_PRINTED):
+    stable_loop(ctx, "it is input-to-state stable for no k1 > 0, locally or globally")
     p = ctx.params
-    z0 = run(get("no-small-pitch"), ctx).recomputed["depth_offset_threshold_m"]  # the same linear test
+    from claims.dynamic._sim_common import linear_starts, outside_start
+    starts = linear_starts(ctx)   # the same linear test as no-small-pitch, computed once per run
+    whole = len(starts.intervals) == 1 and starts.open_lo and starts.open_hi
+    z0 = None if whole else outside_start(starts)   # the leaving level start nearest 0
     local = all(v != "oo" for v in printed.values())
     sigma = p.controller.sigma
     k1 = None if z0 is None else float(np.hypot(z0, sigma * p.reference.amplitude * p.reference.frequency))
     if z0 is None:
         status = Status.HOLDS
-        finding = "no level start up to the scan's range leaves the domain: no finite k1 is forced"
+        finding = (f"no level start of the scan {fmt.start_set(starts)} leaves the domain in the "
+                   "linear loop: no finite k1 is forced there")
     elif local:
         status = Status.CORRECTED
         finding = (f"Definition 2 as printed is local ISS (||x(t0)|| < k1, sup||theta|| < k2); the "
-                   f"vehicle satisfies it only with k1 <= {k1:.4g}: a level start with depth error "
-                   f"{z0:.4g} m leaves the domain; 'global' must read 'local, k1 <= {k1:.4g}'")
+                   f"vehicle satisfies it only with k1 <= {fmt.num(k1)}: a level start with depth error "
+                   f"{fmt.num(z0, against=_edge(starts, z0))} m leaves the domain; 'global' must read 'local, k1 <= {fmt.num(k1)}'")
     else:
         status = Status.REFUTED
         finding = (f"with k1 = k2 = oo (global ISS) the vehicle fails: a level start with depth error "
-                   f"{z0:.4g} m (||e_bar(0)|| = {k1:.4g}) leaves the domain")
+                   f"{fmt.num(z0, against=_edge(starts, z0))} m (||e_bar(0)|| = {fmt.num(k1)}) leaves the domain")
     return Verdict(status, recomputed={"k1_upper_bound": k1, "depth_error_m": z0},
                    finding=finding,
                    evidence={"definition_2": printed, "counterexample": {
@@ -54,16 +61,22 @@ def def2_global(ctx, printed=DEF2_PRINTED):
                        "why": "the closed loop is (34b) while cos x2 != 0 and |xi2| <= c; the linear "
                               "solution demands |xi2| >= c (see no-small-pitch)"},
                        "norm": "k1 bounds ||e_bar(t0)|| = ||(z0, -sigma y_t'(0), 0)|| (n = r: no eta)",
+                       "level_starts_linear": starts.to_json(),
                        "rerun": "reproduce claim practice-def2-global"})
+
+
+def _edge(starts, z0):
+    """The edge of the level-start set next to z0 (None when z0 = 0 is itself outside)."""
+    around = starts.interval_around(0.0)
+    return None if around is None else (around[1] if z0 > around[1] else around[0])
 
 
 @claim(id="practice-def3-form", equations=["20b", "20c", "47", "49", "Definition 3"],
        statement="(47) and (49) have the form (20b), (20c) that Definition 3 requires.",
        printed=DEF3_PRINTED, expect="corrected")
 def def3_form(ctx, printed=DEF3_PRINTED):
+    require(ctx, also="(47), (49) do not exist")
     k = constants(ctx)
-    if k.N2 <= 0:
-        raise Inapplicable(f"N2 = {k.N2:.4g} <= 0: (47), (49) do not exist")
     p = ctx.params
     zs = zero_state_response(_a_pvc(ctx), p.controller.sigma, (p.reference.amplitude, p.reference.frequency))
     beta33_47 = float(np.sqrt(k.omega2 / (2 * p.controller.sigma * k.delta * k.lam_min)))
@@ -113,7 +126,7 @@ def backstepping(ctx, system=None):
         status, recomputed={"strict_feedback_in_(z, sin theta, q)": sf.ok,
                             "strict_feedback_in_(z, theta, q)": literal.ok},
         finding=(f"on |x2| < pi/2 (the domain (21) needs too) (61) is strict-feedback in (x1, sin x2, x3): "
-                 f"couplings {[str(c) for c in sf.couplings]}, none vanishing there; in (x1, x2, x3) it is "
+                 f"couplings {fmt.plain_list(sf.couplings)}, none vanishing there; in (x1, x2, x3) it is "
                  f"pure-feedback ({literal.failure})" if sf.ok else
                  f"not strict-feedback in (x1, sin x2, x3): {sf.failure}"),
         evidence={"coordinates": "z1 = x1, z2 = sin x2, z3 = x3 (a diffeomorphism of |x2| < pi/2)",
@@ -129,9 +142,8 @@ def backstepping(ctx, system=None):
                  "controller (56), whose fuzzy term the proof never includes.",
        printed=FUZZY_PRINTED, expect="corrected")
 def fuzzy_term(ctx, printed=FUZZY_PRINTED):
+    require(ctx, also="B_r does not exist, with or without the fuzzy term")
     k = constants(ctx)
-    if k.N2 <= 0:
-        raise Inapplicable(f"N2 = {k.N2:.4g} <= 0: B_r does not exist")
     p = ctx.params
     f = fuzzy_as_uncertainty(p.disturbance.amplitude, p.disturbance.uncertainty_bound,
                              p.model.input_gain, p.fuzzy.u_range, k.N2)
@@ -158,6 +170,7 @@ def fuzzy_term(ctx, printed=FUZZY_PRINTED):
                  "into the developing process': the design tolerates the model errors a vehicle has.",
        printed="severe model errors will not be taken into the developing process", expect="refuted")
 def model_errors(ctx):
+    stable_loop(ctx, "it tolerates no model error at all (the stable set of input-gain ratios is empty)")
     g = margin_21(ctx)
     co, phys = model(ctx), physics_coefficients(ctx.params)
     ratio = sp.nsimplify(phys.k / co.k)
@@ -168,7 +181,7 @@ def model_errors(ctx):
         recomputed={"k_threshold_21": float(g.lower), "k_threshold_lqr": float(lqr_margin.lower),
                     "physics_ratio": float(ratio)},
         finding=(f"(21) cancels the model's terms exactly, so an input gain below {float(g.lower):.4g} x "
-                 f"the model's destabilises the linearised loop; the paper's own physical values (60) "
+                 f"the model's destabilises the linearised loop; {whose(ctx, ('physical',))} physical values (60) "
                  f"give {float(ratio):.4g} x, {'inside' if survives else 'outside'} that range "
                  f"(the LQR baseline tolerates down to {float(lqr_margin.lower):.3g} x)"),
         evidence={"threshold_exact": str(g.stable), "physics_plant": "practice-60-physics-plant",

@@ -220,3 +220,94 @@ ratio_fractions = st.floats(0.0, 1.0, allow_nan=False)
 # own admissible disturbance (a sinusoid sum and a random piecewise-constant part whose
 # sizes add up to at most the bound) and its own true input-gain ratio in the range
 saturated_seeds = st.integers(0, 2**32 - 1)
+# --- designs against the oracle (section owned by tests/property/test_oracle_designs.py) ---
+# Whole designs as parameter overrides {table: {key: value}}: gains Hurwitz and not
+# (distinct, repeated (s + a)^3 and near the Routh-Hurwitz boundary n3 n2 = n1), sigma,
+# disturbance, reference (A w below |depth_coef|, fast ones included), input gain, delta.
+def _repeated(a):
+    return [a ** 3, 3 * a * a, 3 * a]
+
+
+_gains = st.one_of(
+    st.floats(0.6, 2.0).map(_repeated),                                         # (s + a)^3
+    st.tuples(st.floats(0.5, 3.0), st.floats(0.5, 3.0), st.floats(0.5, 3.0)).map(list),
+    st.tuples(st.floats(0.5, 3.0), st.floats(0.5, 3.0), st.floats(0.97, 1.03)).map(
+        lambda t: [t[0] * t[1] * t[2], t[0], t[1]]),                            # n1 ~ n2 n3
+)
+
+
+@st.composite
+def oracle_designs(draw):
+    """A design override for both the suite (Params.replace) and the oracle (TOML merge)."""
+    amp = draw(st.sampled_from([0.0, 0.5, 1.0, 2.0]))
+    freq = draw(st.sampled_from([0.1, 0.3, 0.5, 1.0]))
+    if amp * freq >= 1.4:
+        freq = 1.4 / amp * draw(st.sampled_from([0.5, 0.9]))
+    return {"controller": {"gains": [round(v, 6) for v in draw(_gains)],
+                           "sigma": draw(st.sampled_from([0.08, 0.1, 0.15, 0.2]))},
+            "disturbance": {"amplitude": draw(st.sampled_from([0.0, 0.2, 0.5, 1.0])),
+                            "frequency": draw(st.sampled_from([0.5, 1.0, 2.0]))},
+            "reference": {"amplitude": amp, "frequency": round(freq, 6)},
+            "model": {"input_gain": draw(st.sampled_from([5.0, 15.5126, 40.0]))},
+            "proof": {"delta": draw(st.sampled_from([2.0, 1.0, "maximise_N2"]))},
+            "simulation": {"t_final": 20.0}}
+
+
+# --- designs (section owned by tests/property/test_design_fuzz.py) -------------------
+# Parameter overrides ({section: {key: value}}) a user might audit: gains from their roots
+# (distinct, repeated, near the Routh-Hurwitz boundary n1 = n2 n3, and not Hurwitz), sigma,
+# disturbance, reference, the model's input gain and delta. Every value is inside the
+# validated ranges of analysis/params.py, so each draw builds a Params.
+_root = st.sampled_from([0.5, 1.0, 1.5, 2.0, 3.0])
+
+
+@st.composite
+def design_gains(draw):
+    """(n1, n2, n3) of s^3 + n3 s^2 + n2 s + n1, and whether it is Hurwitz."""
+    kind = draw(st.sampled_from(["distinct", "repeated", "near_boundary", "not_hurwitz"]))
+    if kind == "repeated":                       # (s + a)^3: n = (a^3, 3 a^2, 3 a)
+        a = draw(_root)
+        return [a**3, 3 * a**2, 3 * a], True
+    if kind == "distinct":                       # (s + a)(s + b)(s + c)
+        a, b, c = draw(st.lists(_root, min_size=3, max_size=3, unique=True))
+        return [a * b * c, a * b + b * c + a * c, a + b + c], True
+    n2, n3 = draw(st.sampled_from([1.0, 1.5, 2.0])), draw(st.sampled_from([1.0, 1.5, 2.0]))
+    if kind == "near_boundary":                  # n1 just below n2 n3: a slow oscillatory pair
+        return [round(n2 * n3 * draw(st.sampled_from([0.9, 0.97, 0.99])), 6), n2, n3], True
+    return draw(st.sampled_from([[n2 * n3 * 1.5, n2, n3], [n2, n2, -1.0], [n2, -n2, n3]])), False
+
+
+@st.composite
+def designs(draw):
+    """({section: {key: value}}, hurwitz) overrides of the paper's parameters."""
+    gains, hurwitz = draw(design_gains())
+    out = {"controller": {"gains": gains, "sigma": draw(st.sampled_from([0.05, 0.1, 0.2, 0.4]))},
+           "simulation": {"mc_size": 100}}
+    if draw(st.booleans()):
+        out["disturbance"] = {"amplitude": draw(st.sampled_from([0.0, 0.2, 1.0])),
+                              "frequency": draw(st.sampled_from([0.0, 0.5, 3.0]))}
+    if draw(st.booleans()):                      # |amplitude * frequency| < depth_coef = 1.54
+        out["reference"] = {"amplitude": draw(st.sampled_from([0.5, 2.0])),
+                            "frequency": draw(st.sampled_from([0.05, 0.3]))}
+    if draw(st.booleans()):
+        out["model"] = {"input_gain": draw(st.sampled_from([4.41749, 30.0]))}
+    if draw(st.booleans()):
+        out["proof"] = {"delta": draw(st.sampled_from([0.5, 2.0, "maximise_N2"]))}
+    return out, hurwitz
+# ------------------------------------------------------------------------------------
+
+
+# --- report folders (tests/property/test_outdir_keeps_files.py) ----------------------
+# What a user may put into a report folder: files (new, or over one the suite wrote),
+# symbolic links, empty folders, nested folders. Names mix the report's own names with
+# arbitrary ones, so collisions with what the suite wrote are drawn often.
+REPORT_NAMES = ["claims.json", "report.md", "index.html", "figures", ".reproduce-report",
+                "notes.txt", "mine.toml", ".hidden"]
+_name = st.one_of(st.sampled_from(REPORT_NAMES),
+                  st.text(st.characters(whitelist_categories=("Ll", "Lu", "Nd"),
+                                        whitelist_characters="._- "), min_size=1, max_size=12)
+                  .filter(lambda s: s not in (".", "..")))
+intrusion = st.tuples(st.sampled_from(["file", "link", "dir", "append"]),
+                      st.lists(_name, min_size=1, max_size=3), st.binary(max_size=64))
+intrusions = st.lists(intrusion, min_size=1, max_size=4)
+# ------------------------------------------------------------------------------------
