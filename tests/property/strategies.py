@@ -215,6 +215,11 @@ ratio_fractions = st.floats(0.0, 1.0, allow_nan=False)
 # ------------------------------------------------------------------------------------
 
 
+# --- saturated certificate (tests/property/test_saturated_region.py) ------------------
+# one example = one seed: a batch of starts drawn inside the certified set, each with its
+# own admissible disturbance (a sinusoid sum and a random piecewise-constant part whose
+# sizes add up to at most the bound) and its own true input-gain ratio in the range
+saturated_seeds = st.integers(0, 2**32 - 1)
 # --- designs against the oracle (section owned by tests/property/test_oracle_designs.py) ---
 # Whole designs as parameter overrides {table: {key: value}}: gains Hurwitz and not
 # (distinct, repeated (s + a)^3 and near the Routh-Hurwitz boundary n3 n2 = n1), sigma,
