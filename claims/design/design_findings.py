@@ -156,7 +156,8 @@ def default_spec_finding(ctx):
                   f"(exact Routh-Hurwitz)")
     else:
         robust = (f"is Hurwitz only for input-gain ratios above {num(lower, against=lo_k)} "
-                  f"(exact Routh-Hurwitz), so not down to {num(lo_k)}")
+                  f"(exact Routh-Hurwitz), so not down to the spec's lower end {num(lo_k)} (rounded down "
+                  f"to cover the ratio (60) implies)")
     parts.append(f"{name} (n = {gains}, sigma = {num(ctx.params.controller.sigma)}) {robust}, and "
                  f"tracks in {num(100 * paper_row['mc_tracked_fraction'])} % of the Monte-Carlo runs")
     agree = True
@@ -165,10 +166,11 @@ def default_spec_finding(ctx):
         agree &= fresh["feasible"] == stored["feasible"]
         ev["lqr"] = {"stored": _slim(stored), "recomputed": _slim(fresh)}
         parts.append(f"the {'best' if stored['feasible'] else 'most often tracking'} LQR (Q = diag({num(stored['q[0]'])}, {num(stored['q[1]'])}, "
-                     f"{num(stored['q[2]'])}), R = {num(stored['r'])}) recomputed: robust over the "
-                     f"range {fresh['robust_stable']}, tracks {num(100 * fresh['mc_tracked_fraction'])} % "
+                     f"{num(stored['q[2]'])}), R = {num(stored['r'])}) recomputed: "
+                     f"{'stable' if fresh['robust_stable'] else 'not stable'} over the whole input-gain range, "
+                     f"tracks {num(100 * fresh['mc_tracked_fraction'])} % "
                      f"of runs (fails: {fresh['fails'] or 'none'}), worst tail |e1| "
-                     f"{num(fresh['mc_tail_error_m'], unit='m')}, RMS stern plane "
+                     f"{_tail(fresh['mc_tail_error_m'])}, RMS stern plane "
                      f"{num(fresh['mc_rms_u_deg'], unit='deg')} (same limit, rate limit, ZOH and noise)")
     if "feedback" in c:
         stored, fresh = c["feedback"]
@@ -187,6 +189,13 @@ def default_spec_finding(ctx):
                    finding="; ".join(parts) + ("" if agree else
                                               "; a recomputed verdict differs from the stored search"),
                    evidence=ev, figures=("design_pareto",))
+
+
+def _tail(value) -> str:
+    """The worst tail error in words: infinite means some run never tracked."""
+    if value is None or math.isnan(value):
+        return num(None)
+    return num(value, unit="m") if math.isfinite(value) else "unbounded (some run never settles)"
 
 
 def _slim(row):

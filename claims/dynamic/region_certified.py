@@ -154,9 +154,10 @@ def certified(ctx):
                    f"with the simulated level starts {start_set(sim)} is vacuous (sigma = "
                    f"{num(p.controller.sigma)})")
     else:
-        finding = (f"{shape}; from a level start it certifies initial depth errors in "
+        finding = (f"from a level start it certifies initial depth errors in "
                    f"{union([cert], unit='m')} against {start_set(sim)} simulated "
-                   f"({ratio:.0%} of the simulated set's length; sigma = {num(p.controller.sigma)})"
+                   f"({ratio:.0%} of the simulated set's length; sigma = {num(p.controller.sigma)}); "
+                   f"{shape}"
                    if ratio is not None else
                    f"{shape}; from a level start it certifies {union([cert], unit='m')}; no "
                    f"level start tracks in the simulation ({start_set(sim)})")

@@ -49,7 +49,9 @@ def def2_global(ctx, printed=DEF2_PRINTED):
         status = Status.CORRECTED
         finding = (f"Definition 2 as printed is local ISS (||x(t0)|| < k1, sup||theta|| < k2); the "
                    f"vehicle satisfies it only with k1 <= {fmt.num(k1)}: a level start with depth error "
-                   f"{fmt.num(z0, against=_edge(starts, z0))} m leaves the domain; 'global' must read 'local, k1 <= {fmt.num(k1)}'")
+                   f"{fmt.num(z0, against=_edge(starts, z0))} m leaves the domain, and its ||e_bar(t0)|| "
+                   f"= {fmt.num(k1)} (e_bar includes sigma y_t'(0) = {fmt.num(sigma * p.reference.amplitude * p.reference.frequency)}, "
+                   f"not only the depth error); 'global' must read 'local, k1 <= {fmt.num(k1)}'")
     else:
         status = Status.REFUTED
         finding = (f"with k1 = k2 = oo (global ISS) the vehicle fails: a level start with depth error "
