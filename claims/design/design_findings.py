@@ -169,7 +169,7 @@ def default_spec_finding(ctx):
                      f"{num(stored['q[2]'])}), R = {num(stored['r'])}) recomputed: "
                      f"{'stable' if fresh['robust_stable'] else 'not stable'} over the whole input-gain range, "
                      f"tracks {num(100 * fresh['mc_tracked_fraction'])} % "
-                     f"of runs (fails: {fresh['fails'] or 'none'}), worst tail |e1| "
+                     f"of runs ({_fails(fresh['fails'])}), worst tail |e1| "
                      f"{_tail(fresh['mc_tail_error_m'])}, RMS stern plane "
                      f"{num(fresh['mc_rms_u_deg'], unit='deg')} (same limit, rate limit, ZOH and noise)")
     if "feedback" in c:
@@ -180,7 +180,7 @@ def default_spec_finding(ctx):
                      f"(n = ({', '.join(num(stored[f'gains[{i}]']) for i in range(3))}), "
                      f"sigma = {num(stored['sigma'])}) "
                      f"recomputed tracks {num(100 * fresh['mc_tracked_fraction'])} % of runs"
-                     f" (fails: {fresh['fails'] or 'none'}); its saturated certificate over the "
+                     f" ({_fails(fresh['fails'])}); its saturated certificate over the "
                      f"whole range was {stored['cert_status']} in the search")
     ev["rerun"] = "reproduce claim design-default-spec; the search: reproduce design examples/design.toml"
     return Verdict(Status.HOLDS if agree else Status.INCONCLUSIVE,
@@ -189,6 +189,14 @@ def default_spec_finding(ctx):
                    finding="; ".join(parts) + ("" if agree else
                                               "; a recomputed verdict differs from the stored search"),
                    evidence=ev, figures=("design_pareto",))
+
+
+def _fails(criteria) -> str:
+    """The spec's criteria a design failed, in words ('track' is the tracking criterion)."""
+    words = {"track": "every Monte-Carlo run tracks", "robust": "stable over the whole gain range",
+             "sampled": "the sample period below the critical one", "theorem4": "Theorem 4 applies"}
+    missed = [words.get(c.strip(), c.strip()) for c in criteria.split(",") if c.strip()]
+    return f"misses the spec's requirement: {'; '.join(missed)}" if missed else "meets every requirement of the spec"
 
 
 def _tail(value) -> str:

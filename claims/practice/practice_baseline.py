@@ -136,8 +136,8 @@ def baseline_table(ctx):
             worse.append(f"{name} tolerates a longer sample period")
     line = "; ".join(f"{n}: {'tracks' if r['tracks_task'] else 'fails'}"
                      + (f" (tail {num(r['tail_error_m'], 2)} m)" if r["tracks_task"] else "")
-                     + f", peak {num(r['peak_command_deg'], 3)} deg, RMS {num(r['rms_command_deg'], 3)}"
-                     + f" deg, level starts {union(r['level_region_m'], unit='m')}, "
+                     + f", peak {num(r['peak_command_deg'], 3)} deg, RMS {num(r['rms_command_deg'], 3, unit='deg')}"
+                     + f", level starts {union(r['level_region_m'], unit='m')}, "
                      f"Ts* {num(r['critical_ts_s'], 3)} s, "
                      + (f"k > {num(r['gain_ratio_lower'], 3)}" if r["gain_ratio_lower"] is not None
                         else "unstable for every k") for n, r in rows.items())
