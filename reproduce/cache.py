@@ -35,7 +35,6 @@ import os
 import stat
 import tempfile
 from dataclasses import dataclass, field
-from importlib import metadata
 from pathlib import Path
 from typing import Any, Callable
 
@@ -281,14 +280,8 @@ def code_digest(modules, digest_of: Callable[[str], str] | None = None) -> dict[
 
 @functools.lru_cache(maxsize=1)
 def versions() -> dict[str, str]:
-    import platform
-    out = {"python": platform.python_version()}
-    for name in LIBRARIES:
-        try:
-            out[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            out[name] = "not installed"
-    return out
+    from reproduce.provenance import versions as installed
+    return installed(LIBRARIES)
 
 
 def result_key(what: str, modules, params, is_default: bool,
