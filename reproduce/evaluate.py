@@ -23,6 +23,7 @@ from multiprocessing import get_context
 
 from claims import Context, Kind, Record, Status, get, run
 from reproduce import cache as C
+from reproduce.figures import remember_alt
 
 # dynamic/region_certified reads only sim.depth_limits besides its own LMI memo
 SEPARATE = ("claims.dynamic.region_certified",)
@@ -175,6 +176,8 @@ def evaluate(claims, figures, ctx: Context, *, contain: bool, store_root=None, f
                 claim_store.put(keys[f"claim:{c.id}"], records[c.id].to_json())
         for f in todo_figs:
             fig_store.put(keys[f"figure:{f.name}"], images[f.name].decode("latin-1"))
+    for f in figures:
+        remember_alt(f.name, images[f.name])
     return Outcome(tuple(records[c.id] for c in claims),
                    {f.name: images[f.name] for f in figures}, counts,
                    len(todo_claims) + len(todo_figs))

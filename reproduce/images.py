@@ -17,7 +17,10 @@ def figure_bytes(fig) -> bytes:
     the font substitutes a sans-serif); artists marked rasterized (dense filled contours) are embedded at 200 dpi."""
     buf = io.BytesIO()
     with matplotlib.rc_context(SVG_RC):
-        fig.savefig(buf, format="svg", dpi=200, metadata={"Date": None, "Creator": None})
+        meta = {"Date": None, "Creator": None}
+        if getattr(fig, "alt_text", None):   # the generated alt text travels with the image
+            meta["Description"] = fig.alt_text   # (from a worker or the cache): figures.remember_alt
+        fig.savefig(buf, format="svg", dpi=200, metadata=meta)
     return buf.getvalue()
 
 

@@ -10,7 +10,9 @@ colour-blind-safe palette, readable type).
 from __future__ import annotations
 
 import functools
+import html
 import importlib
+import re
 import pkgutil
 from dataclasses import dataclass
 from typing import Callable
@@ -52,6 +54,20 @@ def figure(name: str, caption: str, *, alt: str = "", claims: tuple[str, ...] = 
         _FIGURES[name] = Figure(name, caption, styled, alt, tuple(claims))
         return draw
     return register
+
+
+_DESCRIPTION = re.compile(rb"<dc:description>(.*?)</dc:description>", re.S)
+
+
+def remember_alt(name: str, svg: bytes) -> None:
+    """Take a figure's generated alt text from its SVG (figure_bytes writes it there), so an
+    image drawn in a worker process or read from the result cache keeps the text its drawing
+    generated; an image without one falls back to the registered text."""
+    m = _DESCRIPTION.search(svg)
+    if m:
+        _DRAWN_ALT[name] = html.unescape(m.group(1).decode("utf-8"))
+    else:
+        _DRAWN_ALT.pop(name, None)
 
 
 def all_figures() -> list[Figure]:

@@ -102,3 +102,17 @@ def test_every_cached_record_of_the_report_renders_byte_identically(fresh_report
     assert writers.claims_json(back, params, prov) == writers.claims_json(fresh_report.records, params, prov)
     assert (writers.markdown(back, figures, params, prov, TITLE)
             == writers.markdown(fresh_report.records, figures, params, prov, TITLE))
+
+
+def test_a_cached_figure_keeps_the_alt_text_its_drawing_generated(tmp_path):
+    """The alt text a drawing generates travels inside its SVG: an image read back from the
+    result cache (or drawn in a worker) gets the same text, not the registered fallback."""
+    from reproduce.figures import _DRAWN_ALT, all_figures
+    fig = next(f for f in all_figures() if f.name == "sim_fig5_panels")
+    evaluate((), (fig,), Context(paper()), contain=False, store_root=tmp_path, jobs=1)
+    drawn = fig.alt_text
+    assert drawn != (fig.alt or fig.caption)
+    _DRAWN_ALT.clear()
+    again = evaluate((), (fig,), Context(paper()), contain=False, store_root=tmp_path, jobs=1)
+    assert again.counts.hits == 1
+    assert fig.alt_text == drawn
