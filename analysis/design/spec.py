@@ -51,14 +51,14 @@ from __future__ import annotations
 
 import difflib
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
 from analysis._checks import (PRACTICE_TABLE_STEP, ParameterError, _actuator, _bounded, _finite,
                               _level, _period, _positive, _seed, _size, _vector, _whole)
-from analysis.params import Params, load, read_text
+from analysis._reader import read_toml
+from analysis.params import Params, load
 
 OBJECTIVES = {   # name: (row column, sense) -- "min" is better smaller
     "tracking": ("mc_tail_error_m", "min"),
@@ -296,12 +296,7 @@ def _from_mapping(data: Mapping, path: Path | None) -> DesignSpec:
 def load_spec(path: str | Path) -> DesignSpec:
     """Read and validate the spec at `path` (DesignSpecError on any problem)."""
     path = Path(path)
-    text = read_text(path, "design spec", DesignSpecError)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise DesignSpecError(f"design spec {path} is not valid TOML: "
-                              f"{str(exc).splitlines()[0]}") from None
+    data = read_toml(path, "design spec", DesignSpecError)   # the nesting limit before parsing
     return from_mapping(data, path)
 
 

@@ -7,7 +7,7 @@ import pytest
 from scipy.optimize import brentq
 
 from analysis.design import DesignSpecError, from_mapping, local_evaluator, search
-from analysis.design.spec import default_spec
+from analysis.design.spec import default_spec, load_spec
 from reproduce.cli import main
 
 BAD = [
@@ -40,6 +40,18 @@ def test_bad_specs_name_the_field(data, message):
         from_mapping(data)
     assert message in str(err.value)
     assert "\n" not in str(err.value)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("x = " + "[" * 3000 + "]" * 3000 + "\n", "nests arrays or tables more than"),
+    ("x = = 1\n", "is not valid TOML"),
+], ids=["nested 3000 deep", "not TOML"])
+def test_a_bad_spec_file_is_one_line_before_any_recursion(tmp_path, text, message):
+    path = tmp_path / "spec.toml"
+    path.write_text(text)
+    with pytest.raises(DesignSpecError) as err:
+        load_spec(path)
+    assert message in str(err.value) and "\n" not in str(err.value)
 
 
 def test_the_default_gain_range_covers_the_ratio_60_implies():
