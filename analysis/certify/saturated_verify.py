@@ -9,7 +9,7 @@ from fractions import Fraction
 
 from analysis.certify.problem import RegionProblem, region_problem, sqrt_lower, sqrt_upper
 from analysis.certify.region import rational
-from analysis.certify.verify import Matrix, inverse
+from analysis.certify.verify import Matrix, _mul, _t, inverse
 from analysis.params import Params
 from analysis.systems.sos import ldl_psd
 
@@ -67,18 +67,13 @@ def set_bounds(Q: Matrix, sp_: SaturatedProblem) -> SetBounds | None:
     return SetBounds(e2, e3, S, C, X3, R, nu_max, nu_max - R, pr.w_bar + worst * R)
 
 
-def _mul(a, b):
-    return [[sum((a[i][t] * b[t][j] for t in range(len(b))), Fraction(0))
-             for j in range(len(b[0]))] for i in range(len(a))]
-
-
 def invariance_matrix(P: Matrix, G, T: Fraction, lam: Fraction, W: Fraction, kappa: Fraction,
                       gains) -> list[list[Fraction]]:
     """M_kappa of the module docstring (5 x 5, or 4 x 4 when W = 0), exact."""
     n = gains
     A = [[Fraction(0), Fraction(1), Fraction(0)], [Fraction(0), Fraction(0), Fraction(1)],
          [-kappa * n[0], -kappa * n[1], -kappa * n[2]]]
-    ap = _mul([list(r) for r in zip(*A)], [list(r) for r in P])
+    ap = _mul(_t(A), P)
     pb = [P[i][2] for i in range(3)]
     m = [[ap[i][j] + ap[j][i] + lam * P[i][j] for j in range(3)] for i in range(3)]
     col = [-kappa * pb[i] + G[i] * T for i in range(3)]
