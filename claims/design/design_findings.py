@@ -162,9 +162,8 @@ def default_spec_finding(ctx):
                  f"tracks in {num(100 * paper_row['mc_tracked_fraction'])} % of the Monte-Carlo runs")
     agree = True
     if "lqr" in c:
-        stored, fresh = c["lqr"]
+        stored, fresh = _recheck(c["lqr"], ev, "lqr")
         agree &= fresh["feasible"] == stored["feasible"]
-        ev["lqr"] = {"stored": _slim(stored), "recomputed": _slim(fresh)}
         parts.append(f"the {'best' if stored['feasible'] else 'most often tracking'} LQR (Q = diag({num(stored['q[0]'])}, {num(stored['q[1]'])}, "
                      f"{num(stored['q[2]'])}), R = {num(stored['r'])}) recomputed: "
                      f"{'stable' if fresh['robust_stable'] else 'not stable'} over the whole input-gain range, "
@@ -173,9 +172,8 @@ def default_spec_finding(ctx):
                      f"{_tail(fresh['mc_tail_error_m'])}, RMS stern plane "
                      f"{num(fresh['mc_rms_u_deg'], unit='deg')} (same limit, rate limit, ZOH and noise)")
     if "feedback" in c:
-        stored, fresh = c["feedback"]
+        stored, fresh = _recheck(c["feedback"], ev, "best_feedback")
         agree &= fresh["feasible"] == stored["feasible"]
-        ev["best_feedback"] = {"stored": _slim(stored), "recomputed": _slim(fresh)}
         parts.append(f"the {'best' if stored['feasible'] else 'most often tracking'} (21) design "
                      f"(n = ({', '.join(num(stored[f'gains[{i}]']) for i in range(3))}), "
                      f"sigma = {num(stored['sigma'])}) "
@@ -189,6 +187,13 @@ def default_spec_finding(ctx):
                    finding="; ".join(parts) + ("" if agree else
                                               "; a recomputed verdict differs from the stored search"),
                    evidence=ev, figures=("design_pareto",))
+
+
+def _recheck(pair, ev: dict, key: str):
+    """(stored, recomputed) rows of one controller, both recorded in ev[key]."""
+    stored, fresh = pair
+    ev[key] = {"stored": _slim(stored), "recomputed": _slim(fresh)}
+    return stored, fresh
 
 
 def _fails(criteria) -> str:
