@@ -228,7 +228,7 @@ def _empty(sp_: SaturatedProblem) -> str:
         minors = hurwitz_minors([sp.Rational(kp * g) for g in pr.gains])
         if not all(m > 0 for m in minors):
             return (f"the error dynamics A_k are not Hurwitz at gain ratio {float(kp):.4g} "
-                    f"(Hurwitz minors {[f'{float(m):.4g}' for m in minors]}): no invariant "
+                    f"(Hurwitz minors [{', '.join(f'{float(m):.4g}' for m in minors)}]): no invariant "
                     f"ellipsoid exists")
     if pr.slab <= 0:
         return "the reference's depth rate leaves no pitch margin inside the domain"

@@ -95,8 +95,8 @@ class Design:
     def hypotheses(self) -> tuple[Hypothesis, ...]:
         minors = ", ".join(f"{m:.4g}" for m in self.hurwitz_minors)
         h = [Hypothesis("hurwitz", "(14) A_pvc Hurwitz", self.hurwitz, -self.spectral_abscissa,
-                        f"spectral abscissa {self.spectral_abscissa:.4g}, poles of (34b) at "
-                        f"Re <= {self.spectral_abscissa / self.sigma:.4g} 1/s; Hurwitz minors [{minors}]")]
+                        f"spectral abscissa {self.spectral_abscissa:.4g}, the rightmost pole of (34b) at "
+                        f"Re = {self.spectral_abscissa / self.sigma:.4g} 1/s; Hurwitz minors [{minors}]")]
         h.append(Hypothesis("lyapunov_pd", "(16) P positive definite", self.p_positive_definite,
                             self.lam_min,
                             (f"lambda_min(P) = {self.lam_min:.4g}" + (

@@ -10,7 +10,7 @@ from analysis.certify import certified_region
 from analysis.symbolic.lyapunov import hurwitz_minors
 from analysis.symbolic.model import exact
 from claims import Inapplicable, Status, Verdict, claim
-from claims._format import EMPTY, num, start_set, union
+from claims._format import EMPTY, num, plain_list, start_set, union
 from claims.dynamic._sim_common import ROA_SIGMAS, level_starts
 
 
@@ -84,7 +84,7 @@ def certified(ctx):
     p = ctx.params
     minors = hurwitz_minors([exact(n) for n in p.controller.gains])
     if not all(m > 0 for m in minors):
-        raise Inapplicable(f"A_pvc is not Hurwitz (Hurwitz minors {[str(m) for m in minors]}): "
+        raise Inapplicable(f"A_pvc is not Hurwitz (Hurwitz minors {plain_list(minors)}): "
                            "no invariant ellipsoid of (34b) exists (see claim hurwitz-62)")
     r = region(ctx)
     sim = simulated(ctx, p.controller.sigma)

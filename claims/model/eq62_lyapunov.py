@@ -5,6 +5,7 @@ from analysis.symbolic.lyapunov import companion, companion_eigenvalues, eigen_b
 from analysis.symbolic.model import exact
 from claims import Status, Verdict, claim
 from claims._audit import GAINS, comparable, design, for_design, gains_text, not_comparable, printed_comparison
+from claims._format import plain_list
 
 P_PRINTED = [[3.5, 2.5, 0.25], [2.5, 4.75, 1.5], [0.25, 1.5, 1.0]]
 A_PRINTED = [[0, 1, 0], [0, 0, 1], [-1.5, -1.5, -1.5]]
@@ -37,8 +38,8 @@ def hurwitz(ctx, printed=A_PRINTED):
         Status.HOLDS if ok else Status.REFUTED,
         recomputed={"A_pvc": [[str(v) for v in a.row(i)] for i in range(a.rows)],
                     "hurwitz_minors": [str(m) for m in minors], "spectral_abscissa": abscissa},
-        finding=(f"Hurwitz minors {[str(m) for m in minors]} are all > 0 (exact Routh-Hurwitz)"
-                 if stable else f"not Hurwitz: Hurwitz minors {[str(m) for m in minors]}, "
+        finding=(f"Hurwitz minors {plain_list(minors)} are all > 0 (exact Routh-Hurwitz)"
+                 if stable else f"not Hurwitz: Hurwitz minors {plain_list(minors)}, "
                                 f"spectral abscissa {abscissa:.4g} >= 0")
                 + ("" if matches else "; A_pvc differs from the printed (62)" if against_print
                    else "; the printed (62) is for the paper's gains (parameters differ from the "
