@@ -23,7 +23,8 @@ from multiprocessing import get_context
 
 from claims import Context, Kind, Record, Status, get, run
 from reproduce import cache as C
-from reproduce.figures import remember_alt
+from reproduce.figures import remember
+from reproduce.paths import narrow_name
 
 # dynamic/region_certified reads only sim.depth_limits besides its own LMI memo
 SEPARATE = ("claims.dynamic.region_certified",)
@@ -73,12 +74,15 @@ def _record_shape(value) -> bool:
 
 
 def _image_shape(value) -> bool:
-    return isinstance(value, str)
+    """A figure's entry: its SVG and its narrow rendering's (None for one panel)."""
+    return (isinstance(value, dict) and set(value) == {"wide", "narrow"} and isinstance(value["wide"], str)
+            and (value["narrow"] is None or isinstance(value["narrow"], str)))
 
 
 @dataclass
 class Outcome:
-    """Records in registry order, images by figure name, and what the cache did."""
+    """Records in registry order, images by file stem (a figure's name, then its
+    narrow_name where it has a narrow rendering), and what the cache did."""
     records: tuple
     images: dict
     counts: C.Counts = field(default_factory=C.Counts)
@@ -99,9 +103,9 @@ def _cacheable(record: Record) -> bool:
     return back == record
 
 
-def _draw(fig, ctx):
-    from reproduce.images import _image
-    return _image(fig, ctx)
+def _draw(fig, ctx) -> tuple[bytes, bytes | None]:
+    from reproduce.images import drawings
+    return drawings(fig, ctx)
 
 
 def _task(params, is_default, contain, claim_ids, figure_names, seeded, threads):
@@ -131,7 +135,7 @@ def evaluate(claims, figures, ctx: Context, *, contain: bool, store_root=None, f
     progress = progress or (lambda items, label, total=None: items)
     params, is_default = ctx.params, ctx.is_default
     records: dict[str, Record] = {}
-    images: dict[str, bytes] = {}
+    images: dict[str, tuple] = {}   # name -> (SVG, narrow SVG or None)
     claim_store = fig_store = None
     keys: dict[str, str] = {}
     counts = C.Counts()
@@ -151,7 +155,8 @@ def evaluate(claims, figures, ctx: Context, *, contain: bool, store_root=None, f
             for f in figures:
                 value = fig_store.get(keys[f"figure:{f.name}"])
                 if value is not None:
-                    images[f.name] = value.encode("latin-1")
+                    images[f.name] = (value["wide"].encode("latin-1"),
+                                      None if value["narrow"] is None else value["narrow"].encode("latin-1"))
             for s in (claim_store, fig_store):
                 counts.hits += s.counts.hits
                 counts.misses += s.counts.misses
@@ -175,11 +180,17 @@ def evaluate(claims, figures, ctx: Context, *, contain: bool, store_root=None, f
             if _cacheable(records[c.id]):
                 claim_store.put(keys[f"claim:{c.id}"], records[c.id].to_json())
         for f in todo_figs:
-            fig_store.put(keys[f"figure:{f.name}"], images[f.name].decode("latin-1"))
+            wide, narrow = images[f.name]
+            fig_store.put(keys[f"figure:{f.name}"], {"wide": wide.decode("latin-1"),
+                                                     "narrow": None if narrow is None else narrow.decode("latin-1")})
+    files = {}
     for f in figures:
-        remember_alt(f.name, images[f.name])
-    return Outcome(tuple(records[c.id] for c in claims),
-                   {f.name: images[f.name] for f in figures}, counts,
+        wide, narrow = images[f.name]
+        remember(f.name, wide, narrow)
+        files[f.name] = wide
+        if narrow is not None:
+            files[narrow_name(f.name)] = narrow
+    return Outcome(tuple(records[c.id] for c in claims), files, counts,
                    len(todo_claims) + len(todo_figs))
 
 

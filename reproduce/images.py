@@ -25,11 +25,20 @@ def figure_bytes(fig) -> bytes:
 
 
 def _image(fig, ctx) -> bytes:
-    """The figure as SVG; in an audit of other parameters, a figure that cannot be drawn
-    or rendered there (e.g. a raster overflow at extreme scales) is replaced by a panel
-    that says why (on the paper's defaults every figure must draw)."""
+    """The figure as SVG (its desktop rendering: drawings has both)."""
+    return drawings(fig, ctx)[0]
+
+
+def drawings(fig, ctx) -> tuple[bytes, bytes | None]:
+    """The figure as SVG, and, when it has more than one panel, its narrow rendering (the
+    panels stacked in one column, reproduce.figures) or None. In an audit of other
+    parameters, a figure that cannot be drawn or rendered there (e.g. a raster overflow
+    at extreme scales) is replaced by a panel that says why, with no narrow rendering (on
+    the paper's defaults every figure must draw)."""
     try:
-        return figure_bytes(fig.draw(ctx))
+        wide = fig.draw(ctx)
+        narrow = fig.draw(ctx, narrow=True) if getattr(wide, "panels", 1) > 1 else None
+        return figure_bytes(wide), None if narrow is None else figure_bytes(narrow)
     except Exception as exc:
         if ctx.is_default:
             raise
@@ -38,6 +47,6 @@ def _image(fig, ctx) -> bytes:
         out.text(0.02, 0.5, f"{fig.name}: not drawn for these parameters\n"
                             f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}",
                  va="center", fontsize=9)
-        return figure_bytes(out)
+        return figure_bytes(out), None
 
 

@@ -12,7 +12,8 @@ import html
 
 from reproduce import evidence as E
 from reproduce import notation, outline
-from reproduce.paths import figure_href
+from reproduce.figures._style import PHONE_BREAK
+from reproduce.paths import figure_href, narrow_name
 from reproduce.provenance import toml_text
 from claims._titles import title
 
@@ -50,7 +51,7 @@ article.claim>dl>dt{font-weight:600;margin-top:.5rem}article.claim>dl>dd{margin-
 dl.ev{margin:.2rem 0 .2rem .8rem}dl.ev dt{font-style:italic;color:var(--muted)}dl.ev dd{margin:0 0 .3rem 1rem}
 details>summary{cursor:pointer;font-weight:600}
 figure{margin:1.5rem 0;border-top:1px solid var(--rule);padding-top:1rem}
-figure img{width:100%;max-width:64rem;height:auto;display:block}
+figure img{width:auto;max-width:100%;height:auto;display:block}
 .key li{margin:.5rem 0}.key h3{font-size:1.05rem;margin:1rem 0 .2rem}
 .top{font-size:.85rem;text-align:right;margin:.5rem 0}
 #search-box{width:100%;max-width:30rem;font:inherit;padding:.3rem .5rem;margin:.3rem 0}
@@ -258,8 +259,11 @@ def _figures(figures, claims_of) -> str:
     for f in figures:
         used = ", ".join(f"<a href='#{esc(c)}'><code>{esc(c)}</code></a>" for c in claims_of[f.name])
         href = esc(figure_href(f.name))
-        out.append(f"<figure id='figure-{esc(f.name)}'><a href='{href}'>"
-                   f"<img src='{href}' alt='{esc(notation.unicode(f.alt_text))}'></a>"
+        img = f"<img src='{href}' alt='{esc(notation.unicode(f.alt_text))}'>"
+        if f.narrow:   # panels stacked at phone width; without the media match, the row
+            img = (f"<picture><source media='(max-width: {PHONE_BREAK})' "
+                   f"srcset='{esc(figure_href(narrow_name(f.name)))}'>{img}</picture>")
+        out.append(f"<figure id='figure-{esc(f.name)}'><a href='{href}'>{img}</a>"
                    f"<figcaption><b>{esc(f.name)}</b>: {_m(f.caption, ())}"
                    f"<br>Claims: {used or 'none'}.</figcaption></figure>")
     return "".join(out)

@@ -10,10 +10,17 @@ ROOT = Path(__file__).resolve().parent.parent
 SOURCE_TREE = (ROOT / "pyproject.toml").is_file()
 README = ROOT / "README.md"
 FIGURE_SUFFIX = ".svg"
+NARROW = ".narrow"   # <name>.narrow.svg: a figure's panels stacked for phone width
+
+
+def narrow_name(name: str) -> str:
+    """The file stem of a figure's narrow rendering."""
+    return f"{name}{NARROW}"
 
 
 def figure_href(name: str) -> str:
-    """A figure's address relative to the report's pages."""
+    """A figure's address relative to the report's pages (narrow_name(name) for its
+    narrow rendering)."""
     return f"figures/{name}{FIGURE_SUFFIX}"
 
 

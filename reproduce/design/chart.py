@@ -8,7 +8,7 @@ import matplotlib
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from reproduce.figures._style import GREY, OKABE_ITO, STYLE
+from reproduce.figures._style import GREY, OKABE_ITO, STYLE, Panels
 
 SVG_RC = {"svg.hashsalt": "uuv-design", "svg.fonttype": "path"}
 COLOURS = {"(21)": OKABE_ITO[0], "LQR": OKABE_ITO[1]}
@@ -19,13 +19,14 @@ def _finite(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
-def pareto_figure(rows: list[dict], front: list[int], title: str = "") -> Figure:
+def pareto_figure(rows: list[dict], front: list[int], title: str = "", panels=None) -> Figure:
     """(a) tail tracking error against RMS stern-plane use, (b) certified level-start width
     against the robustness margin; feasible designs hollow, the Pareto set filled,
-    infeasible ones as grey crosses (where their numbers exist)."""
+    infeasible ones as grey crosses (where their numbers exist). panels: the layout of
+    reproduce.figures._style (default: the two panels in a row)."""
+    layout = panels or Panels()
     with matplotlib.rc_context(STYLE):
-        fig = Figure(figsize=(10, 4.2), layout="constrained")
-        axes = [fig.add_subplot(1, 2, k + 1) for k in range(2)]
+        fig, axes = layout.figure(2, size=(10, 4.2), extra=1.4)
         panels = (("mc_rms_u_deg", "mc_tail_error_m", "RMS stern-plane angle [deg]",
                    "worst tail |e1| over the Monte Carlo [m]"),
                   ("robust_margin", "cert_width_m", "robustness margin (gain range, ZOH period) [-]",
@@ -52,7 +53,7 @@ def pareto_figure(rows: list[dict], front: list[int], title: str = "") -> Figure
         handles += [Line2D([], [], marker=MARKERS[n], mfc="none", color=COLOURS[n], ls="",
                            label=f"{n}, feasible") for n in COLOURS]
         handles.append(Line2D([], [], marker="x", color=GREY, ls="", label="infeasible"))
-        fig.legend(handles=handles, loc="outside lower center", ncol=5, fontsize=8)
+        fig.legend(handles=handles, loc="outside lower center", ncol=layout.ncol(5), fontsize=8)
         if title:
             fig.suptitle(title, fontsize=10)
     return fig

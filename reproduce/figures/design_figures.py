@@ -22,8 +22,8 @@ from reproduce.figures import figure
             "LQR designs squares, the Pareto set filled, feasible designs hollow, infeasible ones grey "
             "crosses; a design with no finite value for an axis (no run tracked) is not drawn there.",
         claims=("design-default-spec",))
-def design_pareto(ctx) -> Figure:
+def design_pareto(ctx, panels) -> Figure:
     rows = comparison(ctx)["data"]["rows"]
     front = [i for i, r in enumerate(rows) if r.get("pareto")]
     return pareto_figure(rows, front, "Design search on the default spec: (21) and the LQR under "
-                                      "the vehicle's limits")
+                                      "the vehicle's limits", panels=panels)

@@ -25,12 +25,11 @@ from reproduce.figures._style import BLACK, GREY, RATIO_CMAP, letter
             "from NB to PB, for the error e in metres, its rate in metres per second, and the "
             "normalised fuzzy output.",
         claims=("fuzzy-table1-macvicar-whelan", "fuzzy-56-convergence"))
-def fig2(ctx):
+def fig2(ctx, panels):
     fp = fuzzy_params(ctx.params)
-    fig = Figure(figsize=(10, 3))
+    fig, axes = panels.figure(3, size=(10, 3))
     x = np.linspace(-1.0, 1.0, 601)
     grades = memberships(x)
-    axes = fig.subplots(1, 3)
     for ax, scale, label, title in zip(axes, (fp.e_range, fp.edot_range, fp.u_range),
                                        ("e(t) [m]", "de/dt(t) [m/s]", "u_fuzzy (normalised)"),
                                        ("input e", "input de/dt", "output u_fuzzy")):
@@ -42,7 +41,6 @@ def fig2(ctx):
         ax.set_ylabel("membership grade (0 to 1)")
         ax.set_title(title, loc="right")
     letter(axes)
-    fig.tight_layout()
     return fig
 
 
@@ -53,11 +51,10 @@ def fig2(ctx):
             "rate (metres per second, vertical): positive where both are negative, negative where "
             "both are positive, with the zero contour running along the anti-diagonal.",
         claims=("fuzzy-table1-macvicar-whelan", "fuzzy-56-convergence"))
-def surface(ctx):
+def surface(ctx, panels):
     fp = fuzzy_params(ctx.params)
     grid_map = table(ctx)
-    fig = Figure(figsize=(5.5, 4.5))
-    ax = fig.subplots()
+    fig, (ax,) = panels.figure(1, size=(5.0, 4.5))
     g = grid_map.grid
     cs = ax.contourf(fp.e_range * g, fp.edot_range * g, fp.u_range * grid_map.values.T, levels=29,
                      cmap="PuOr_r")
@@ -68,7 +65,6 @@ def surface(ctx):
     ax.set_xlabel("e(t) [m]")
     ax.set_ylabel("de/dt(t) [m/s]")
     ax.set_title("Mamdani control surface (black: u_fuzzy = 0)", loc="right")
-    fig.tight_layout()
     return fig
 
 
@@ -81,7 +77,7 @@ def surface(ctx):
             "6 s; the sweep's best scaling (u_fuzzy subtracted) damps the oscillation within "
             "about a second and reaches the disturbance floor near 1e-4 by 2 s.",
         claims=("fuzzy-56-convergence", "fuzzy-56-ball"))
-def tracking(ctx):
+def tracking(ctx, panels):
     res = sweep(ctx)
     r = radius(ctx)
     better = res.improves()
@@ -90,11 +86,10 @@ def tracking(ctx):
     runs = [("(21) alone", None), ("(56), default", fuzzy_params(ctx.params)),
             (f"(56), sign {best.sign:+d}, u_range {best.u_range:g}, e_range {best.e_range:g}, "
              f"edot_range {best.edot_range:g}", best)]
-    fig = Figure(figsize=(9, 3.5))
-    ax1, ax2 = fig.subplots(1, 2)
-    for label, fp in runs:
-        tr = C.simulate(ctx.params, fp, x0, r, table=table(ctx),
-                        t_final=res.spec.t_final, dt=res.spec.dt)
+    fig, (ax1, ax2) = panels.figure(2, size=(9, 3.5))
+    for k, (label, fp) in enumerate(runs):   # memoised: the narrow rendering draws the same runs
+        tr = ctx.memo(f"fig.fuzzy_tracking.{k}", lambda fp=fp: C.simulate(
+            ctx.params, fp, x0, r, table=table(ctx), t_final=res.spec.t_final, dt=res.spec.dt))
         ax1.plot(tr.times, tr.errors()[0, :, 0], lw=1, label=label)
         ax2.semilogy(tr.times, np.maximum(np.linalg.norm(tr.ebar()[0], axis=-1), 1e-12), lw=1)
     ax2.axhline(r, color=BLACK, ls="--", lw=0.8)
@@ -107,7 +102,6 @@ def tracking(ctx):
     ax2.set_title("‖ē‖ against the radius r of B_r", loc="right")
     ax1.legend(fontsize=7)
     letter([ax1, ax2])
-    fig.tight_layout()
     return fig
 
 
@@ -121,19 +115,18 @@ def tracking(ctx):
             "large output scalings slow the decay or leave the domain; with the sign reversed "
             "many cells improve, several by more than twice.",
         claims=("fuzzy-56-convergence", "fuzzy-56-ball"))
-def sweep_figure(ctx):
+def sweep_figure(ctx, panels):
     res = sweep(ctx)
     spec = res.spec
     ratio = res.rate_ratio().min(axis=1)
     done, better = res.completed(), res.improves()
     rows = [(ef, df) for ef in spec.e_factors for df in spec.edot_factors]
     base = fuzzy_params(ctx.params)
-    fig = Figure(figsize=(10, 6.5), layout="constrained")
-    axes = fig.subplots(1, len(spec.signs), sharey=True)
+    fig, axes = panels.figure(len(spec.signs), size=(10, 6.5), sharey=True, extra=2.6)
     from matplotlib.colors import TwoSlopeNorm
     norm = TwoSlopeNorm(vcenter=1.0, vmin=min(float(ratio.min()), 0.5),
                         vmax=max(float(ratio.max()), 1.5))
-    for ax, sign in zip(np.atleast_1d(axes), spec.signs):
+    for ax, sign in zip(axes, spec.signs):
         grid = np.zeros((len(rows), len(spec.u_ranges)))
         mask = np.ones_like(grid, dtype=bool)
         index = {fp: k for k, fp in enumerate(res.configs)}
@@ -154,8 +147,8 @@ def sweep_figure(ctx):
         ax.grid(False)
         ax.set_title(f"sign {sign:+d}" + (" (as printed in (56))" if sign == 1 else " (subtracted)"),
                      loc="right")
-    axes = list(np.atleast_1d(axes))
-    axes[0].set_ylabel("input scaling: e_range ×, edot_range ×")
+    for ax in axes[:1] if not panels.narrow else axes:
+        ax.set_ylabel("input scaling: e_range ×, edot_range ×")
     letter(axes)
-    fig.colorbar(im, ax=axes, label="worst rate ratio (56)/(21); 1 = no change")
+    fig.colorbar(im, ax=axes, label="worst rate ratio (56)/(21); 1 = no change", location=panels.colorbar)
     return fig

@@ -33,11 +33,10 @@ PANELS = (  # (bound, what is observed, summary field or None for (41), limit)
             "violates (41).",
         claims=("sim-47-pointwise", "sim-49-integral", "sim-46-lyapunov", "sim-41-derivative",
                 "finding-tightness"))
-def ratio_histograms(ctx) -> Figure:
+def ratio_histograms(ctx, panels) -> Figure:
     s = montecarlo(ctx).summary
     done = s.completed
-    fig = Figure(figsize=(10, 6.4), layout="constrained")
-    axes = list(fig.subplots(2, 2).ravel())
+    fig, axes = panels.figure(len(PANELS), size=(10, 6.4), ncols=2, extra=0.4)
     for ax, (bound, what, field, limit) in zip(axes, PANELS):
         values = (getattr(s, field) if field else s.excess_41 / np.maximum(s.scale_41, 1e-300))[done]
         edges = np.histogram_bin_edges(values, bins=BINS)
@@ -65,11 +64,10 @@ def ratio_histograms(ctx) -> Figure:
             "each bar; on the paper's parameters all are at or below the line at 1, (46) only at "
             "t = 0 and the rest well below it.",
         claims=("finding-tightness",))
-def tightness(ctx) -> Figure:
+def tightness(ctx, panels) -> Figure:
     record = run(get("finding-tightness"), ctx)
     ratios = {k: v for k, v in record.recomputed.items() if k.startswith("(")}
-    fig = Figure(figsize=(7.5, 3.4), layout="constrained")
-    ax = fig.subplots()
+    fig, (ax,) = panels.figure(1, size=(5.0, 3.4))
     names = [unicode(k) for k in ratios]
     y = np.arange(len(names))[::-1]
     ax.barh(y, list(ratios.values()), color=OKABE_ITO[0])

@@ -46,18 +46,17 @@ def _tracks_or_fails(ax, values, tracked, tail, tolerance):
         "practice.rate_limit_deg_s. 'Tracks': in the domain and tail |e1| <= practice.track_tol.",
         alt='Three maps of initial depth error (metres, vertical) against initial pitch offset (degrees, horizontal): blue cells are starts the loop tracks, grey cells fail. The unsaturated map (a) has a band of tracked starts around zero depth error; with the stern plane saturated (b) almost no cell is tracked, and with the rate limit as well (c) none.',
         claims=('practice-saturation-region', 'practice-saturation-fig5'))
-def region_maps(ctx) -> Figure:
+def region_maps(ctx, panels) -> Figure:
     maps = PN.maps(ctx)
-    fig = Figure(figsize=(11, 3.8))
+    fig, axes = panels.figure(len(maps), size=(11, 3.8))
     cmap = ListedColormap(["#BBBBBB", OKABE_ITO["blue"]])
     for i, (name, m) in enumerate(maps.items()):
-        ax = fig.add_subplot(1, len(maps), i + 1)
+        ax = axes[i]
         ax.pcolormesh(np.degrees(m.pitches), m.depths, m.tracked.astype(float), cmap=cmap, vmin=0, vmax=1,
                       shading="nearest")
         ax.set_title(f"({chr(97 + i)}) {name}: {100 * m.fraction:.1f}% tracked", fontsize=9)
         ax.set_xlabel("initial pitch x2(0) [deg]")
         ax.set_ylabel("initial depth error e1(0) [m]")
-    fig.tight_layout()
     return fig
 
 
@@ -67,11 +66,10 @@ def region_maps(ctx) -> Figure:
         "Theorem 4's N2 <= 0 (delta = proof.delta).",
         alt='Three panels against sigma (seconds, horizontal): (a) the tail depth error of the saturated Figure 5 task in metres, log scale, present only where it tracks; (b) the peak stern-plane command the unsaturated task asks for in degrees, falling as sigma grows; (c) the range of level-start depth errors the saturated loop tracks, in metres. A shaded band marks the sigma where N2 <= 0.',
         claims=('practice-sigma-tradeoff',))
-def sigma_tradeoff(ctx) -> Figure:
+def sigma_tradeoff(ctx, panels) -> Figure:
     rows = PN.tradeoff(ctx)
     s = np.array([r.sigma for r in rows])
-    fig = Figure(figsize=(11, 3.4))
-    axes = [fig.add_subplot(1, 3, i + 1) for i in range(3)]
+    fig, axes = panels.figure(3, size=(11, 3.4))
     tail = np.array([r.tail_saturated if r.tracks_saturated else np.nan for r in rows])
     axes[0].semilogy(s, tail, "o-", color=OKABE_ITO["blue"])
     axes[0].set_ylabel("tail max |e1| [m]")
@@ -91,10 +89,9 @@ def sigma_tradeoff(ctx) -> Figure:
     for ax in axes:
         ax.set_xlabel("σ [s]")
         if end is not None and end < s.max():
-            ax.axvspan(end, s.max(), color=OKABE_ITO["yellow"], alpha=0.4, lw=0, label="N2 <= 0")
+            ax.axvspan(end, s.max(), color=OKABE_ITO["yellow"], alpha=0.4, lw=0, label="N₂ ≤ 0")
             ax.axvline(end, color=OKABE_ITO["black"], lw=0.6)
     axes[2].legend(fontsize=7)
-    fig.tight_layout()
     return fig
 
 
@@ -104,12 +101,11 @@ def sigma_tradeoff(ctx) -> Figure:
         "physical values imply.",
         alt='Tail depth error in metres (log scale, vertical) against the input-gain ratio k = true/model (horizontal): dots where the loop tracks, crosses where it fails. A dashed vertical line at the exact linear stability threshold separates the failing ratios on the left from the tracking ones on the right; a dotted line marks the ratio implied by the physical values of (60), on the failing side.',
         claims=('practice-gain-ratio', 'practice-gain-nonlinear', 'practice-60-physics-plant'))
-def gain_ratio(ctx) -> Figure:
+def gain_ratio(ctx, panels) -> Figure:
     sweep, _ = PN.gain_runs(ctx)
     from analysis.practice import physics_coefficients
     from claims.practice._practice_common import model
-    fig = Figure(figsize=(6, 3.6))
-    ax = fig.add_subplot(1, 1, 1)
+    fig, (ax,) = panels.figure(1, size=(5.0, 3.6))
     above, left = _tracks_or_fails(ax, sweep.values, sweep.tracked, sweep.tail, ctx.params.practice.track_tol)
     threshold = float(PL.margin_21(ctx).lower)
     physics = float(physics_coefficients(ctx.params).k / model(ctx).k)
@@ -126,7 +122,6 @@ def gain_ratio(ctx) -> Figure:
                     f"values imply.")
     ax.set_title("(21) under an input-gain error")
     ax.legend(fontsize=7)
-    fig.tight_layout()
     return fig
 
 
@@ -135,10 +130,9 @@ def gain_ratio(ctx) -> Figure:
         "practice.sensor_period, ZOH controller, 3 seeds: worst tail, largest peak, mean RMS).",
         alt='Two log-log panels against the sensor-noise level (multiples of the nominal noise): (a) the RMS applied stern-plane angle and the peak command in degrees, both growing in proportion to the noise and far above 20 degrees at the nominal level; (b) the tail depth error in metres.',
         claims=('practice-noise', 'practice-noise-gain'))
-def noise(ctx) -> Figure:
+def noise(ctx, panels) -> Figure:
     s = PN.noise_runs(ctx)
-    fig = Figure(figsize=(10, 3.6))
-    ax = fig.add_subplot(1, 2, 1)
+    fig, (ax, ax2) = panels.figure(2, size=(10, 3.6))
     ax.loglog(s.values, np.degrees(s.rms), "o-", color=OKABE_ITO["blue"], label="RMS applied")
     ax.loglog(s.values, np.degrees(s.peak), "s-", color=OKABE_ITO["vermillion"], label="peak command")
     ax.axhline(ctx.params.simulation.actuator_limit_deg, ls="--", color=OKABE_ITO["black"], lw=0.8,
@@ -148,7 +142,6 @@ def noise(ctx) -> Figure:
     ax.set_ylabel("stern plane [deg]")
     ax.set_title("(a) command")
     ax.legend(fontsize=7)
-    ax2 = fig.add_subplot(1, 2, 2)
     ax2.loglog(s.values, s.tail, "o-", color=OKABE_ITO["green"])
     ax2.axhline(ctx.params.practice.track_tol, ls="--", color=OKABE_ITO["black"], lw=0.8, label="track_tol")
     ax2.set_xlabel("noise level [× noise_std]")
@@ -157,7 +150,6 @@ def noise(ctx) -> Figure:
     log_ticks(ax2, "y", np.append(s.tail, ctx.params.practice.track_tol))
     ax2.set_title("(b) tail error")
     ax2.legend(fontsize=7)
-    fig.tight_layout()
     return fig
 
 
@@ -167,11 +159,10 @@ def noise(ctx) -> Figure:
         "period at the parameters' sigma dashed.",
         alt='Two panels on the zero-order-hold period: (a) the critical period of the linearised loop in seconds against sigma, a nearly straight line close to the diagonal; (b) the tail depth error of the Figure 5 task under each sample period (dots where it tracks, crosses where it fails), with the linear critical period dashed; the nonlinear loop already fails below it.',
         claims=('practice-critical-ts', 'practice-sampled-nonlinear'))
-def sampling(ctx) -> Figure:
+def sampling(ctx, panels) -> Figure:
     curve = PL.ts_curve(ctx)
     s = PN.period_runs(ctx)
-    fig = Figure(figsize=(10, 3.6))
-    ax = fig.add_subplot(1, 2, 1)
+    fig, (ax, ax2) = panels.figure(2, size=(10, 3.6))
     ax.plot([c for c, _ in curve], [r.ts if r.verified else np.nan for _, r in curve], "o-",
             color=OKABE_ITO["blue"], label="critical Ts")
     ax.plot([c for c, _ in curve], [c for c, _ in curve], ":", color=OKABE_ITO["black"], label="Ts = sigma")
@@ -179,7 +170,6 @@ def sampling(ctx) -> Figure:
     ax.set_ylabel("critical Ts [s]")
     ax.set_title("(a) linearised loop")
     ax.legend(fontsize=7)
-    ax2 = fig.add_subplot(1, 2, 2)
     _tracks_or_fails(ax2, s.values, s.tracked, s.tail, ctx.params.practice.track_tol)
     ts = PL.critical(ctx, PL.k21(ctx), "21").ts
     if ts is not None:
@@ -187,7 +177,6 @@ def sampling(ctx) -> Figure:
     ax2.set_xlabel("sample period Ts [s]")
     ax2.set_title("(b) nonlinear task")
     ax2.legend(fontsize=7)
-    fig.tight_layout()
     return fig
 
 
@@ -197,15 +186,14 @@ def sampling(ctx) -> Figure:
         "(tail) or did not complete (RMS).",
         alt="Grouped bars comparing three controllers, the paper's (21), the same gains on the small-angle model, and an LQR, on one task: tail error, peak and RMS command, level-start region width, critical sampling period and tolerated input-gain ratio. Only the LQR has bars for every measure; the missing bars of (21) and the linear law mark runs that did not track or complete.",
         claims=('practice-baseline-table', 'practice-intro-linear', 'practice-lqr-design'))
-def baseline(ctx) -> Figure:
+def baseline(ctx, panels) -> Figure:
     rows = PB.table(ctx)
     names = list(rows)
     cols = [("tail_error_m", "tail max |e1| [m]", True), ("peak_command_deg", "peak command [deg]", True),
             ("rms_command_deg", "RMS applied angle [deg]", False), ("level_region_m", "level region width [m]", False),
             ("critical_ts_s", "critical Ts [s]", False), ("gain_ratio_lower", "lowest tolerated k [-]", False)]
-    fig = Figure(figsize=(11, 5.6))
-    for i, (key, label, log) in enumerate(cols):
-        ax = fig.add_subplot(2, 3, i + 1)
+    fig, axes = panels.figure(len(cols), size=(11, 5.6), ncols=3)
+    for i, (ax, (key, label, log)) in enumerate(zip(axes, cols)):
         vals = []
         for n in names:
             v = rows[n][key]
@@ -225,5 +213,4 @@ def baseline(ctx) -> Figure:
         ax.set_title(f"({chr(97 + i)}) {label}", fontsize=9)
         ax.set_xlabel("controller")
         ax.set_ylabel(label.split(" [")[-1].rstrip("]") if "[" in label else "")
-    fig.tight_layout()
     return fig

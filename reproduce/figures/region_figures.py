@@ -30,13 +30,13 @@ EXITS, TRACKED = "#8c8c8c", "#f2f2f2"
             "lies inside the light region, a thick blue segment at zero pitch marks the certified "
             "level-start interval, and green diamonds the wider simulated limits.",
         claims=("region-certified", "sim-global-solvable"))
-def certified_map(ctx) -> Figure:
+def certified_map(ctx, panels) -> Figure:
     maps = roa(ctx)
-    fig = Figure(figsize=(12, 4.0), layout="constrained")
+    fig, axes = panels.figure(len(maps), size=(12, 4.0), extra=1.6)
     extent = [np.degrees(ROA_PITCHES[0]), np.degrees(ROA_PITCHES[-1]), ROA_DEPTHS[0], ROA_DEPTHS[-1]]
     cmap = ListedColormap([EXITS, TRACKED])
     for i, (sigma, (ok, _)) in enumerate(maps.items()):
-        ax = fig.add_subplot(1, len(maps), i + 1)
+        ax = axes[i]
         ax.imshow(ok.astype(float), origin="lower", aspect="auto", extent=extent, cmap=cmap,
                   vmin=0.0, vmax=1.0, interpolation="nearest")
         r = region(ctx, sigma)
@@ -51,22 +51,22 @@ def certified_map(ctx) -> Figure:
                 lo, hi = r.level_interval
                 ax.plot([0.0, 0.0], [lo, hi], color=BLUE, lw=3.0, solid_capstyle="butt")
             cert = union([r.level_interval] if r.contains_level_starts else [], unit="m")
-            title = (f"({chr(97 + i)}) sigma = {sigma:g}: certified {cert},\n"
+            title = (f"({chr(97 + i)}) σ = {sigma:g}: certified {cert},\n"
                      f"simulated {start_set(sim)}")
         else:
-            title = f"({chr(97 + i)}) sigma = {sigma:g}: no certificate\n({r.reason[:60]})"
+            title = f"({chr(97 + i)}) σ = {sigma:g}: no certificate\n({r.reason[:60]})"
         ax.set_title(title, fontsize=9)
         ax.set_xlim(extent[0], extent[1])
         ax.set_ylim(extent[2], extent[3])
         ax.set_xlabel("initial pitch x2(0) [deg]")
-        if i == 0:
+        if i == 0 or panels.narrow:
             ax.set_ylabel("initial depth error e1(0) [m]")
     handles = [Patch(facecolor=TRACKED, edgecolor="k", lw=0.5, label="tracked (simulated)"),
                Patch(facecolor=EXITS, label="leaves the domain (simulated)"),
                Line2D([], [], color=VERMILLION, lw=1.4, label="certified set, section x3 = 0"),
                Line2D([], [], color=BLUE, lw=3.0, label="certified level-start interval"),
                Line2D([], [], color=GREEN, marker="D", ls="", label="simulated level-start limits")]
-    fig.legend(handles=handles, loc="outside lower center", ncol=5, fontsize=8)
+    fig.legend(handles=handles, loc="outside lower center", ncol=panels.ncol(5), fontsize=8)
     fig.suptitle("Where the tracking guarantee is certified (invariant ellipsoid of (34b)) "
                  "and where the loop tracks in simulation", fontsize=10)
     return fig

@@ -7,6 +7,7 @@ from matplotlib.patches import Patch
 
 from claims.dynamic._sim_common import (FIG5_DEPTHS, ROA_DEPTHS, ROA_PITCHES,
                                 fig5, fig5_family, roa, sweep)
+from claims._format import point
 from reproduce.figures import figure
 from reproduce.figures._style import BLACK, OKABE_ITO, letter
 
@@ -26,22 +27,20 @@ FLOOR = 1e-16  # plotted floor for log axes (V reaches the integrator's noise fl
             "depth errors from 0 to 0.25 m; all but the largest converge, the 0.25 m start stops "
             "where the pitch reaches 90 degrees.",
         claims=("sim-fig5-tracking", "sim-47-pointwise", "global-thm4-vehicle"))
-def tracking(ctx) -> Figure:
+def tracking(ctx, panels) -> Figure:
     tr, _ = fig5(ctx)
     fam = fig5_family(ctx)
-    fig = Figure(figsize=(10, 3.6))
-    ax = fig.add_subplot(1, 2, 1)
+    fig, (ax, ax2) = panels.figure(2, size=(10, 3.6))
     e1 = tr.errors()[0, :, 0]
     ax.plot(tr.times, e1, lw=0.8)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("tracking error x1 − sin 0.1t [m]")
-    ax.set_title(f"x0 = {tuple(float(v) for v in tr.batch.x0[0])}", loc="right")
+    ax.set_title(f"x0 = {point(tr.batch.x0[0])}", loc="right")
     inset = ax.inset_axes([0.45, 0.45, 0.5, 0.45])
     late = tr.times >= 5.0
     inset.plot(tr.times[late], e1[late], lw=0.6)
     inset.set_title("t ≥ 5 s", fontsize=8)
     inset.tick_params(labelsize=7)
-    ax2 = fig.add_subplot(1, 2, 2)
     e = fam.errors()[..., 0]
     for i, d in enumerate(FIG5_DEPTHS):
         ok = fam.valid[i]
@@ -54,7 +53,6 @@ def tracking(ctx) -> Figure:
     ax2.set_title("level starts, first 5 s", loc="right")
     ax2.legend(fontsize=8)
     letter([ax, ax2])
-    fig.tight_layout()
     return fig
 
 
@@ -68,25 +66,22 @@ def tracking(ctx) -> Figure:
             "plus or minus 20 degree limit only after about two seconds. (c) V(t) on a log scale "
             "stays below the bound (46) for the exact P; with the printed P it is not a valid bound.",
         claims=("sim-46-lyapunov", "finding-actuator-limit", "sim-fig5-tracking"))
-def panels(ctx) -> Figure:
+def fig5_panels(ctx, panels) -> Figure:
     tr, rd = fig5(ctx)
-    fig = Figure(figsize=(12, 3.4))
-    ax = fig.add_subplot(1, 3, 1)
+    fig, axes = panels.figure(3, size=(12, 3.4))
+    ax = axes[0]
     ax.plot(tr.times, np.degrees(tr.x[0, :, 1]), lw=0.8)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("pitch x2 [deg]")
     ax.set_title("pitch", loc="right")
-    axes = [ax]
-    ax = fig.add_subplot(1, 3, 2)
-    axes.append(ax)
+    ax = axes[1]
     ax.semilogx(tr.times[1:], np.degrees(tr.u[0, 1:]), lw=0.8)
     for sgn in (-1, 1):
         ax.axhline(sgn * ctx.params.simulation.actuator_limit_deg, ls="--", color=BLACK, lw=0.7)
     ax.set_title(f"stern plane, u(0) = {np.degrees(tr.u[0, 0]):.0f}°", loc="right")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("stern-plane angle δq [deg]")
-    ax = fig.add_subplot(1, 3, 3)
-    axes.append(ax)
+    ax = axes[2]
     sup = np.maximum.accumulate(np.abs(tr.theta[0]))
     crossings = {}
     for k, style in zip(rd, ("-", ":")):
@@ -113,7 +108,6 @@ def panels(ctx) -> Figure:
                     f"scale against the bound (46): {v_words}.")
     ax.legend(fontsize=7)
     letter(axes)
-    fig.tight_layout()
     return fig
 
 
@@ -126,16 +120,13 @@ def panels(ctx) -> Figure:
             "the controller is undefined.",
         claims=("sim-global-solvable", "sim-attractor-50-51", "sim-pitch-unrestricted",
                 "global-thm4-vehicle", "no-small-pitch"))
-def region(ctx) -> Figure:
+def region(ctx, panels) -> Figure:
     maps = roa(ctx)
-    fig = Figure(figsize=(12, 3.6), layout="constrained")
+    fig, axes = panels.figure(len(maps), size=(12, 3.6), extra=0.6)
     extent = [np.degrees(ROA_PITCHES[0]), np.degrees(ROA_PITCHES[-1]), ROA_DEPTHS[0], ROA_DEPTHS[-1]]
     from matplotlib.colors import ListedColormap
     cmap = ListedColormap([OKABE_ITO[1], OKABE_ITO[0]])
-    axes = []
-    for i, (sigma, (ok, _)) in enumerate(maps.items()):
-        ax = fig.add_subplot(1, len(maps), i + 1)
-        axes.append(ax)
+    for ax, (sigma, (ok, _)) in zip(axes, maps.items()):
         ax.imshow(ok.astype(float), origin="lower", aspect="auto", extent=extent, cmap=cmap,
                   vmin=0.0, vmax=1.0, interpolation="nearest")
         ax.set_title(f"σ = {sigma:g}: {ok.mean():.0%} tracked", loc="right")
@@ -145,7 +136,7 @@ def region(ctx) -> Figure:
     letter(axes)
     fig.legend(handles=[Patch(color=OKABE_ITO[0], label="tracks for 30 s"),
                         Patch(color=OKABE_ITO[1], label="reaches |cos x2| → 0 (u undefined)")],
-               loc="outside lower center", ncols=2)
+               loc="outside lower center", ncols=panels.ncol(2))
     return fig
 
 
@@ -156,12 +147,11 @@ def region(ctx) -> Figure:
             "disturbance term stays near 1.5 m for delta = 2 and falls only when delta maximises N2, "
             "always orders of magnitude above the measurement.",
         claims=("sim-attenuation-N2", "attenuation-47-algebra"))
-def attenuation(ctx) -> Figure:
+def attenuation(ctx, panels) -> Figure:
     sw = sweep(ctx)
     sig = np.array(sw["sigma"])
     rule = np.array(sw["delta_rule"])
-    fig = Figure(figsize=(5.5, 3.8))
-    ax = fig.add_subplot(1, 1, 1)
+    fig, (ax,) = panels.figure(1, size=(5.0, 3.8))
     for r, style in (("2.0", "o--"), ("maximise_N2", "s-")):
         m = rule == r
         ax.loglog(sig[m], np.array(sw["bound_disturbance_term"])[m], style, label=f"(47) term, delta: {r}")
@@ -171,5 +161,4 @@ def attenuation(ctx) -> Figure:
     ax.set_ylabel("tail |e1| and (47) term [m] (log scale)")
     ax.set_title("attenuation by N2 as σ falls", loc="right")
     ax.legend(fontsize=8)
-    fig.tight_layout()
     return fig

@@ -22,10 +22,9 @@ X0_DEPTH = 0.01   # initial output error; the other states start at 0 (chosen, i
             "the heave-pitch vehicle: the error stays orders of magnitude below the dashed bound "
             "(47), which is about 1 for the textbook system and hundreds for heave-pitch.",
         claims=("zd-textbook-47-49", "zd-heave_pitch-47-49"))
-def draw(ctx) -> Figure:
-    fig = Figure(figsize=(9, 3.6))
-    axes = []
-    for k, name in enumerate(SYSTEMS):
+def draw(ctx, panels) -> Figure:
+    fig, axes = panels.figure(len(SYSTEMS), size=(9, 3.6))
+    for ax, name in zip(axes, SYSTEMS):
         spec = ctx.memo(f"zd.spec.{name}", lambda name=name: shipped_system(name))
         nf, gc = ctx.memo(f"zd.analysed.{name}", lambda spec=spec: analysed(spec))
         cl = closed_loop(nf, gc)
@@ -33,14 +32,11 @@ def draw(ctx) -> Figure:
         x0 = np.zeros(spec.system.n)
         x0[0] = X0_DEPTH
         tr = simulate(cl, x0, lambda t: bound * np.sin(t), 10.0)
-        ax = fig.add_subplot(1, 2, k + 1)
         ax.semilogy(tr.t, np.maximum(np.abs(tr.e1), 1e-12), label="|e1|")
         ax.semilogy(tr.t, bound_47(cl, tr, float(np.sqrt(bound @ bound))), "--", label="(47)")
         ax.set_title(f"{name}: N2 = {float(gc.n2):.3g}", loc="right")
         ax.set_xlabel("t [s]")
         ax.set_ylabel("|e1| and bound (47) (log scale)")
         ax.legend(loc="best")
-        axes.append(ax)
     letter(axes)
-    fig.tight_layout()
     return fig

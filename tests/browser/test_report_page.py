@@ -163,3 +163,32 @@ def test_the_rendered_page_prints_no_mangled_pattern(desktop):
     text = desktop.execute_script("return document.querySelector('main').innerText")
     found = {name: m.group() for name, p in PATTERNS.items() if (m := re.search(p, text))}
     assert found == {}
+
+
+# What the phone shows of each figure: the narrow rendering where there is one, and text no
+# smaller than reproduce.figures._style.PHONE_TEXT_PX less a margin for the page's padding.
+FIGURES_SHOWN = """return [...document.querySelectorAll('figure[id^="figure-"] img')].map(i =>
+  [i.closest('figure').id.slice(7), decodeURIComponent(i.currentSrc.split('/').pop()),
+   i.getBoundingClientRect().width]);"""
+
+
+def test_at_phone_width_each_figure_shows_its_narrow_image_with_readable_text(phone, fresh_report):
+    import re
+    from reproduce.paths import narrow_name
+    narrow = {f.name for f in fresh_report.figures if f.narrow}
+    wrong, tiny = [], {}
+    for name, shown, width in phone.execute_script(FIGURES_SHOWN):
+        expected = f"{narrow_name(name) if name in narrow else name}.svg"
+        if shown != expected:
+            wrong.append((name, shown))
+        svg = (fresh_report.layout.figures / shown).read_text()
+        view = float(re.search(r'viewBox="0 0 ([\d.]+)', svg).group(1))
+        least = min(float(s) for s in re.findall(r"font-size: ([\d.]+)px", svg)) * width / view
+        if least < 9.5:
+            tiny[name] = round(least, 1)
+    assert (wrong, tiny) == ([], {})
+
+
+def test_at_desktop_width_each_figure_shows_its_wide_image(desktop):
+    shown = desktop.execute_script(FIGURES_SHOWN)
+    assert [n for n, src, _ in shown if src != f"{n}.svg"] == []

@@ -106,13 +106,16 @@ def test_every_cached_record_of_the_report_renders_byte_identically(fresh_report
 
 def test_a_cached_figure_keeps_the_alt_text_its_drawing_generated(tmp_path):
     """The alt text a drawing generates travels inside its SVG: an image read back from the
-    result cache (or drawn in a worker) gets the same text, not the registered fallback."""
-    from reproduce.figures import _DRAWN_ALT, all_figures
+    result cache (or drawn in a worker) gets the same text, not the registered fallback;
+    its narrow rendering comes back with it, byte for byte."""
+    from reproduce.figures import _DRAWN_ALT, _NARROW, all_figures
     fig = next(f for f in all_figures() if f.name == "sim_fig5_panels")
-    evaluate((), (fig,), Context(paper()), contain=False, store_root=tmp_path, jobs=1)
+    first = evaluate((), (fig,), Context(paper()), contain=False, store_root=tmp_path, jobs=1)
     drawn = fig.alt_text
     assert drawn != (fig.alt or fig.caption)
     _DRAWN_ALT.clear()
+    _NARROW.clear()
     again = evaluate((), (fig,), Context(paper()), contain=False, store_root=tmp_path, jobs=1)
     assert again.counts.hits == 1
-    assert fig.alt_text == drawn
+    assert (fig.alt_text, fig.narrow, again.images) == (drawn, True, first.images)
+    assert sorted(again.images) == ["sim_fig5_panels", "sim_fig5_panels.narrow"]
