@@ -13,6 +13,8 @@ record and writer:
 - `exact(value, sig=4)`: an exact value (int, Fraction, sympy number) as its decimal,
   with "(exact in claims.json)" past about a dozen digits of exact form.
 - `missing(x)`: "n/a" for None or a non-finite value.
+- `point(xs)`: a state or any point as (a, b, c), every coordinate by `num`.
+- `complex_num(z)`, `poles(zs)`: a complex number as a + bj (a − bj), real ones bare.
 """
 from __future__ import annotations
 
@@ -100,10 +102,31 @@ def missing(x, sig: int = 4, unit: str = "") -> str:
     return num(x, sig, unit=unit)
 
 
+def complex_num(z, sig: int = 4) -> str:
+    """z as '−2.06 + 1.87j' (the real part alone when z is real to rounding), every part by
+    `num`: never Python's repr ('(-2.06+1.87j)', '-10.9+0j')."""
+    z = complex(z)
+    if abs(z.imag) <= 1e-12 * max(1.0, abs(z)):
+        return num(z.real, sig)
+    sign = "+" if z.imag > 0 else _MINUS
+    return f"{num(z.real, sig)} {sign} {num(abs(z.imag), sig)}j"
+
+
+def poles(zs, sig: int = 4) -> str:
+    """A list of poles (or any complex numbers) as 'a, b + cj, b − cj'."""
+    return ", ".join(complex_num(z, sig) for z in zs)
+
+
+def point(xs, sig: int = 4) -> str:
+    """A state (an initial state x0, a state at exit) as (a, b, c): the one notation of a
+    point in every record, never a Python list or tuple repr ([0.1, 0.0, 0.0])."""
+    return "(" + ", ".join(num(x, sig) for x in xs) + ")"
+
+
 # --- mathematics: sympy sets and expressions, and the strings claims store them as ----------
 
 _CAS_WORDS = ("ImageSet", "Lambda(", "Union(", "Interval", "FiniteSet", "EmptySet", "Complement(",
-              "Intersection(", "Abs(", "Integers", "Reals")
+              "Intersection(", "Abs(", "Integers", "Reals", "CRootOf(")
 _LONG_DIGITS = 12    # an integer with more digits than this is abbreviated in prose
 
 
@@ -251,6 +274,16 @@ def math_set(s, sig: int = 4, unit: str = "") -> str:
     return f"{text} {unit}" if unit and text != EMPTY else text
 
 
+def root_text(e, sig: int = 4) -> str:
+    """An algebraic number sympy keeps as CRootOf(p, k) (times a factor) as its value and the
+    polynomial it solves: '≈ −12.56 (from a root of x³ + 3·x² + 6·x + 12; exact in claims.json)'."""
+    sp = _sympy()
+    e = sp.sympify(e)
+    roots = sorted(e.atoms(sp.CRootOf), key=str)
+    polys = "; ".join(_short_expr(r.expr, sig) for r in roots)
+    return f"≈ {complex_num(complex(e.evalf()), sig)} (from a root of {polys}; exact in claims.json)"
+
+
 def _is_long_rational(text: str) -> bool:
     return bool(re.fullmatch(r"-?\d+(/\d+)?", text)) and len(text.lstrip("-")) > _EXACT_MAX
 
@@ -261,6 +294,11 @@ def value_text(text: str, sig: int = 4) -> str:
     if not isinstance(text, str):
         return text
     stripped = text.strip()
+    if "CRootOf(" in stripped:
+        try:
+            return root_text(stripped, sig)
+        except Exception:
+            return stripped
     if _is_long_rational(stripped):
         return exact(Fraction(stripped), sig)
     if stripped.startswith(("Union(", "Interval", "ImageSet(", "FiniteSet(", "EmptySet",
@@ -314,6 +352,12 @@ def span(lo, hi, sig: int = 3, unit: str = "") -> str:
 NEVER_PRINTED = {
     "sympy set": r"ImageSet|Lambda\(|Union\(|Interval(\.\w+)?\(|FiniteSet|EmptySet|Integers\b|Reals\b",
     "sympy Abs": r"\bAbs\(",
+    "sympy CRootOf": r"CRootOf\(",
+    "Python complex repr": r"\d[+\-−]\d[\d.]*j\b|[+\-]0j\b",
+    "a state as a Python list or float repr": r"x[₀0] = \[|x[₀0] = \([^)]*\b\d+\.0\b",
+    "a unit suffix left as a word of a label": r"\b[a-z]{2,} (?:m|s|deg|rad)(?=: )",
+    "a set of intervals as a matrix": r"(?:starts|intervals?)[^:\n]*: \[[−\-]?\d[\d.]* [−\-]?\d",
+    "a single value in list brackets after a word": r"\b(?:from|at|in) \[[−\-]?\d[\d.]*\](?![\d(])",
     "long integer": r"(?<![\w.])\d{16,}",
     "one-element brackets with a unit": r"\[[−\-]?\d[\d.]*\] ?(s|m|deg|°)\b",
     "interval brackets for a two-point set": r"\[[−\-]?π/2, π/2\] \(mod",

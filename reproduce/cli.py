@@ -136,8 +136,9 @@ def _claim(args) -> None:
     _budget(budget.for_claims(params, [claim]), f"claim {args.id}", _keys(params), args.force)
     from reproduce.build import one_claim
     record = one_claim(args.id, args.params)   # a simulating claim announces a compile
-    print(f"{record.id} ({', '.join(record.equations)}): {record.status.value}")
-    print(record.finding)
+    from claims import all_claims
+    from reproduce.writers import claim_terminal
+    print(claim_terminal(record, [c.id for c in all_claims()]))
     print(json.dumps({"printed": record.printed, "recomputed": record.recomputed,
                       "evidence": record.evidence}, indent=2))
 

@@ -105,17 +105,51 @@ def _summary(value: list) -> Summary:
     return Summary(f"{shape} values{rng} (in full in claims.json)")
 
 
+# a key's unit suffix, longest first: level_starts_certified_m -> "level starts certified (m)"
+UNIT_SUFFIXES = (("_rad_s", "rad/s"), ("_deg_s", "deg/s"), ("_m_s", "m/s"), ("_deg", "deg"),
+                 ("_rad", "rad"), ("_hz", "Hz"), ("_m", "m"), ("_s", "s"))
+
+
+def unit_of(key: str) -> tuple[str, str]:
+    """(the key without its unit suffix, the unit) or (key, "") when it names none (a
+    mathematical name such as u_s, or a rate spelled out with _per_)."""
+    if notation._ident(key) is None and "_per_" not in key:
+        for suffix, unit in UNIT_SUFFIXES:
+            if key.endswith(suffix) and len(key) > len(suffix):
+                return key[:-len(suffix)], unit
+    return key, ""
+
+
 def label(key: str) -> str:
     """An evidence key for people: mathematical names kept (N2, lambda_min), code-style
-    names spaced out (printed_residual -> printed residual)."""
-    return key if notation._ident(key) is not None else key.replace("_", " ")
+    names spaced out (printed_residual -> printed residual), a unit suffix as the phrase's
+    unit (t_exit_s -> t exit (s))."""
+    if notation._ident(key) is not None:
+        return key
+    stem, unit = unit_of(key)
+    return stem.replace("_", " ") + (f" ({unit})" if unit else "")
 
 
-def tree(value: Any) -> Node:
+_SET_WORDS = ("starts", "interval", "region", "limits")   # keys whose pairs are intervals
+
+
+def _intervals(key: str | None, value: Any) -> bool:
+    """Whether `value` is a union of intervals: a list of [lo, hi] pairs under a key that
+    names a set of starts or intervals (a list of pairs elsewhere is a matrix)."""
+    return (key is not None and any(w in key for w in _SET_WORDS) and isinstance(value, list)
+            and all(isinstance(v, list) and len(v) == 2 and all(isinstance(x, (int, float))
+                    and not isinstance(x, bool) for x in v) and v[0] <= v[1] for v in value))
+
+
+def tree(value: Any, key: str | None = None) -> Node:
+    """value as a node; `key`, the name it is stored under, tells a union of intervals
+    (printed as [a, b] ∪ [c, d], ∅ when empty) from a matrix."""
     if _is_scalar(value):
         return Text(scalar(value))
     if isinstance(value, dict):
-        return Fields(tuple((label(str(k)), tree(v)) for k, v in value.items()))
+        return Fields(tuple((label(str(k)), tree(v, str(k))) for k, v in value.items()))
+    if _intervals(key, value):
+        return Text(fmt.union(value, SIGNIFICANT))
     if len(_numbers(value)) > MAX_NUMBERS:
         return _summary(value)
     if all(_is_scalar(v) for v in value):
@@ -133,7 +167,7 @@ def tree(value: Any) -> Node:
 
 
 def evidence(record) -> Fields:
-    return Fields(tuple((label(k), tree(v)) for k, v in record.evidence.items() if k not in HIDDEN))
+    return Fields(tuple((label(k), tree(v, k)) for k, v in record.evidence.items() if k not in HIDDEN))
 
 
 def rerun(record) -> list[str]:

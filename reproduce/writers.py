@@ -129,6 +129,15 @@ def claim_md(r, figures_of, ids) -> list[str]:
     return parts + [""]
 
 
+def claim_terminal(r, ids=()) -> str:
+    """What `reproduce claim ID` prints above the record's JSON: the heading and the verdict
+    line exactly as the report writes them (the same formatter and notation)."""
+    name = title(r.id)
+    return (f"{r.id} ({', '.join(r.equations)}): {r.status.value}"
+            + (f" · {unicode(name)}" if name else "")
+            + f"\nVerdict, {r.status.value}: {unicode(outline.verdict_line(r), ids)}")
+
+
 def key_findings_md(records, link: str = "") -> list[str]:
     """The key findings as Markdown, grouped by the question they answer, each linking its claim."""
     out, role = [], None

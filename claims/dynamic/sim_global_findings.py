@@ -9,6 +9,7 @@ import numpy as np
 from analysis.simulation.measures import STATE_TOL
 from claims import Inapplicable, Status, Verdict, claim
 from claims._audit import design, resting_on, suite_choices
+from claims._format import choice, point
 from claims.dynamic._sim_common import (applies_note, fig5, fig5_plain, montecarlo,
                                         montecarlo_or_none, worst)
 
@@ -131,7 +132,7 @@ def fig5_tracking(ctx):
         late = tr.times >= 0.5 * tr.batch.t_final
         if tr.completed[0]:
             tail = float(np.abs(tr.errors()[0, late, 0]).max())
-            raise Inapplicable(f"{applies_note(ctx)}from x0 = {tuple(x0)} the run completes with a "
+            raise Inapplicable(f"{applies_note(ctx)}from x0 = {point(x0)} the run completes with a "
                                f"tail |e1| of {tail:.2g} m (t >= {0.5 * tr.batch.t_final:g} s), with "
                                "no bound of (47) to compare it with",
                                hypotheses=[{"name": h.name, "hypothesis": h.label, "margin": h.margin,
@@ -140,7 +141,7 @@ def fig5_tracking(ctx):
         return Verdict(
             Status.REFUTED, recomputed={"x0": x0, "exit": e.reason, "t_exit": e.time,
                                         "dependence_on_initial_depth_error": family},
-            finding=(f"{applies_note(ctx)}from x0 = {tuple(x0)} the run does not track: it leaves "
+            finding=(f"{applies_note(ctx)}from x0 = {point(x0)} the run does not track: it leaves "
                      f"the domain ({e.reason}) at t = {e.time:.3g} s"),
             evidence={**evidence, "state_at_exit": list(e.state)}, figures=figures)
     tr, rd = fig5(ctx)
@@ -160,12 +161,13 @@ def fig5_tracking(ctx):
         recomputed={"x0": x0, "tail_max_abs_e1_m": tail, "ultimate_bound_47_m": ultimate,
                     "bound_47_at_tail_start_m": bound_tail,
                     "dependence_on_initial_depth_error": family},
-        finding=(f"from x0 = {tuple(x0)} the error settles to {tail:.2g} m (t >= 50 s), inside (47)'s "
+        finding=(f"from x0 = {point(x0)} the error settles to {tail:.2g} m (t >= {0.5 * tr.batch.t_final:g} s), "
+                 "inside (47)'s "
                  + (f"ultimate bound {ultimate:.2g} m" if ultimate > 0 else
                     f"bound {bound_tail:.2g} m at t = 50 s (no disturbance: the ultimate bound is 0)")
                  + f"; level starts e1(0) in {{{', '.join(family)}}} m: "
                  f"tails within {spread:.1%} of each other where the run stays in the domain, "
-                 f"domain exits from {exits or 'none'}"
+                 f"domain exits from {choice([float(d) for d in exits], unit='m')}"
                  + ("; x0 is the suite's choice (the paper gives none)" if chosen else "")) if ok else
                 (f"the Figure 5 run does not track: {tr.exit(0)}" if tail is None else
                  f"the Figure 5 run's tail |e1| = {tail:.3g} m exceeds (47)'s bound {bound_tail:.3g} m "

@@ -12,6 +12,7 @@ from analysis.simulation import core as S
 from analysis.startset import start_set
 from claims import Status, Verdict, claim
 from claims._audit import design, disturbance_text, for_design
+from claims import _format as fmt
 from claims._format import num, union
 from claims.practice._practice_common import NAMES, gains, k21, k_linear, lqr_design, model
 from claims.practice.practice_linear import critical
@@ -35,8 +36,8 @@ def lqr_design_claim(ctx):
     return Verdict(
         Status.HOLDS if d.certified else Status.INCONCLUSIVE,
         recomputed={"K": list(d.k_float), "poles": [[z.real, z.imag] for z in ch.poles_float]},
-        finding=(f"Q = diag{tuple(p.lqr_q)}, R = {p.lqr_r:g}: K = [{', '.join(f'{v:.4g}' for v in d.k_float)}], "
-                 f"poles {', '.join(f'{z.real:.3g}{z.imag:+.3g}j' for z in ch.poles_float)} 1/s (damping "
+        finding=(f"Q = diag{fmt.point(p.lqr_q)}, R = {p.lqr_r:g}: K = [{', '.join(fmt.num(v) for v in d.k_float)}], "
+                 f"poles {fmt.poles(ch.poles_float, 3)} 1/s (damping "
                  f"{ch.damping:.3g}, bandwidth {ch.bandwidth_float:.3g} rad/s); "
                  + ("certificate re-checked" if d.certified else "the certificate did not survive re-checking")),
         evidence={"riccati_relative_residual": d.residual, "tolerance": RICCATI_TOL,

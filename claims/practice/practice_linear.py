@@ -22,8 +22,8 @@ TS_MAX = 10.0   # [s] the scan's upper end: far beyond any pole time constant of
 
 
 def _fmt_poles(values):
-    return ", ".join((f"{num(z.real)}{'+' if z.imag > 0 else '−'}{num(abs(z.imag))}j" if abs(z.imag) > 1e-12
-                      else num(z.real)) for z in values)
+    from claims._format import poles
+    return poles(values)
 
 
 def loop_character(ctx):

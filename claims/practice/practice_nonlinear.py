@@ -83,14 +83,14 @@ def saturation_fig5(ctx):
     x0 = list(ctx.params.simulation.initial_state)
     return Verdict(
         status, recomputed={k: {"tracks": ok[k], "exit": ex[k].reason, "t_exit": ex[k].time} for k in runs},
-        finding=(f"from x0 = {x0}: unsaturated {'tracks' if ok['unsaturated'] else 'fails'}; saturated at "
+        finding=(f"from x0 = {fmt.point(x0)}: unsaturated {'tracks' if ok['unsaturated'] else 'fails'}; saturated at "
                  f"+-{ctx.params.simulation.actuator_limit_deg:g} deg "
                  + ("it tracks" if ok["saturated"] else
                     f"the loop reaches {sat.reason} at t = {sat.time:.3g} s (pitch {np.degrees(sat.state[1]):.1f} deg)")
                  + f"; saturated and rate-limited ({ctx.params.practice.rate_limit_deg_s:g} deg/s) "
                  + ("it tracks" if ok["saturated and rate-limited"] else
                     f"{ex['saturated and rate-limited'].reason} at t = {ex['saturated and rate-limited'].time:.3g} s")),
-        evidence={"counterexample": {"X0": x0, "actuator_limit_deg": ctx.params.simulation.actuator_limit_deg,
+        evidence={"counterexample": {"x0": x0, "actuator_limit_deg": ctx.params.simulation.actuator_limit_deg,
                                      "exit": sat.reason, "t_exit": sat.time, "state_at_exit": list(sat.state)},
                   "tracks_means": f"stays in the domain for {P.T_TASK:g} s and max |e1| <= {tol:g} m over "
                                   f"t >= {P.T_TASK / 2:g} s",
@@ -130,7 +130,7 @@ def saturation_region(ctx):
         evidence={"maps": summary, "grid": {"depth_m": [float(DEPTHS[0]), float(DEPTHS[-1]), len(DEPTHS)],
                                             "pitch_deg": [-60.0, 60.0, len(PITCHES)]},
                   "counterexample": None if pick is None else
-                  {"X0": [float(DEPTHS[pick[0]]), float(PITCHES[pick[1]]), 0.0],
+                  {"x0": [float(DEPTHS[pick[0]]), float(PITCHES[pick[1]]), 0.0],
                    "unsaturated": "tracks", "saturated": "does not track"},
                   "saturated_cells_under_other_disturbance": robust,
                   "level_starts_method": {

@@ -8,8 +8,8 @@ from claims.practice._practice_common import model
 
 
 def _fmt(values):
-    return ", ".join(f"{z.real:.3g}{z.imag:+.3g}j" if abs(z.imag) > 1e-12 else f"{z.real:.3g}"
-                     for z in values)
+    from claims._format import poles
+    return poles(values, 3)
 
 
 @claim(id="practice-61-remus", equations=["61c", "60c"], kind="finding",

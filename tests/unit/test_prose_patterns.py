@@ -39,7 +39,7 @@ def rendered(fresh_report):
         for r in records:
             md = "\n".join(writers.claim_md(r, figures_of, ids))
             text = _html.unescape(re.sub(r"<[^>]+>", " ", page._claim(r, figures_of, ids)))
-            out[(source, r.id)] = md + "\n" + text
+            out[(source, r.id)] = md + "\n" + text + "\n" + writers.claim_terminal(r, ids)
     return out
 
 
@@ -59,3 +59,40 @@ def test_no_record_prints_the_pattern(rendered, name):
 def test_code_flags_and_starred_names_are_not_rewritten(text, expected):
     from reproduce.notation import unicode
     assert unicode(text) == expected
+
+
+# each pattern added with the glitch it was found as: it must catch that glitch
+@pytest.mark.parametrize("name, glitch", [
+    ("sympy CRootOf", "poles exact: [5·CRootOf(x³ + 3·x² + 6·x + 12, 0)]"),
+    ("Python complex repr", "poles −10.9+0j, −2.06-1.87j 1/s"),
+    ("a state as a Python list or float repr", "from x₀ = [0.1, 0.0, 0.0]: unsaturated tracks"),
+    ("a state as a Python list or float repr", "From x₀ = (0.1, 0.0, 0.0) the error settles"),
+    ("a unit suffix left as a word of a label", "- level starts certified m: [−0.171066 0.181666]"),
+    ("a set of intervals as a matrix", "- level starts certified (m): [−0.171066 0.181666]"),
+    ("a single value in list brackets after a word", "domain exits from [0.25]; x₀ is"),
+])
+def test_the_pattern_catches_the_glitch_it_was_added_for(name, glitch):
+    assert re.search(PATTERNS[name], glitch)
+
+
+def test_the_terminal_prints_the_verdict_line_of_the_report(fresh_report):
+    """`reproduce claim ID` writes the record's verdict with the report's formatter."""
+    ids = [r.id for r in fresh_report.records]
+    differ = []
+    for r in fresh_report.records:
+        verdict = writers.claim_terminal(r, ids).splitlines()[1].removeprefix(f"Verdict, {r.status.value}: ")
+        if f"**Verdict, {r.status.value}:** {verdict}" not in writers.claim_md(r, {r.id: []}, ids):
+            differ.append(r.id)
+    assert differ == []
+
+
+@pytest.mark.parametrize("key, value, expected", [
+    ("level_starts_certified_m", [[-0.171066, 0.181666]], ("level starts certified (m)", "[−0.171066, 0.181666]")),
+    ("level_starts_certified_m", [], ("level starts certified (m)", "∅")),
+    ("intervals", [[0.1, 0.2], [0.3, 0.4]], ("intervals", "[0.1, 0.2] ∪ [0.3, 0.4]")),
+    ("rate_limit_deg_s", 40.0, ("rate limit (deg/s)", "40")),
+])
+def test_an_evidence_key_reads_as_a_phrase_with_its_unit_and_a_set_as_a_set(key, value, expected):
+    from reproduce import evidence as E
+    ((label, node),) = E.tree({key: value}).items
+    assert (label, node.text) == expected
