@@ -8,6 +8,7 @@ Table 1 as its 7x7 grid with the lost cell marked, where the record carries one.
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Any, Union
 
@@ -110,13 +111,24 @@ UNIT_SUFFIXES = (("_rad_s", "rad/s"), ("_deg_s", "deg/s"), ("_m_s", "m/s"), ("_d
                  ("_rad", "rad"), ("_hz", "Hz"), ("_m", "m"), ("_s", "s"))
 
 
+_UNITS = {"m", "s", "deg", "rad"}
+_RATIO = re.compile(r"_((?:m|s|deg|rad)(?:_per_(?:m|s|deg|rad))+)(?:_in_(m|s|deg|rad))?$")
+
+
 def unit_of(key: str) -> tuple[str, str]:
     """(the key without its unit suffix, the unit) or (key, "") when it names none (a
-    mathematical name such as u_s, or a rate spelled out with _per_)."""
-    if notation._ident(key) is None and "_per_" not in key:
-        for suffix, unit in UNIT_SUFFIXES:
-            if key.endswith(suffix) and len(key) > len(suffix):
-                return key[:-len(suffix)], unit
+    mathematical name such as u_s). A gain spelled out keeps its ratio: pitch_deg_per_deg
+    -> ("pitch", "deg/deg"), rate_deg_per_deg_per_s -> ("rate", "deg per deg/s")."""
+    if notation._ident(key) is not None:
+        return key, ""
+    ratio = _RATIO.search(key)
+    if ratio and ratio.start() > 0:
+        top, *below = ratio.group(1).split("_per_")
+        unit = f"{top}/{below[0]}" if len(below) == 1 else f"{top} per {'/'.join(below)}"
+        return key[:ratio.start()], unit + (f", in {ratio.group(2)}" if ratio.group(2) else "")
+    for suffix, unit in UNIT_SUFFIXES:
+        if key.endswith(suffix) and len(key) > len(suffix):
+            return key[:-len(suffix)], unit
     return key, ""
 
 

@@ -9,7 +9,7 @@ import numpy as np
 from analysis.simulation.measures import STATE_TOL
 from claims import Inapplicable, Status, Verdict, claim
 from claims._audit import design, resting_on, suite_choices
-from claims._format import choice, point
+from claims._format import choice, num, point
 from claims.dynamic._sim_common import (applies_note, fig5, fig5_plain, montecarlo,
                                         montecarlo_or_none, worst)
 
@@ -166,7 +166,7 @@ def fig5_tracking(ctx):
                  + (f"ultimate bound {ultimate:.2g} m" if ultimate > 0 else
                     f"bound {bound_tail:.2g} m at t = 50 s (no disturbance: the ultimate bound is 0)")
                  + f"; level starts e1(0) in {{{', '.join(family)}}} m: "
-                 f"tails within {spread:.1%} of each other where the run stays in the domain, "
+                 f"tails within {num(100 * spread, 2)}% of each other where the run stays in the domain, "
                  f"domain exits from {choice([float(d) for d in exits], unit='m')}"
                  + ("; x0 is the suite's choice (the paper gives none)" if chosen else "")) if ok else
                 (f"the Figure 5 run does not track: {tr.exit(0)}" if tail is None else

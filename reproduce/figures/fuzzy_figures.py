@@ -122,7 +122,7 @@ def sweep_figure(ctx, panels):
     done, better = res.completed(), res.improves()
     rows = [(ef, df) for ef in spec.e_factors for df in spec.edot_factors]
     base = fuzzy_params(ctx.params)
-    fig, axes = panels.figure(len(spec.signs), size=(10, 6.5), sharey=True, extra=2.6)
+    fig, axes = panels.figure(len(spec.signs), size=(10, 6.5), sharey=True, extra=3.4)
     from matplotlib.colors import TwoSlopeNorm
     norm = TwoSlopeNorm(vcenter=1.0, vmin=min(float(ratio.min()), 0.5),
                         vmax=max(float(ratio.max()), 1.5))

@@ -48,7 +48,7 @@ def ratio_histograms(ctx, panels) -> Figure:
         ax.set_xlabel(what)
         ax.set_ylabel("trajectories (log scale)")
         ax.set_title(f"bound {bound}", loc="right")
-        ax.legend(fontsize=7, loc="upper center")
+        ax.legend(fontsize=7, loc="best")
     letter(axes)
     fig.suptitle(f"{int(done.sum())} of {len(done)} Monte-Carlo trajectories stay in the domain",
                  fontsize=10)

@@ -68,6 +68,7 @@ def test_code_flags_and_starred_names_are_not_rewritten(text, expected):
     ("a state as a Python list or float repr", "from x₀ = [0.1, 0.0, 0.0]: unsaturated tracks"),
     ("a state as a Python list or float repr", "From x₀ = (0.1, 0.0, 0.0) the error settles"),
     ("a unit suffix left as a word of a label", "- level starts certified m: [−0.171066 0.181666]"),
+    ("a unit suffix left as a word of a label", "- rate deg per deg per s: −0.9854"),
     ("a set of intervals as a matrix", "- level starts certified (m): [−0.171066 0.181666]"),
     ("a single value in list brackets after a word", "domain exits from [0.25]; x₀ is"),
 ])
@@ -91,6 +92,8 @@ def test_the_terminal_prints_the_verdict_line_of_the_report(fresh_report):
     ("level_starts_certified_m", [], ("level starts certified (m)", "∅")),
     ("intervals", [[0.1, 0.2], [0.3, 0.4]], ("intervals", "[0.1, 0.2] ∪ [0.3, 0.4]")),
     ("rate_limit_deg_s", 40.0, ("rate limit (deg/s)", "40")),
+    ("pitch_deg_per_deg", -9.688, ("pitch (deg/deg)", "-9.688")),
+    ("rate_deg_per_deg_per_s", -0.9854, ("rate (deg per deg/s)", "-0.9854")),
 ])
 def test_an_evidence_key_reads_as_a_phrase_with_its_unit_and_a_set_as_a_set(key, value, expected):
     from reproduce import evidence as E

@@ -80,5 +80,8 @@ def test_every_figure_says_what_it_shows_and_names_real_claims(fig):
 
 
 def test_figures_are_byte_identical_across_builds():
+    """Both renderings: the row and the narrow column (its text wrapped by measuring it)."""
+    from reproduce.images import drawings
     fig = next(f for f in FIGURES if f.name == "fuzzy_fig2")
-    assert figure_bytes(fig.draw(Context(paper()))) == figure_bytes(fig.draw(Context(paper())))
+    first = drawings(fig, Context(paper()))
+    assert (first[1] is not None, first) == (True, drawings(fig, Context(paper())))
