@@ -23,7 +23,7 @@ from typing import Callable
 
 import matplotlib
 
-from reproduce.figures._style import STYLE, Panels, fit_phone
+from reproduce.figures._style import STYLE, Panels, fit_phone, plain_log_ticks
 
 
 @dataclass(frozen=True)
@@ -57,6 +57,7 @@ def figure(name: str, caption: str, *, alt: str = "", claims: tuple[str, ...] = 
         def styled(ctx, narrow: bool = False):
             with matplotlib.rc_context(STYLE):
                 fig = draw(ctx, Panels(narrow))
+                plain_log_ticks(fig)
                 if narrow or getattr(fig, "panels", 1) <= 1:   # shown as it is on a phone
                     fit_phone(fig)
             _DRAWN_ALT.pop(name, None)

@@ -102,6 +102,38 @@ class Panels:
         return "bottom" if self.narrow else "right"
 
 
+_SUPERSCRIPT = str.maketrans("0123456789-−+", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁻⁺")
+
+
+def _plain_power(text: str) -> str:
+    """matplotlib's mathtext tick label ('$\\mathdefault{2\\times10^{-3}}$') as plain text
+    (2×10⁻³): one text element at the label's size, not a 70 % exponent beside it."""
+    if "$" not in text:
+        return text
+    body = text.strip("$").replace("\\mathdefault", "").replace("\\times", "×")
+    body = body.replace("{", "").replace("}", "").replace("\\;", " ")
+    return re.sub(r"\^([−\-+]?\d+)", lambda m: m.group(1).translate(_SUPERSCRIPT), body)
+
+
+def plain_log_ticks(fig) -> None:
+    """Log axes labelled with the default power-of-ten labels get them as plain text
+    (10⁻², searchable and at the tick labels' size); labels a figure set itself stay."""
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    class Plain(LogFormatterSciNotation):
+        def __call__(self, x, pos=None):
+            return _plain_power(super().__call__(x, pos))
+
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            for get, put in ((axis.get_major_formatter, axis.set_major_formatter),
+                             (axis.get_minor_formatter, axis.set_minor_formatter)):
+                old = get()
+                if type(old) is LogFormatterSciNotation:
+                    put(Plain(base=old._base, labelOnlyBase=old.labelOnlyBase,
+                              minor_thresholds=old.minor_thresholds))
+
+
 def fit_phone(fig) -> None:
     """Make a figure shown at phone width readable: every text (tick labels included) at
     least phone_pt(fig), then, with the panels placed, each title, label and legend entry

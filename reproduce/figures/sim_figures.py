@@ -9,7 +9,7 @@ from claims.dynamic._sim_common import (FIG5_DEPTHS, ROA_DEPTHS, ROA_PITCHES,
                                 fig5, fig5_family, roa, sweep)
 from claims._format import point
 from reproduce.figures import figure
-from reproduce.figures._style import BLACK, OKABE_ITO, letter
+from reproduce.figures._style import BLACK, OKABE_ITO, letter, log_ticks
 
 FLOOR = 1e-16  # plotted floor for log axes (V reaches the integrator's noise floor)
 
@@ -157,6 +157,7 @@ def attenuation(ctx, panels) -> Figure:
         ax.loglog(sig[m], np.array(sw["bound_disturbance_term"])[m], style, label=f"(47) term, delta: {r}")
     m = rule == "2.0"
     ax.loglog(sig[m], np.array(sw["measured_tail_e1"])[m], "^-", color=BLACK, label="measured worst |e1|")
+    log_ticks(ax, "x", sig)   # the default minor labels (3×10⁻², 4×10⁻², ...) collide
     ax.set_xlabel("σ (log scale)")
     ax.set_ylabel("tail |e1| and (47) term [m] (log scale)")
     ax.set_title("attenuation by N2 as σ falls", loc="right")

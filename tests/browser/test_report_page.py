@@ -175,7 +175,8 @@ FIGURES_SHOWN = """return [...document.querySelectorAll('figure[id^="figure-"] i
 def test_at_phone_width_each_figure_shows_its_narrow_image_with_readable_text(phone, fresh_report):
     import re
     from reproduce.paths import narrow_name
-    narrow = {f.name for f in fresh_report.figures if f.narrow}
+    narrow = {f.name for f in fresh_report.figures
+              if fresh_report.layout.figure(narrow_name(f.name)).is_file()}
     wrong, tiny = [], {}
     for name, shown, width in phone.execute_script(FIGURES_SHOWN):
         expected = f"{narrow_name(name) if name in narrow else name}.svg"

@@ -113,9 +113,14 @@ def test_a_cached_figure_keeps_the_alt_text_its_drawing_generated(tmp_path):
     first = evaluate((), (fig,), Context(paper()), contain=False, store_root=tmp_path, jobs=1)
     drawn = fig.alt_text
     assert drawn != (fig.alt or fig.caption)
+    kept = dict(_DRAWN_ALT), set(_NARROW)   # the session's report reads them afterwards
     _DRAWN_ALT.clear()
     _NARROW.clear()
-    again = evaluate((), (fig,), Context(paper()), contain=False, store_root=tmp_path, jobs=1)
+    try:
+        again = evaluate((), (fig,), Context(paper()), contain=False, store_root=tmp_path, jobs=1)
+    finally:
+        _DRAWN_ALT.update(kept[0])
+        _NARROW.update(kept[1])
     assert again.counts.hits == 1
     assert (fig.alt_text, fig.narrow, again.images) == (drawn, True, first.images)
     assert sorted(again.images) == ["sim_fig5_panels", "sim_fig5_panels.narrow"]

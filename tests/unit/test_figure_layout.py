@@ -46,8 +46,8 @@ def _panels(root):
 
 
 def _font_sizes(root):
-    return [float(m) for t in root.iter(f"{SVG}text")
-            for m in re.findall(r"font-size: ([\d.]+)px", t.get("style", ""))]
+    """Of every text and text span (a mathtext exponent is a span of its own)."""
+    return [float(m) for t in root.iter() for m in re.findall(r"font-size: ([\d.]+)px", t.get("style", ""))]
 
 
 @pytest.fixture(scope="module")
@@ -56,13 +56,15 @@ def report(fresh_report):
 
 
 def _narrow(report):
-    return [f for f in report.figures if f.narrow]
+    """The figures with a narrow image in the report's folder."""
+    return [f for f in report.figures if report.layout.figure(narrow_name(f.name)).is_file()]
 
 
 def test_some_figures_have_a_narrow_rendering_and_single_panels_do_not(report):
-    single = [f.name for f in report.figures if not f.narrow
+    narrow = _narrow(report)
+    single = [f.name for f in report.figures if f not in narrow
               and len(_panels(_svg(report.layout.figure(f.name)))) != 1]
-    assert (len(_narrow(report)) >= 10, single) == (True, [])
+    assert (len(narrow) >= 10, single) == (True, [])
 
 
 def test_every_narrow_rendering_stacks_its_panels_in_one_column(report):
@@ -89,9 +91,11 @@ def test_every_narrow_rendering_reads_at_phone_width(report):
 
 def test_a_narrow_rendering_carries_the_alt_text_of_its_figure(report):
     pattern = re.compile(rb"<dc:description>(.*?)</dc:description>", re.S)
+    def alt(path):
+        m = pattern.search(path.read_bytes())
+        return m and m.group(1)
     differ = [f.name for f in _narrow(report)
-              if (m := pattern.search(report.layout.figure(narrow_name(f.name)).read_bytes())) is None
-              or m.group(1) != pattern.search(report.layout.figure(f.name).read_bytes()).group(1)]
+              if alt(report.layout.figure(narrow_name(f.name))) != alt(report.layout.figure(f.name))]
     assert differ == []
 
 
