@@ -294,6 +294,8 @@ def value_text(text: str, sig: int = 4) -> str:
     if not isinstance(text, str):
         return text
     stripped = text.strip()
+    if re.fullmatch(r"-?\d+\.0", stripped):   # a float's repr kept as a label ("2.0")
+        return stripped[:-2]
     if "CRootOf(" in stripped:
         try:
             return root_text(stripped, sig)
@@ -321,6 +323,16 @@ def plain_list(items, sig: int = 4) -> str:
     return "[" + ", ".join(value_text(str(i), sig) if isinstance(i, str) else
                            (num(i, sig) if isinstance(i, float) else expression(i, sig))
                            for i in items) + "]"
+
+
+def values_set(values, sig: int = 4, unit: str = "") -> str:
+    """Finitely many values as a set, {a, b, c} (∅ when there are none): never a Python list
+    ([0.7, 1.0])."""
+    values = list(values)
+    if not values:
+        return EMPTY
+    text = "{" + ", ".join(num(v, sig) for v in values) + "}"
+    return f"{text} {unit}" if unit else text
 
 
 def choice(values, sig: int = 4, unit: str = "") -> str:
@@ -354,7 +366,9 @@ NEVER_PRINTED = {
     "sympy Abs": r"\bAbs\(",
     "sympy CRootOf": r"CRootOf\(",
     "Python complex repr": r"\d[+\-−]\d[\d.]*j\b|[+\-]0j\b",
-    "a state as a Python list or float repr": r"x[₀0] = \[|x[₀0] = \([^)]*\b\d+\.0\b",
+    "a state as a Python list or float repr": r"[xX][₀0] = \[|[xX][₀0] = \([^)]*\b\d+\.0\b",
+    "a Python float repr in a list, set or tuple": r"(?<![\d.])\d+\.0(?=[,\])}])",
+    "a hyphen after an equation number turned into a minus": r"\)−(?!sin|cos|tan|exp|log|sqrt)[a-z]{3,}",
     "a unit suffix left as a word of a label": r"\b[a-z]{2,} (?:m|s|deg|rad)(?=: )",
     "a set of intervals as a matrix": r"(?:starts|intervals?)[^:\n]*: \[[−\-]?\d[\d.]* [−\-]?\d",
     "a single value in list brackets after a word": r"\b(?:from|at|in) \[[−\-]?\d[\d.]*\](?![\d(])",

@@ -83,10 +83,14 @@ def _ident(word: str) -> list[Segment] | None:
 
 
 def _minus(text: str, start: int) -> str:
-    """A hyphen between letters stays; a range (51)-(55) is an en dash; else a minus."""
+    """A hyphen between letters stays, and after an equation number before a word
+    ((60)-physics); a range (51)-(55) is an en dash; else a minus."""
     before = text[start - 1] if start else " "
     after = text[start + 1] if start + 1 < len(text) else " "
     if before.isalnum() and after.isalnum():
+        return "-"
+    word = re.match(r"[a-z]{3,}", text[start + 1:])
+    if before == ")" and word and word.group() not in ("sin", "cos", "tan", "exp", "log", "sqrt"):
         return "-"
     if before == ")" and after == "(":
         return "–"

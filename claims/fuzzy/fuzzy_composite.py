@@ -8,12 +8,13 @@ from analysis.symbolic.constants import vehicle_constants
 from analysis.fuzzy.inference import FuzzyParams, fuzzy_params
 from claims import Inapplicable, Status, Verdict, claim
 from claims._audit import disturbance_text, paper_inputs, require
+from claims._format import num
 
 RERUN = "reproduce claim {}"
 _D = FuzzyParams()
 CHOICES = (f"fuzzy scalings are not in the paper (Figure 2 is lost): FuzzyParams defaults "
-           f"e_range {_D.e_range} m (about r), edot_range {_D.edot_range} m/s (e_range / sigma), "
-           f"u_range {_D.u_range}, sign {_D.sign:+d} (as printed in (56)); the sweep multiplies "
+           f"e_range {num(_D.e_range)} m (about r), edot_range {num(_D.edot_range)} m/s (e_range / sigma), "
+           f"u_range {num(_D.u_range)}, sign {_D.sign:+d} (as printed in (56)); the sweep multiplies "
            "them (SweepSpec); initial states: params.simulation.initial_state and "
            "analysis.fuzzy.sweep.EXTRA_STATES; under other sigma or r both the default universes "
            "and EXTRA_STATES are rescaled (analysis.fuzzy.sweep.scaled_fuzzy, comparison_states)")
@@ -197,7 +198,7 @@ def convergence(ctx, spec: SweepSpec | None = None, base: FuzzyParams | None = N
                     "best": rows[best] if better.any() else None},
         finding=finding,
         evidence={"measures": "decay rate: least-squares slope of -log||e_bar|| on [t1, t1 + "
-                              f"{res.spec.window}] s, undisturbed; ISE: int e1^2 on the same window "
+                              f"{num(res.spec.window)}] s, undisturbed; ISE: int e1^2 on the same window "
                               f"with {disturbance_text(ctx.params)}; settling: time to stay within 5 % of r",
                   "baseline_rate_fitted": fitted, "baseline_rate_linear": res.baseline_linear,
                   "baseline_ise": res.baseline.ise.tolist(), "choices": CHOICES,

@@ -7,6 +7,7 @@ from analysis.symbolic.lyapunov import companion, hurwitz_minors
 from analysis.symbolic.model import exact
 from claims import Status, Verdict, claim, get, run
 from claims._audit import require
+from claims._format import point
 from claims.proof.eq22_constants import constants
 
 
@@ -42,7 +43,7 @@ def conditions(ctx):
     status = Status.HOLDS if not failed and not counter else Status.REFUTED
     return Verdict(
         status, recomputed=checks,
-        finding=(f"fails {', '.join(failed)}; counterexample: from X0 = ({z0}, 0, 0) the closed loop "
+        finding=(f"fails {', '.join(failed)}; counterexample: from X0 = {point([z0, 0, 0])} the closed loop "
                  f"(34b) demands a depth rate |xi2| = |z'| of {exit_.peak_xi2:.3g} m/s > u0 = "
                  f"{abs(ctx.params.model.depth_coef)} at t = {exit_.peak_time:.3g} s (first reaches u0 at "
                  f"t = {exit_.time:.3g} s), so x2 reaches +-pi/2 and u is undefined before then"

@@ -240,8 +240,8 @@ def gain_nonlinear(ctx):
     return Verdict(
         Status.HOLDS if agree else Status.REFUTED, recomputed=rows,
         finding=(f"{'agrees' if agree else 'disagrees'} with the linear threshold k* = {k_star:.4g}: tracks for "
-                 f"k in {[float(v) for v in sweep.values[sweep.tracked]]}, fails for "
-                 f"{[float(v) for v in sweep.values[~sweep.tracked]]}; the (60)-physics plant "
+                 f"k in {fmt.values_set(sweep.values[sweep.tracked])}, fails for "
+                 f"{fmt.values_set(sweep.values[~sweep.tracked])}; the (60)-physics plant "
                  + ("tracks" if phys_ok else f"fails ({ex.reason} at t = {ex.time:.3g} s)"
                     if ex.reason != "completed" else "does not track (tail error above the tolerance)")),
         evidence={"sweep": rows, "threshold": k_star, "near_band": NEAR_THRESHOLD,

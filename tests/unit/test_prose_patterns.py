@@ -55,6 +55,8 @@ def test_no_record_prints_the_pattern(rendered, name):
     ("try --params FILE", "try --params FILE"),
     ("`reproduce claim x --out d`", "reproduce claim x --out d"),
     ("2*x + 3", "2·x + 3"),
+    ("the (60)-physics plant", "the (60)-physics plant"),
+    ("(x)-sin t, (51)-(55)", "(x)−sin t, (51)–(55)"),
 ])
 def test_code_flags_and_starred_names_are_not_rewritten(text, expected):
     from reproduce.notation import unicode
@@ -71,6 +73,11 @@ def test_code_flags_and_starred_names_are_not_rewritten(text, expected):
     ("a unit suffix left as a word of a label", "- rate deg per deg per s: −0.9854"),
     ("a set of intervals as a matrix", "- level starts certified (m): [−0.171066 0.181666]"),
     ("a single value in list brackets after a word", "domain exits from [0.25]; x₀ is"),
+    ("a state as a Python list or float repr", "counterexample: from X₀ = (1.0, 0, 0) the closed loop"),
+    ("a Python float repr in a list, set or tuple", "tracks for k in [0.7, 0.8, 1.0, 1.5, 2.0, 4.0]"),
+    ("a Python float repr in a list, set or tuple", "u_range 1.0, sign +1"),
+    ("a Python float repr in a list, set or tuple", "on [t₁, t₁ + 8.0] s"),
+    ("a hyphen after an equation number turned into a minus", "the (60)−physics plant fails"),
 ])
 def test_the_pattern_catches_the_glitch_it_was_added_for(name, glitch):
     assert re.search(PATTERNS[name], glitch)
