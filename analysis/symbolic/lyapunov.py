@@ -49,16 +49,43 @@ def companion_roots(gains) -> tuple[sp.Expr, ...]:
     return tuple(poly.all_roots(multiple=True, radicals=False)) if poly.degree() > 0 else ()
 
 
+def _axis_roots(factor: sp.Poly) -> int:
+    """How many roots of the square-free rational `factor` lie exactly on the imaginary
+    axis: the real roots w of gcd(Re p(iw), Im p(iw)), counted exactly."""
+    w = sp.Symbol("w", real=True)
+    value = sp.expand(factor.as_expr().subs(factor.gen, sp.I * w))
+    re, im = (sp.Poly(part, w, domain=sp.QQ) for part in value.as_real_imag())
+    g = sp.gcd(re, im) if not im.is_zero else re
+    return g.count_roots() if g.degree() > 0 else 0
+
+
+def _factor_values(factor: sp.Poly, digits: int) -> list[complex]:
+    """The roots of a square-free rational factor as complex numbers. mpmath's polyroots
+    (nroots) converges on simple roots; its answer is kept only where the roots it puts
+    exactly on the imaginary axis are as many as the exact count says, else the exact
+    isolated roots (CRootOf, slow) are evaluated instead."""
+    values = [complex(z) for z in factor.nroots(n=digits, maxsteps=200)]
+    if sum(z.real == 0.0 for z in values) == _axis_roots(factor):
+        return values
+    return [complex(sp.N(z, digits)) for z in factor.all_roots(radicals=False)]
+
+
 def companion_eigenvalues(gains, digits: int = 30) -> tuple[complex, ...]:
     """The eigenvalues of A_pvc as complex numbers, sorted by (real, imaginary) part.
 
-    From the exact roots evaluated to `digits` digits (exact signs of the real parts: a
-    root on the imaginary axis has real part exactly 0); should sympy fail on some input,
-    numpy's eigenvalues of the companion matrix (LAPACK, which cannot fail to converge
-    on a repeated root; such a root then carries a perturbation of about eps^(1/m)).
+    The polynomial is split exactly into square-free factors (so a repeated root, e.g. the
+    critically damped (s + a)^3, is found once per factor and repeated by its
+    multiplicity), each factor's simple roots found to `digits` digits, and the roots on
+    the imaginary axis decided exactly (a root there has real part exactly 0). Should
+    sympy fail on some input, numpy's eigenvalues of the companion matrix (LAPACK, which
+    cannot fail to converge on a repeated root; such a root then carries a perturbation
+    of about eps^(1/m)).
     """
     try:
-        values = [complex(sp.N(z, digits)) for z in companion_roots(gains)]
+        s = sp.Symbol("s")
+        coeffs = [sp.Integer(1)] + [sp.nsimplify(sp.sympify(n), rational=True) for n in reversed(gains)]
+        poly = sp.Poly(coeffs, s, domain=sp.QQ)
+        values = [z for f, m in poly.sqf_list()[1] for z in _factor_values(f, digits) * m]
     except Exception:   # any sympy failure falls back to the always-defined numeric answer
         import numpy as np
         values = list(np.linalg.eigvals(np.array(companion([float(n) for n in gains]), dtype=float)))

@@ -75,6 +75,15 @@ def test_companion_eigenvalues_cannot_fail_on_repeated_or_imaginary_roots(gains,
     assert max(abs(a - b) for a, b in zip(got, sorted(expected, key=lambda z: (complex(z).real, complex(z).imag)))) < 1e-12
 
 
+def test_a_real_part_below_the_numeric_precision_keeps_its_exact_sign():
+    """(s + 1)(s^2 + 2e-32 s + 1): the numeric roots put the pair on the imaginary axis,
+    the exact count says no root is there, so the exact roots decide: Re = -1e-32 < 0."""
+    from analysis.symbolic.lyapunov import spectral_abscissa
+    e = sp.Rational(1, 10**32)
+    c = sp.Poly(sp.expand((sp.Symbol("s") ** 2 + 2 * e * sp.Symbol("s") + 1) * (sp.Symbol("s") + 1))).all_coeffs()
+    assert spectral_abscissa([c[3], c[2], c[1]]) == pytest.approx(-1e-32, rel=1e-9)
+
+
 def test_the_spectral_abscissa_of_an_imaginary_axis_pair_is_exactly_zero():
     from analysis.symbolic.lyapunov import spectral_abscissa
     assert spectral_abscissa([3, 3, 1]) == 0.0
