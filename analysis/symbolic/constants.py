@@ -6,6 +6,7 @@ so every float below is exact to about that width.
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import sympy as sp
@@ -61,7 +62,18 @@ def sup_norm_on_domain(matrix: sp.Matrix, system: System, pitch_max) -> sp.Expr:
     (x2,) = system.states[1:2]
     if free != {x2}:
         raise NotImplementedError(f"||Phi_xi||^2 depends on {sorted(map(str, free))}, not x2 alone")
-    return sp.sqrt(sp.maximum(sq, x2, sp.Interval(-pitch_max, pitch_max)))
+    scale, shape = sq.as_independent(x2, as_Add=False)
+    if not (scale.is_number and scale.is_positive):
+        scale, shape = sp.Integer(1), sq
+    return sp.sqrt(scale * _maximum(shape, x2, sp.nsimplify(pitch_max)))
+
+
+@functools.lru_cache(maxsize=256)
+def _maximum(expr: sp.Expr, x: sp.Symbol, half_width: sp.Expr) -> sp.Expr:
+    """Exact max of expr(x) on [-half_width, half_width], remembered: a sweep or a design
+    search asks for the same shape (Phi_xi's x2-dependence; sigma and the model's scale
+    factor out) at every point."""
+    return sp.maximum(expr, x, sp.Interval(-half_width, half_width))
 
 
 def resolve_delta(rule, phi_sup, p_norm) -> tuple[sp.Expr, str]:

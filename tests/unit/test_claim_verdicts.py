@@ -6,13 +6,13 @@ on the paper's input and the status after the perturbation.
 import pytest
 
 from analysis.params import paper
-from claims import Context, Status, get, run
+from claims import Context, Status, get, run, shared_context
 from claims.proof import eq22_constants as k
 from claims.model import eq60_coefficients as coef
 from claims.model import eq62_lyapunov as lyap
 from claims.model import eq64_lie_derivatives as lie
 
-CTX = Context(paper())
+CTX = shared_context(None)   # the paper's records, computed once per session (claims items, report)
 
 
 def _with(overrides):

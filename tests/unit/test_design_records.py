@@ -4,12 +4,12 @@ import json
 
 
 from analysis.params import paper
-from claims import Context, get, run
+from claims import Context, get, run, shared_context
 from claims.design import design_findings as F
 
 
 def test_the_certified_design_record_holds_on_the_paper():
-    rec = run(get("design-certified-saturated"), Context(paper()))
+    rec = run(get("design-certified-saturated"), shared_context(None))
     assert rec.status.value == "holds", rec.finding
     assert "limit binding" in rec.finding
 

@@ -4,11 +4,11 @@ import pytest
 from analysis.fuzzy.sweep import SweepSpec
 from analysis.fuzzy.inference import FuzzyParams
 from analysis.params import paper
-from claims import Context, Status
+from claims import Context, Status, shared_context
 from claims.fuzzy import fuzzy_composite as fc
 from claims.fuzzy import fuzzy_table1 as ft
 
-CTX = Context(paper())
+CTX = shared_context(None)   # the paper's records, computed once per session (claims items, report)
 
 
 def _table(edit):

@@ -8,13 +8,13 @@ import sympy as sp
 
 from analysis.params import paper
 from analysis.symbolic.model import X3, vehicle
-from claims import Context, Status, get, run
+from claims import Context, Status, get, run, shared_context
 from claims.practice import practice_nonlinear as PN
 from claims.practice import practice_paper_text as PT
 from claims.practice import practice_plausibility as PP
 from claims.practice import practice_linear as PL
 
-CTX = Context(paper())
+CTX = shared_context(None)   # the paper's records, computed once per session (claims items, report)
 
 
 def _with(overrides):

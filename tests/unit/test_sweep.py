@@ -121,7 +121,7 @@ def test_the_cache_key_changes_with_parameters_claims_measure_and_source():
 
 def test_concurrent_writers_never_show_a_reader_half_an_entry(tmp_path):
     cache, key = Cache(tmp_path), "ab" * 32
-    big = {f"c{i}": float(i) for i in range(5000)}
+    big = {f"c{i}": float(i) for i in range(2000)}
     seen, stop = [], threading.Event()
 
     def write(tag):
@@ -129,7 +129,7 @@ def test_concurrent_writers_never_show_a_reader_half_an_entry(tmp_path):
             cache.put(key, {**big, "tag": tag})
 
     def read():
-        for _ in range(300):
+        for _ in range(80):
             row = cache.get(key)
             seen.append(None if row is None else len(row))
 

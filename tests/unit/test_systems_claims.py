@@ -6,7 +6,7 @@ import pytest
 
 from analysis.params import paper
 from analysis.systems.files import from_toml
-from claims import Context, Status, get, run
+from claims import Context, Status, get, run, shared_context
 from claims.systems.zd_systems import (analysed, lk_verdict, m22_verdict, n2_verdict, normal_form_verdict,
                                tracking_verdict,
                                trajectories_verdict, v0_verdict)
@@ -23,7 +23,7 @@ def textbook(old=None, new=None):
 
 
 def test_vehicle_zero_dynamics_are_vacuous_on_the_defaults():
-    assert run(get("zd-vehicle-vacuous"), Context(paper())).status == Status.HOLDS
+    assert run(get("zd-vehicle-vacuous"), shared_context(None)).status == Status.HOLDS
 
 
 def test_vehicle_without_depth_kinematics_has_no_normal_form():
