@@ -29,6 +29,17 @@ def fresh_report(request, tmp_path_factory):
                      jobs=default_jobs())
 
 
+@pytest.fixture(scope="session")
+def dask_scheduler():
+    """One 2-worker LocalCluster (single-threaded worker processes, as `reproduce sweep`
+    starts them) for the session's sweep and design tests: its workers import the suite
+    and load the kernel once, not once per test module."""
+    from distributed import LocalCluster
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=":0") as cluster:
+        yield cluster.scheduler_address
+
+
 def pytest_configure(config):
     """The result cache of every command the tests run (reproduce.cache) goes to a folder
     of this session, so tests never read a user's cached results nor write beside them."""

@@ -18,6 +18,7 @@ from claims import Context, Status, get, run
 
 AUDITS = Path(__file__).parents[1] / "fixtures" / "audits"
 ROOT = Path(__file__).parents[2]
+pytest_plugins = "pytester"
 FILES = ("hurwitz_gains", "sigma_0.3_best_delta", "not_hurwitz", "no_disturbance", "sigma_0.05",
          "repeated_root", "not_hurwitz_negative", "other_disturbance", "other_input_gain")
 H, F, NA, NC = "holds", "fails", "not applicable", "not comparable"
@@ -95,11 +96,17 @@ def _pytest(*args) -> subprocess.CompletedProcess:
 
 
 @pytest.mark.parametrize("design", ["hurwitz_gains", "repeated_root"])
-def test_pytest_params_passes_a_good_design(design):
-    done = _pytest("--params", str(AUDITS / f"{design}.toml"), "claims/model/eq62_lyapunov.py",
-                   "claims/proof/eq22_constants.py", "claims/proof/eq41_iss.py")
-    assert (done.returncode, re.search(r"\b\d+ failed", done.stdout.splitlines()[-1])) == (0, None), \
-        done.stdout[-2000:]
+def test_pytest_params_passes_a_good_design(design, pytester):
+    """In this process (the claim modules are already imported; the next test runs pytest
+    as a user does, in a process of its own)."""
+    done = pytester.runpytest_inprocess(
+        "-q", "-p", "no:cacheprovider", "--rootdir", str(ROOT), "-c", str(ROOT / "pyproject.toml"),
+        "--params", str(AUDITS / f"{design}.toml"),
+        *(str(ROOT / f) for f in ("claims/model/eq62_lyapunov.py", "claims/proof/eq22_constants.py",
+                                  "claims/proof/eq41_iss.py")))
+    last = done.outlines[-1]
+    assert (done.ret, re.search(r"\b\d+ failed", last), "passed" in last) == (0, None, True), \
+        done.stdout.str()[-2000:]
 
 
 def test_pytest_params_fails_only_where_the_condition_fails():

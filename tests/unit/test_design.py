@@ -1,7 +1,5 @@
 """reproduce design: the spec's validation (one table of bad inputs), the search on a family
 whose optimum is known in closed form, and the command line (Dask, audit files)."""
-import subprocess
-import sys
 
 import pytest
 from scipy.optimize import brentq
@@ -141,18 +139,20 @@ r = [8, 8]
 
 
 @pytest.fixture(scope="module")
-def designed(tmp_path_factory):
+def designed(tmp_path_factory, dask_scheduler):
+    """The command line on a small spec, its candidates as tasks on the session's Dask
+    cluster (the path `reproduce design` takes with its own LocalCluster)."""
     root = tmp_path_factory.mktemp("design")
     (root / "small.toml").write_text(SMALL)
     out = root / "out"
-    run = subprocess.run([sys.executable, "-m", "reproduce.cli", "design", str(root / "small.toml"),
-                          "--out", str(out), "--workers", "1"], capture_output=True, text=True)
-    return run, out
+    code = main(["design", str(root / "small.toml"), "--out", str(out),
+                 "--scheduler", dask_scheduler])
+    return code, out
 
 
 def test_design_writes_the_table_chart_and_files(designed):
-    run, out = designed
-    assert run.returncode == 0, run.stderr
+    code, out = designed
+    assert code == 0
     for name in ("design.parquet", "design.csv", "design.json", "pareto.svg"):
         assert (out / name).is_file()
     assert list((out / "designs").glob("*.toml"))
@@ -166,10 +166,10 @@ def test_the_returned_designs_pass_reproduce_audit(designed):
         assert main(["audit", str(f)]) == 0, f
 
 
-def test_a_bad_spec_exits_2_with_one_line(tmp_path):
+def test_a_bad_spec_exits_2_with_one_line(tmp_path, capsys):
     (tmp_path / "bad.toml").write_text("[vehicle]\nactuator_limit_deg = -1\n")
-    run = subprocess.run([sys.executable, "-m", "reproduce.cli", "design", str(tmp_path / "bad.toml"),
-                          "--out", str(tmp_path / "o")], capture_output=True, text=True)
-    assert run.returncode == 2
-    assert run.stderr.strip().count("\n") == 0 and "vehicle.actuator_limit_deg" in run.stderr
+    code = main(["design", str(tmp_path / "bad.toml"), "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.strip().count("\n") == 0 and "vehicle.actuator_limit_deg" in err
     assert not (tmp_path / "o").exists()

@@ -19,12 +19,9 @@ gains = {scale = [0.5, 1.0, 2.0]}
 """
 
 
-@pytest.fixture(scope="module")
-def scheduler():
-    from distributed import LocalCluster
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=":0") as cluster:
-        yield cluster.scheduler_address
+@pytest.fixture
+def scheduler(dask_scheduler):
+    return dask_scheduler   # the session's cluster (tests/conftest.py)
 
 
 @pytest.fixture
@@ -119,6 +116,6 @@ def test_a_point_that_raises_is_a_row_with_its_error_and_is_retried_next_time(tm
 def test_the_command_line_runs_a_sweep_on_its_own_local_cluster(tmp_path, capsys):
     path = tmp_path / "one.toml"
     path.write_text('claims = ["lambda-16"]\n[vary.controller]\nsigma = [0.1, 0.2]\n')
-    code = main(["sweep", str(path), "--out", str(tmp_path / "out"), "--workers", "2"])
+    code = main(["sweep", str(path), "--out", str(tmp_path / "out"), "--workers", "1"])
     assert (code, capsys.readouterr().out.split(":")[1].strip()) == (
         0, "2 points (2 computed, 0 cached, 0 with errors), 1 figures")
