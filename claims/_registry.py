@@ -1,11 +1,14 @@
 """Claim registry, verdict value objects and the evaluation context."""
 from __future__ import annotations
 
+import ast
+import functools
 import importlib
 import json
 import pkgutil
 from dataclasses import dataclass, field
 from enum import Enum
+from pathlib import Path
 from typing import Any, Callable
 
 from analysis.params import Params
@@ -225,12 +228,58 @@ def by_equation(equation: str) -> list[Claim]:
                    for e in c.equations)]
 
 
+@functools.lru_cache(maxsize=1)
+def _index() -> tuple[dict[str, str], tuple[str, ...]]:
+    """(claim id -> module, for ids written as string literals in `claim(id=...)`; the
+    modules that compute ids at import, e.g. one claim per system file), read from the
+    sources without importing them, so one claim costs the imports of its own module."""
+    import claims
+    literal, computed = {}, []
+    for info in pkgutil.walk_packages(claims.__path__, prefix="claims."):
+        leaf = info.name.rsplit(".", 1)[-1]
+        if info.ispkg or leaf.startswith("_") or leaf == "conftest":
+            continue
+        path = Path(info.module_finder.path) / f"{leaf}.py"
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if not (isinstance(node, ast.Call) and getattr(node.func, "id", None) == "claim"):
+                continue
+            ids = [k.value for k in node.keywords if k.arg == "id"]
+            if ids and isinstance(ids[0], ast.Constant) and isinstance(ids[0].value, str):
+                literal[ids[0].value] = info.name
+            elif info.name not in computed:
+                computed.append(info.name)
+    return literal, tuple(computed)
+
+
+def _import_for(claim_ids) -> None:
+    """Import the modules that define `claim_ids` (all modules if one is not indexed)."""
+    literal, computed = _index()
+    missing = [i for i in claim_ids if i not in _CLAIMS]
+    for module in dict.fromkeys(literal[i] for i in missing if i in literal):
+        importlib.import_module(module)
+    if any(i not in literal for i in missing):
+        for module in computed:
+            importlib.import_module(module)
+    if any(i not in _CLAIMS for i in claim_ids):
+        _import_all()
+
+
 def get(claim_id: str) -> Claim:
-    _import_all()
+    _import_for([claim_id])
     try:
         return _CLAIMS[claim_id]
     except KeyError:
         raise KeyError(f"no claim {claim_id!r}; known: {', '.join(sorted(_CLAIMS))}") from None
+
+
+def some_claims(claim_ids) -> list[Claim]:
+    """The claims `claim_ids`, in all_claims' order, importing only their modules (an
+    unknown id: KeyError naming the known ones)."""
+    ids = list(claim_ids)
+    found = [get(i) for i in ids]
+    modules = sorted({c.module for c in found}, key=lambda m: m.rsplit(".", 1)[-1])
+    order = {c.id: k for k, c in enumerate(_CLAIMS.values())}
+    return sorted(found, key=lambda c: (modules.index(c.module), order[c.id]))
 
 
 def run(c: Claim, ctx: Context, *, contain: bool = False) -> Record:

@@ -292,14 +292,13 @@ def audit_records(params_path: str | None, simulate: bool = False, progress=None
     """(params, records) of the claims the summary reads, evaluated once each; from the
     result cache where an entry for these parameters verifies (reproduce.cache), so
     auditing a file again costs only reading it."""
-    from claims import Context, all_claims
+    from claims import Context, some_claims
     from claims._registry import silent
     from reproduce.cache import default_dir
     from reproduce.evaluate import evaluate
     params = load(params_path)
     ctx = Context(params, progress=progress or silent)
-    wanted = set(AUDIT_CLAIMS) | (set(SIMULATED_CLAIMS) if simulate else set())
-    chosen = [c for c in all_claims() if c.id in wanted]
+    chosen = some_claims(AUDIT_CLAIMS + (SIMULATED_CLAIMS if simulate else ()))
     done = evaluate(chosen, (), ctx, contain=True, store_root=default_dir(), progress=progress)
     return params, done.records, ctx
 

@@ -146,3 +146,15 @@ def test_a_warning_is_one_line_without_the_source_line(capsys, monkeypatch):
                           __file__, 1, line="x = solve(a, b)  # the suite's own code")
     assert capsys.readouterr().err.splitlines() == [
         "reproduce: warning: UserWarning: an ill-conditioned matrix"]
+
+
+def test_the_source_index_names_the_module_of_every_literal_claim_id():
+    """get(ID) imports only the module the index names; an index that missed or misplaced
+    an id would import the wrong module (or all of them) and this fails."""
+    from claims._registry import _index, some_claims
+    literal, computed = _index()
+    registered = {c.id: c.module for c in all_claims()}
+    assert {i: m for i, m in registered.items() if m not in computed} == literal
+    assert set(computed) == {"claims.model.eq64_lie_derivatives", "claims.systems.zd_systems"}
+    chosen = ["region-certified", "hurwitz-62", "n2-22a"]
+    assert [c.id for c in some_claims(chosen)] == [c.id for c in all_claims() if c.id in chosen]
