@@ -154,7 +154,8 @@ def test_the_source_index_names_the_module_of_every_literal_claim_id():
     from claims._registry import _index, some_claims
     literal, computed = _index()
     registered = {c.id: c.module for c in all_claims()}
-    assert {i: m for i, m in registered.items() if m not in computed} == literal
+    assert {i: registered[i] for i in literal} == literal
+    assert all(i in literal or m in computed for i, m in registered.items())
     assert set(computed) == {"claims.model.eq64_lie_derivatives", "claims.systems.zd_systems"}
     chosen = ["region-certified", "hurwitz-62", "n2-22a"]
     assert [c.id for c in some_claims(chosen)] == [c.id for c in all_claims() if c.id in chosen]
