@@ -69,6 +69,7 @@ TITLES = {
     "proof-50-51": "V' < 0 outside B_r makes B_r a global final attractor",
     "proof-52-55": "Outside B_r the error decays at the rate alpha*/2 (52)-(55)",
     "region-certified": "The certified region of level starts (invariant ellipsoid)",
+    "region-certified-vs-simulated": "The certified level starts lie inside the simulated ones",
     "design-certified-saturated": "A design certified with the stern-plane limit binding",
     "design-default-spec": "Which controller meets the vehicle's limits (design search)",
     "global-thm4-vehicle": "Theorem 4's conditions hold for the vehicle, globally",

@@ -190,7 +190,7 @@ def verdict_line(record, max_reason: int | None = None) -> str:
 KEY_FINDINGS = (
     ("wrong", "sim-global-solvable"), ("wrong", "global-thm4-vehicle"), ("wrong", "lyapunov-63"),
     ("wrong", "rate-23d"),
-    ("instead", "region-certified"), ("instead", "sim-47-pointwise"),
+    ("instead", "region-certified-vs-simulated"), ("instead", "sim-47-pointwise"),
     ("building", "practice-saturation-fig5"), ("building", "practice-noise-gain"),
     ("building", "practice-intro-linear"),
 )

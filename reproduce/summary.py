@@ -2,8 +2,9 @@
 
 `design_summary(records, params)` reads Theorem 4's hypotheses, constants and bounds
 from analysis.symbolic.design and the run's records (the certified region from
-`region-certified`, the simulated one from `sim-global-solvable` or, without the
-simulations, the linear threshold of `no-small-pitch`, the actuator demand from
+`region-certified`, its comparison with the simulated starts from
+`region-certified-vs-simulated`, the simulated one from `sim-global-solvable` or, without
+the simulations, the linear threshold of `no-small-pitch`, the actuator demand from
 `finding-actuator-limit`); it types in no number. `audit(path)` evaluates only the
 claims the summary reads (AUDIT_CLAIMS, a few seconds; SIMULATED_CLAIMS add the
 Monte Carlo when asked).
@@ -22,7 +23,8 @@ from claims._format import EMPTY, num, union
 
 AUDIT_CLAIMS = ("hurwitz-62", "lambda-16", "n2-22a", "sigma-example", "reldeg-3", "diffeo-5-8",
                 "rate-23d", "proof-50-51", "no-small-pitch", "region-certified")
-SIMULATED_CLAIMS = ("sim-global-solvable", "finding-actuator-limit", "sim-fig5-tracking")
+SIMULATED_CLAIMS = ("sim-global-solvable", "finding-actuator-limit", "sim-fig5-tracking",
+                    "region-certified-vs-simulated")
 
 
 def _num(value, unit: str = "", digits: int = 4) -> str:
@@ -62,18 +64,21 @@ def _records_by_id(records) -> dict:
     return {r.id: r for r in records}
 
 
-def _certified(rec) -> dict:
+def _certified(rec, versus=None) -> dict:
+    """The certificate (region-certified) and, where the run has it (--simulate, the
+    report), its comparison with the simulated level starts (region-certified-vs-simulated)."""
     if rec is None:
         return {"available": False}
     ev = rec.evidence
+    vs = versus.evidence if versus is not None else {}
     return {"available": True, "status": rec.status.value,
             "ellipsoid": ev.get("ellipsoid"),
             "level_starts_m": ev.get("level_starts_certified_m"),
             "depth_interval_m": ev.get("depth_interval_m"),
             "pitch_extent_deg": ev.get("pitch_extent_deg"),
-            "simulated_depth_interval_m": ev.get("simulated_depth_interval_m"),
-            "certified_over_simulated": ev.get("certified_over_simulated"),
-            "certificate": ev.get("certificate"), "per_sigma": ev.get("per_sigma"),
+            "simulated_depth_interval_m": vs.get("simulated_depth_interval_m"),
+            "certified_over_simulated": vs.get("certified_over_simulated"),
+            "certificate": ev.get("certificate"), "per_sigma": vs.get("per_sigma"),
             "finding": ev.get("finding")}
 
 
@@ -162,7 +167,7 @@ def design_summary(records, params: Params, demand: dict | None = None) -> Desig
     run's stern-plane demand (claims.dynamic.sim_global_findings.demand), if given."""
     d = _design(params)
     by_id = _records_by_id(records)
-    certified = _certified(by_id.get("region-certified"))
+    certified = _certified(by_id.get("region-certified"), by_id.get("region-certified-vs-simulated"))
     simulated = _simulated(by_id)
     practical = _practical(by_id, demand, params.simulation.actuator_limit_deg)
     hyps = tuple({"name": h.name, "hypothesis": h.label, "holds": h.holds, "margin": h.margin,

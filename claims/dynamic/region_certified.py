@@ -72,6 +72,41 @@ def _actuator(act, limit) -> dict:
                       "starts 'reference' means no level start keeps |u| within the limit"}
 
 
+def _ellipsoid(r) -> dict:
+    return {"exists": r.verified, "certificate": _certificate(r),
+            "searched_on": {"level": "the level-start line", "reference":
+                            "the line through the reference (no invariant ellipsoid meets "
+                            "the level-start line)"}[r.start],
+            "level_line_sdp": r.level_search,
+            "pitch_extent_deg": math.degrees(r.pitch_extent) if r.pitch_extent is not None else None,
+            "depth_extent_m": r.depth_extent}
+
+
+METHOD = ("S-procedure LMI [A'P + PA + lambda P, P B; B'P, -lambda/w_bar^2] <= 0 with "
+          "w_bar = sigma^3 |c| sup|theta| ((22d): Phi_xi = (0, 0, -sigma^3 c cos x2)); "
+          "bilinear in (P, lambda): lambda searched on a geometric grid then golden "
+          "section, one clarabel SDP in Q = P^-1 each; the segment of the level-start "
+          "line inside the set maximised, or, where no set meets that line, the segment "
+          "through the reference (every set contains it: feasibility of the ellipsoid "
+          "and containment of level starts are separate results); P and lambda rounded "
+          "to 12 digits and re-verified exactly (LDL^T in fractions, containment in "
+          "rationals); the level-start intersection computed exactly from P")
+
+
+def _require_hurwitz(p) -> None:
+    minors = hurwitz_minors([exact(n) for n in p.controller.gains])
+    if not all(m > 0 for m in minors):
+        raise Inapplicable(f"A_pvc is not Hurwitz (Hurwitz minors {plain_list(minors)}): "
+                           "no invariant ellipsoid of (34b) exists (see claim hurwitz-62)")
+
+
+def _shape(p, ellipsoid) -> str:
+    bound = p.disturbance.bound
+    against = f"every |theta| <= {num(bound)}" if bound > 0 else "no disturbance"
+    return (f"an exactly re-verified invariant ellipsoid of (34b) exists ({against}) and keeps "
+            f"|x2| <= {num(ellipsoid['pitch_extent_deg'], 3)} deg")
+
+
 @claim(id="region-certified", equations=["34b", "16", "5"], kind="finding",
        statement="Not a claim of the paper: the local replacement for the refuted global claim "
                  "(sim-global-solvable). An ellipsoid {e_bar' P e_bar <= c} (P found by an LMI, "
@@ -81,11 +116,57 @@ def _actuator(act, limit) -> dict:
                  "Theorem 4's proof runs.",
        printed={"claim_of_paper": False})
 def certified(ctx):
+    """The certificate at the parameters' sigma, without the stern-plane limit and with it;
+    no simulation (region-certified-vs-simulated compares it with the simulated starts)."""
     p = ctx.params
-    minors = hurwitz_minors([exact(n) for n in p.controller.gains])
-    if not all(m > 0 for m in minors):
-        raise Inapplicable(f"A_pvc is not Hurwitz (Hurwitz minors {plain_list(minors)}): "
-                           "no invariant ellipsoid of (34b) exists (see claim hurwitz-62)")
+    _require_hurwitz(p)
+    r = region(ctx)
+    act = region(ctx, actuator_limit=p.simulation.actuator_limit_deg) if r.verified else None
+    cert = _interval(r)
+    ellipsoid = _ellipsoid(r)
+    evidence = {
+        "ellipsoid": ellipsoid,
+        "level_starts_certified_m": [cert] if cert else [],
+        "depth_interval_m": cert,
+        "pitch_extent_deg": ellipsoid["pitch_extent_deg"],
+        "certificate": _certificate(r),
+        "depth_extent_m": r.depth_extent,
+        **_strings(r),
+        "with_actuator_limit": _actuator(act, p.simulation.actuator_limit_deg),
+        "method": METHOD,
+        "domain": "|x2| <= domain.pitch_max via |e_bar2| <= sigma (|c| sin(pitch_max) - |A| w), "
+                  "|y_t'| <= |A| w as in (4)",
+        "compared_with_simulation": "claim region-certified-vs-simulated",
+        "solves": r.solves,
+        "rerun": "reproduce claim region-certified"}
+    figures = ("region_certified",)
+    if not r.verified:
+        return Verdict(Status.INCONCLUSIVE, recomputed={"certificate": _certificate(r)},
+                       finding=f"no certified region: {r.reason}", evidence=evidence, figures=figures)
+    shape = _shape(p, ellipsoid)
+    if cert is None:
+        finding = (f"{shape}, but no level start lies in it (its intersection with the level-start "
+                   f"line is {EMPTY}): nothing is certified from a level start (sigma = "
+                   f"{num(p.controller.sigma)})")
+    else:
+        finding = (f"from a level start it certifies initial depth errors in "
+                   f"{union([cert], unit='m')} (sigma = {num(p.controller.sigma)}); {shape}")
+    return Verdict(
+        Status.CONDITIONAL,
+        recomputed={"depth_interval_m": cert, "level_starts_certified_m": [cert] if cert else [],
+                    "ellipsoid_exists": True, "pitch_extent_deg": ellipsoid["pitch_extent_deg"]},
+        finding=finding, evidence=evidence, figures=figures)
+
+
+@claim(id="region-certified-vs-simulated", equations=["34b", "5"], kind="finding",
+       statement="Not a claim of the paper: the certified level starts (region-certified) lie "
+                 "inside the level starts that track in simulation, at the parameters' sigma "
+                 "and at each sigma of the region-of-attraction map; how much of the simulated "
+                 "set the certificate covers.",
+       printed={"claim_of_paper": False})
+def certified_vs_simulated(ctx):
+    p = ctx.params
+    _require_hurwitz(p)
     r = region(ctx)
     sim = simulated(ctx, p.controller.sigma)
     per = []
@@ -93,79 +174,46 @@ def certified(ctx):
         rs = region(ctx, s)
         per.append({"sigma": s, "depth_interval_m": _interval(rs), "ellipsoid": _certificate(rs),
                     "simulated_level_starts_m": [list(iv) for iv in simulated(ctx, s).intervals]})
-    act = region(ctx, actuator_limit=p.simulation.actuator_limit_deg) if r.verified else None
     cert = _interval(r)
     ratio = ((cert[1] - cert[0]) / sim.measure if cert and sim.measure > 0 else None)
-    agrees = cert is None or inside(cert, sim)
-    ellipsoid = {"exists": r.verified, "certificate": _certificate(r),
-                 "searched_on": {"level": "the level-start line", "reference":
-                                 "the line through the reference (no invariant ellipsoid meets "
-                                 "the level-start line)"}[r.start],
-                 "level_line_sdp": r.level_search,
-                 "pitch_extent_deg": math.degrees(r.pitch_extent) if r.pitch_extent is not None else None,
-                 "depth_extent_m": r.depth_extent}
+    disagree = [d["sigma"] for d in per if d["depth_interval_m"] is not None and not inside(
+        d["depth_interval_m"], simulated(ctx, d["sigma"]))]
     evidence = {
-        "ellipsoid": ellipsoid,
         "level_starts_certified_m": [cert] if cert else [],
-        "depth_interval_m": cert,
-        "pitch_extent_deg": ellipsoid["pitch_extent_deg"],
         "simulated_level_starts": level_starts(ctx).to_json(),
         "simulated_depth_interval_m": [list(iv) for iv in sim.intervals],
         "certified_over_simulated": ratio,
-        "certificate": _certificate(r),
         "per_sigma": per,
-        "depth_extent_m": r.depth_extent,
-        **_strings(r),
-        "with_actuator_limit": _actuator(act, p.simulation.actuator_limit_deg),
-        "method": "S-procedure LMI [A'P + PA + lambda P, P B; B'P, -lambda/w_bar^2] <= 0 with "
-                  "w_bar = sigma^3 |c| sup|theta| ((22d): Phi_xi = (0, 0, -sigma^3 c cos x2)); "
-                  "bilinear in (P, lambda): lambda searched on a geometric grid then golden "
-                  "section, one clarabel SDP in Q = P^-1 each; the segment of the level-start "
-                  "line inside the set maximised, or, where no set meets that line, the segment "
-                  "through the reference (every set contains it: feasibility of the ellipsoid "
-                  "and containment of level starts are separate results); P and lambda rounded "
-                  "to 12 digits and re-verified exactly (LDL^T in fractions, containment in "
-                  "rationals); the level-start intersection computed exactly from P",
-        "domain": "|x2| <= domain.pitch_max via |e_bar2| <= sigma (|c| sin(pitch_max) - |A| w), "
-                  "|y_t'| <= |A| w as in (4)",
+        "disagree_at_sigma": disagree,
         "simulated": "level starts x0 = (e1, 0, 0) under the parameters' d_q (one admissible "
                      "disturbance); the certificate covers every |theta| <= bound, so it must lie "
                      "inside",
-        "solves": r.solves,
-        "rerun": "reproduce claim region-certified"}
+        "rerun": "reproduce claim region-certified-vs-simulated"}
     figures = ("region_certified",)
     if not r.verified:
         return Verdict(Status.INCONCLUSIVE, recomputed={"certificate": _certificate(r)},
-                       finding=f"no certified region: {r.reason}", evidence=evidence, figures=figures)
-    bound = p.disturbance.bound
-    against = f"every |theta| <= {num(bound)}" if bound > 0 else "no disturbance"
-    shape = (f"an exactly re-verified invariant ellipsoid of (34b) exists ({against}) and keeps "
-             f"|x2| <= {num(ellipsoid['pitch_extent_deg'], 3)} deg")
-    if not agrees:
-        return Verdict(Status.INCONCLUSIVE, recomputed={"depth_interval_m": cert},
-                       finding=(f"{shape}, but its level starts {union([cert], unit='m')} are not "
-                                f"inside the simulated {start_set(sim)}: certificate and "
-                                "simulation disagree"), evidence=evidence, figures=figures)
+                       finding=f"nothing to compare: no certified region ({r.reason})",
+                       evidence=evidence, figures=figures)
+    if disagree:
+        return Verdict(Status.INCONCLUSIVE, recomputed={"disagree_at_sigma": disagree},
+                       finding=(f"certificate and simulation disagree at sigma = {plain_list(disagree)}: "
+                                f"the certified level starts are not inside the simulated ones "
+                                f"(at sigma = {num(p.controller.sigma)}: {union([cert] if cert else [], unit='m')} "
+                                f"against {start_set(sim)})"), evidence=evidence, figures=figures)
     others = "; ".join(f"{num(d['sigma'])}: {union([d['depth_interval_m']] if d['depth_interval_m'] else [], unit='m')}"
                        for d in per if d["sigma"] != p.controller.sigma)
     if cert is None:
-        finding = (f"{shape}, but no level start lies in it (its intersection with the level-start "
-                   f"line is {EMPTY}): nothing is certified from a level start, and the comparison "
-                   f"with the simulated level starts {start_set(sim)} is vacuous (sigma = "
-                   f"{num(p.controller.sigma)})")
+        finding = (f"no level start is certified, so the comparison with the simulated level "
+                   f"starts {start_set(sim)} is vacuous (sigma = {num(p.controller.sigma)})")
+    elif ratio is not None:
+        finding = (f"the certified initial depth errors {union([cert], unit='m')} lie inside the "
+                   f"{start_set(sim)} simulated ({ratio:.0%} of the simulated set's length; "
+                   f"sigma = {num(p.controller.sigma)})")
     else:
-        finding = (f"from a level start it certifies initial depth errors in "
-                   f"{union([cert], unit='m')} against {start_set(sim)} simulated "
-                   f"({ratio:.0%} of the simulated set's length; sigma = {num(p.controller.sigma)}); "
-                   f"{shape}"
-                   if ratio is not None else
-                   f"{shape}; from a level start it certifies {union([cert], unit='m')}; no "
-                   f"level start tracks in the simulation ({start_set(sim)})")
+        finding = (f"level starts {union([cert], unit='m')} are certified, yet none tracks in the "
+                   f"simulation ({start_set(sim)})")
     if others:
         finding += f"; certified level starts at other sigma: {others}"
-    return Verdict(
-        Status.CONDITIONAL,
-        recomputed={"depth_interval_m": cert, "level_starts_certified_m": [cert] if cert else [],
-                    "ellipsoid_exists": True, "pitch_extent_deg": ellipsoid["pitch_extent_deg"],
-                    "certified_over_simulated": ratio},
-        finding=finding, evidence=evidence, figures=figures)
+    return Verdict(Status.CONDITIONAL,
+                   recomputed={"certified_over_simulated": ratio, "disagree_at_sigma": disagree},
+                   finding=finding, evidence=evidence, figures=figures)

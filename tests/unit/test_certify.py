@@ -140,9 +140,9 @@ def test_the_problem_keeps_the_level_start_offset_of_the_reference():
 
 
 VERDICTS = [  # (id, parameter overrides, expected status, a word of the finding)
-    ("paper", {}, Status.CONDITIONAL, "certified"),
-    ("no-disturbance", {"disturbance": {"amplitude": 0.0}}, Status.CONDITIONAL, "certified"),
-    ("gains-6-11-6", {"controller": {"gains": [6.0, 11.0, 6.0]}}, Status.CONDITIONAL, "certified"),
+    ("paper", {}, Status.CONDITIONAL, "certifies"),
+    ("no-disturbance", {"disturbance": {"amplitude": 0.0}}, Status.CONDITIONAL, "certifies"),
+    ("gains-6-11-6", {"controller": {"gains": [6.0, 11.0, 6.0]}}, Status.CONDITIONAL, "certifies"),
     ("not-hurwitz", {"controller": {"gains": [2.0, 0.5, 1.0]}}, Status.INCONCLUSIVE, "not Hurwitz"),
     ("storm", {"disturbance": {"amplitude": 1e3}}, Status.INCONCLUSIVE, "no certified region"),
 ]
@@ -153,3 +153,17 @@ def test_the_claim_verdict_follows_the_parameters(overrides, status, word):
     ctx = shared_context(None) if not overrides else Context(PAPER.replace(overrides))
     rec = run(get("region-certified"), ctx)
     assert rec.status is status and word in rec.finding
+
+
+def test_the_comparison_with_simulation_holds_on_the_paper_and_fails_on_a_wrong_simulation(monkeypatch):
+    """region-certified-vs-simulated: on the paper every certified interval lies inside the
+    simulated level starts; fed a simulated set that misses it, the verdict turns."""
+    from analysis.startset import start_set
+    from claims.dynamic import region_certified as RC
+    rec = run(get("region-certified-vs-simulated"), shared_context(None))
+    assert (rec.status, "lie inside" in rec.finding, rec.recomputed["disagree_at_sigma"]) == (
+        Status.CONDITIONAL, True, [])
+    narrow = start_set(lambda x: abs(x) < 0.01, -0.5, 0.5, n=21, tol=1e-4)
+    monkeypatch.setattr(RC, "simulated", lambda ctx, sigma: narrow)
+    bad = run(get("region-certified-vs-simulated"), Context(PAPER))
+    assert (bad.status, "disagree" in bad.finding) == (Status.INCONCLUSIVE, True)
