@@ -19,6 +19,7 @@ norm is the radius of B_r); sup|theta| is in the units of the disturbance of (61
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -198,8 +199,11 @@ def _pitch_domain(params: Params) -> tuple[int | None, float | None]:
     return rd.r, float(min(zeros, key=float))
 
 
+@functools.lru_cache(maxsize=16)
 def theorem4_design(params: Params) -> Design:
-    """Theorem 4's hypotheses, constants and bounds for the vehicle with `params`."""
+    """Theorem 4's hypotheses, constants and bounds for the vehicle with `params` (frozen
+    values of frozen parameters, remembered: the claims of a run, the audit's summary and a
+    design candidate's judge ask for the same parameters' design)."""
     gains = [exact(n) for n in params.controller.gains]
     minors = tuple(float(m) for m in hurwitz_minors(gains))
     eig = np.array(companion_eigenvalues(params.controller.gains))   # exact roots: repeated ones too
