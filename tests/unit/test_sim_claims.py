@@ -10,7 +10,7 @@ from analysis.simulation import scenarios as SC
 from analysis.simulation import core as S
 from analysis.simulation.level_starts import level_start_set
 from analysis.params import paper
-from claims import Context, Status
+from claims import Context, Status, shared_context
 from claims.dynamic._sim_common import PRINTED_N2, sweep
 from claims.model.eq62_lyapunov import P_PRINTED, _matrix
 from claims.dynamic.sim_bounds import REL_TOL_41, judge
@@ -77,7 +77,7 @@ def test_55_fails_for_a_rate_the_loop_does_not_reach(alpha, violated):
 
 @pytest.fixture(scope="module")
 def sweep_data():
-    return sweep(Context(P))
+    return sweep(shared_context(None))   # the paper's sweep, shared with the claim items
 
 
 def test_attenuation_is_conditional_on_the_sweep(sweep_data):
