@@ -132,20 +132,33 @@ def intervals_of(xs: np.ndarray, ok: np.ndarray) -> list[tuple[int, int]]:
     return runs
 
 
-def _bisect(ok: Predicate, inside: float, outside: float, tol: float,
-            batch: int = 8) -> tuple[float, float, int]:
-    """Shrink [inside, outside] (ok(inside) True, ok(outside) False) to width <= tol,
-    `batch` interior points per predicate call. Returns (inside, outside, calls)."""
+LANES = 64   # starts per predicate call shared by the open brackets: one call of up to 64
+             # starts is one chunk of the kernel (analysis.simulation._kernel.LANES) and costs
+             # the same as one of 8, so the bisection fills it
+
+
+def _bisect_all(ok: Predicate, brackets, tol: float,
+                lanes: int = LANES) -> tuple[list[tuple[float, float]], int]:
+    """Shrink every bracket [inside, outside] (ok(inside) True, ok(outside) False) to width
+    <= tol, all in the same predicate calls: each call probes every open bracket at
+    lanes // (open brackets) interior points (at least 2). Returns the brackets in the
+    given order and the number of starts evaluated."""
+    br = [(float(a), float(b)) for a, b in brackets]
     evals = 0
-    while abs(outside - inside) > tol:
-        pts = np.linspace(inside, outside, batch + 2)[1:-1]
-        vals = np.asarray(ok(pts), bool)
-        evals += len(pts)
-        # first False walking from inside; values after it do not matter for this edge
-        first_false = int(np.argmin(vals)) if not vals.all() else len(vals)
-        inside = pts[first_false - 1] if first_false > 0 else inside
-        outside = pts[first_false] if first_false < len(vals) else outside
-    return float(inside), float(outside), evals
+    while True:
+        open_ = [k for k, (a, b) in enumerate(br) if abs(b - a) > tol]
+        if not open_:
+            return br, evals
+        per = max(lanes // len(open_), 2)
+        pts = [np.linspace(br[k][0], br[k][1], per + 2)[1:-1] for k in open_]
+        vals = np.asarray(ok(np.concatenate(pts)), bool).reshape(len(open_), per)
+        evals += per * len(open_)
+        for k, p, v in zip(open_, pts, vals):
+            inside, outside = br[k]
+            # first False walking from inside; values after it do not matter for this edge
+            first_false = int(np.argmin(v)) if not v.all() else len(v)
+            br[k] = (float(p[first_false - 1]) if first_false > 0 else inside,
+                     float(p[first_false]) if first_false < len(v) else outside)
 
 
 def start_set(ok: Predicate, lo: float, hi: float, n: int = 201, tol: float = 1e-5,
@@ -168,17 +181,21 @@ def start_set(ok: Predicate, lo: float, hi: float, n: int = 201, tol: float = 1e
     vals = np.asarray(ok(xs), bool)
     evals = n
     intervals, verified, step_ok = [], True, None
+    runs = intervals_of(xs, vals)
+    brackets = [br for i, j in runs for br in
+                ([(xs[i], xs[i - 1])] if i > 0 else []) + ([(xs[j], xs[j + 1])] if j < n - 1 else [])]
+    refined, k = _bisect_all(ok, brackets, tol)
+    evals += k
+    edges = iter(refined)
     probes, expect = [], []
-    for i, j in intervals_of(xs, vals):
+    for i, j in runs:
         a, b = float(xs[i]), float(xs[j])
         if i > 0:
-            a, out, k = _bisect(ok, a, float(xs[i - 1]), tol)
-            evals += k
+            a, out = next(edges)
             probes += [a, out]
             expect += [True, False]
         if j < n - 1:
-            b, out, k = _bisect(ok, b, float(xs[j + 1]), tol)
-            evals += k
+            b, out = next(edges)
             probes += [b, out]
             expect += [True, False]
         intervals.append((a, b))
@@ -189,9 +206,8 @@ def start_set(ok: Predicate, lo: float, hi: float, n: int = 201, tol: float = 1e
         evals += len(probes)
         verified = bool(np.array_equal(got, np.asarray(expect)))
         if fine is not None:
-            shifts = [_edge_shift(fine, probes[k], probes[k + 1], tol, n_max=(hi - lo) / (n - 1))
-                      for k in range(0, len(probes), 2)]
-            shift = max(shifts)
+            pairs = [(probes[k], probes[k + 1]) for k in range(0, len(probes), 2)]
+            shift = max(_edge_shifts(fine, pairs, tol, n_max=(hi - lo) / (n - 1)))
             step_ok = bool(shift <= step_tol)
     elif fine is not None:   # no edge: the finer step must agree on the scan's verdict
         step_ok = bool(np.array_equal(np.asarray(fine(xs[[0, n // 2, -1]]), bool), vals[[0, n // 2, -1]]))
@@ -200,19 +216,33 @@ def start_set(ok: Predicate, lo: float, hi: float, n: int = 201, tol: float = 1e
                     float(shift), float(step_tol))
 
 
-def _edge_shift(fine: Predicate, inside: float, outside: float, tol: float, n_max: float) -> float:
-    """How far the edge in [inside, outside] moves under the finer predicate: its bracket is
-    widened geometrically (up to one scan step) until fine changes across it, then bisected
-    to tol. inf when no change is found within one scan step."""
-    sign = 1.0 if outside > inside else -1.0
-    width = max(abs(outside - inside), tol)
-    while True:
-        a, b = inside - sign * width, outside + sign * width
-        va, vb = (bool(v) for v in np.asarray(fine(np.array([a, b])), bool))
-        if va and not vb:
-            break
-        if width > n_max:
-            return float("inf")
-        width *= 4
-    a2, b2, _ = _bisect(fine, a, b, tol)
-    return float(max(abs(a2 - inside), abs(b2 - outside)))
+def _edge_shifts(fine: Predicate, pairs, tol: float, n_max: float) -> list[float]:
+    """How far each edge [inside, outside] of `pairs` moves under the finer predicate: its
+    bracket is widened geometrically (up to one scan step) until fine changes across it,
+    then bisected to tol (all edges in the same predicate calls). inf for an edge where no
+    change is found within one scan step."""
+    widths = [max(abs(o - i), tol) for i, o in pairs]
+    brackets: dict[int, tuple[float, float]] = {}
+    shifts = [float("inf")] * len(pairs)
+    active = list(range(len(pairs)))
+    while active:
+        ends = []
+        for k in active:
+            inside, outside = pairs[k]
+            sign = 1.0 if outside > inside else -1.0
+            ends.append((inside - sign * widths[k], outside + sign * widths[k]))
+        got = np.asarray(fine(np.array(ends).ravel()), bool).reshape(len(active), 2)
+        still = []
+        for k, (a, b), (va, vb) in zip(active, ends, got):
+            if va and not vb:
+                brackets[k] = (a, b)
+            elif widths[k] <= n_max:
+                widths[k] *= 4
+                still.append(k)
+        active = still
+    order = sorted(brackets)
+    refined, _ = _bisect_all(fine, [brackets[k] for k in order], tol)
+    for k, (a2, b2) in zip(order, refined):
+        inside, outside = pairs[k]
+        shifts[k] = float(max(abs(a2 - inside), abs(b2 - outside)))
+    return shifts
