@@ -36,6 +36,18 @@ def test_start_set_finds_the_set_as_it_is(ok, expected):
             s.accurate) == (len(expected), True, True)
 
 
+def test_every_edge_is_bisected_in_the_same_predicate_calls():
+    """Four edges, each to 1e-6 from a scan step of 0.01: one scan call, the joint bisection
+    (16 points per edge per call: 0.01 / 17^k <= 1e-6 needs k = 4), one re-check call;
+    edge by edge it would be 4 x 5 calls of 8 points."""
+    calls = []
+    two = lambda x: (calls.append(len(x)), band(-0.5, -0.2)(x) | band(0.1, 0.4)(x))[1]
+    s = start_set(two, -1.0, 1.0, 201, 1e-6)
+    assert (len(calls), max(calls[1:]) <= 64, s.accurate,
+            [abs(a - c) <= 1e-6 and abs(b - d) <= 1e-6 for (a, b), (c, d) in
+             zip(s.intervals, [(-0.5, -0.2), (0.1, 0.4)])]) == (6, True, True, [True, True])
+
+
 def test_a_wrong_predicate_changes_the_set():
     right = start_set(band(0.05, 0.17), -1.0, 1.0, 201, 1e-6)
     wrong = start_set(band(0.05, 0.27), -1.0, 1.0, 201, 1e-6)
