@@ -87,16 +87,29 @@ def update_readme(records, readme: Path = README) -> bool:
     return True
 
 
-def system_report(system_path: str, params_path: str | None) -> str:
-    """The zero-dynamics checks of a user's system file, one block per check."""
+def system_report(system_path: str, params_path: str | None, fresh: bool = False) -> str:
+    """The zero-dynamics checks of a user's system file, one block per check; remembered in
+    the result cache (reproduce.cache) under the file's sha256, the parameters, the code of
+    the checks and the library versions, so checking the same file again costs a read (its
+    SOS/LMI certificates are not solved again); `fresh` recomputes."""
+    import hashlib
     from analysis.systems.files import load as load_system
     from claims.systems.zd_systems import system_verdicts
-    spec = load_system(system_path)
-    lines = [f"system: {spec.name}"]
-    for suffix, eqs, statement, verdict in system_verdicts(spec, load(params_path).reference):
-        lines += [f"{suffix} ({', '.join(eqs)}): {verdict.status.value}", f"  {statement}",
-                  f"  {verdict.finding}"]
-    return "\n".join(lines)
+    from reproduce import cache as C
+    spec = load_system(system_path)   # validated (regular file, size, layout) before reading it again
+    params = load(params_path)
+    digest = hashlib.sha256(Path(system_path).read_bytes()).hexdigest()
+    store = C.Store(C.default_dir(), "systems", lambda v: isinstance(v, str))
+    key = C.result_key(f"system:{digest}", ["claims.systems.zd_systems"], params, False)
+    text = None if fresh else store.get(key)
+    if text is None:
+        lines = [f"system: {spec.name}"]
+        for suffix, eqs, statement, verdict in system_verdicts(spec, params.reference):
+            lines += [f"{suffix} ({', '.join(eqs)}): {verdict.status.value}", f"  {statement}",
+                      f"  {verdict.finding}"]
+        text = "\n".join(lines)
+        store.put(key, text)
+    return text
 
 
 def one_claim(claim_id: str, params_path: str | None):

@@ -51,6 +51,7 @@ def _parser() -> argparse.ArgumentParser:
     system = sub.add_parser("system", help="check Theorem 4's zero-dynamics hypotheses on your system file")
     system.add_argument("file", help="TOML system file (layout: analysis/systems/files.py, examples: analysis/systems/*.toml)")
     system.add_argument("--params", metavar="FILE", help="for the reference of the tracking check")
+    system.add_argument("--fresh", action="store_true", help="recompute, ignoring the result cache")
     audit = sub.add_parser("audit", help="what Theorem 4 guarantees for a parameter file, on one "
                                          "screen (exit 0: applies, 1: does not, 2: bad input)")
     audit.add_argument("file", help="TOML parameter file, or - / paper for the paper's")
@@ -144,7 +145,7 @@ def _claim(args) -> None:
 
 def _system(args) -> None:
     from reproduce.build import system_report
-    print(system_report(args.file, args.params))
+    print(system_report(args.file, args.params, fresh=args.fresh))
 
 
 def _audit(args) -> int:

@@ -159,3 +159,25 @@ def test_the_source_index_names_the_module_of_every_literal_claim_id():
     assert set(computed) == {"claims.model.eq64_lie_derivatives", "claims.systems.zd_systems"}
     chosen = ["region-certified", "hurwitz-62", "n2-22a"]
     assert [c.id for c in some_claims(chosen)] == [c.id for c in all_claims() if c.id in chosen]
+
+
+def test_a_system_file_is_checked_once_and_again_when_edited(tmp_path, monkeypatch, capsys):
+    """`reproduce system FILE` reads a second check of the same bytes from the result cache;
+    an edited file, or --fresh, is checked again."""
+    import importlib.resources as res
+    from claims import Status, Verdict
+    from claims.systems import zd_systems
+    calls = []
+    monkeypatch.setattr(zd_systems, "system_verdicts", lambda spec, ref: calls.append(spec.name) or [
+        ("s", ("23a",), "statement", Verdict(Status.HOLDS, None, f"checked {spec.name}"))])
+    monkeypatch.setenv("REPRODUCE_CACHE_DIR", str(tmp_path / "cache"))
+    text = res.files("analysis.systems").joinpath("textbook.toml").read_text()
+    path = tmp_path / "mine.toml"
+    path.write_text(text)
+    outs = []
+    for edit, flags in ((None, []), (None, []), ("edited", []), ("edited", ["--fresh"])):
+        if edit:
+            path.write_text(text + "\n# edited\n")
+        assert main(["system", str(path), *flags]) == 0
+        outs.append(capsys.readouterr().out)
+    assert (len(calls), outs[0] == outs[1] == outs[2] == outs[3]) == (3, True)
