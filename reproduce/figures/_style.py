@@ -150,7 +150,7 @@ def fit_phone(fig) -> None:
     for t in fig.findobj(Text):
         if t.get_fontsize() < least:
             t.set_fontsize(least)
-    fig.draw_without_rendering()   # the layout places the panels: their sizes are known
+    fig.get_layout_engine().execute(fig)   # the panels placed (no drawing): their sizes known
     for text, room in _texts_and_room(fig):
         _wrap(text, room)
 
