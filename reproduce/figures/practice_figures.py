@@ -191,7 +191,8 @@ def baseline(ctx, panels) -> Figure:
     names = list(rows)
     cols = [("tail_error_m", "tail max |e1| [m]", True), ("peak_command_deg", "peak command [deg]", True),
             ("rms_command_deg", "RMS applied angle [deg]", False), ("level_region_m", "level region width [m]", False),
-            ("critical_ts_s", "critical Ts [s]", False), ("gain_ratio_lower", "lowest tolerated k [-]", False)]
+            ("critical_ts_s", "critical Ts [s]", False),
+            ("gain_ratio_lower", "lowest tolerated k = k_true / k_model", False)]
     fig, axes = panels.figure(len(cols), size=(11, 5.6), ncols=3)
     for i, (ax, (key, label, log)) in enumerate(zip(axes, cols)):
         vals = []
@@ -204,8 +205,10 @@ def baseline(ctx, panels) -> Figure:
         shown = [v if np.isfinite(v) else 0.0 for v in vals]
         ax.bar(x, shown, color=[CONTROLLER_COLOURS[n] for n in names])
         for j, v in enumerate(vals):
-            if not np.isfinite(v):
-                ax.text(j, 0.05, "fails" if key == "tail_error_m" else "n/a", ha="center", va="bottom",
+            word = ("fails" if key == "tail_error_m" else "n/a") if not np.isfinite(v) else \
+                "none" if key == "level_region_m" and v == 0 else ""   # an empty region: no bar
+            if word:
+                ax.text(j, 0.05, word, ha="center", va="bottom",
                         fontsize=8, transform=ax.get_xaxis_transform())
         ax.set_xticks(x, names)
         if log:
