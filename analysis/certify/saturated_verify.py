@@ -1,7 +1,8 @@
 """Exact re-verification of a saturated-region certificate (P, G, T, lambda): the checks
 of analysis.certify.saturated's docstring in rational arithmetic (Fractions; PSD by the exact
 LDL^T of analysis.systems.sos), with every bound on the set recomputed from P itself, so
-nothing of the solver is trusted but the four rationals."""
+nothing of the solver is trusted but the four rationals. `sector_matrix` and `quad` are the
+exact pieces shared with the linear-law certificate (analysis.certify.saturated_linear)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -67,21 +68,42 @@ def set_bounds(Q: Matrix, sp_: SaturatedProblem) -> SetBounds | None:
     return SetBounds(e2, e3, S, C, X3, R, nu_max, nu_max - R, pr.w_bar + worst * R)
 
 
+def sector_matrix(P: Matrix, A, psi_dir, G, T: Fraction, lam: Fraction,
+                  channels=()) -> list[list[Fraction]]:
+    """The generalized-sector S-procedure matrix of a loop x' = A x + psi_dir psi + sum v_i w_i,
+    exact, in the order (x, psi, w_1, ...):
+
+        [[A'P + PA + lam P, P psi_dir + G'T, P v_1, ...],
+         [.,                -2 T,            0,     ...],
+         [.,                0,               -mu_1, ...], ...]
+
+    channels : (v_i, mu_i), a direction (3,) and its multiplier. <= 0 gives, wherever the
+    sector condition psi (psi - G x) <= 0 holds, V' <= -lam V + sum mu_i w_i^2."""
+    ap = _mul(_t(A), P)
+    m = [[ap[i][j] + ap[j][i] + lam * P[i][j] for j in range(3)] for i in range(3)]
+    col = [sum((P[i][j] * psi_dir[j] for j in range(3)), Fraction(0)) + G[i] * T for i in range(3)]
+    rows = [m[i] + [col[i]] for i in range(3)] + [col + [-2 * T]]
+    for v, mu in channels:
+        pv = [sum((P[i][j] * v[j] for j in range(3)), Fraction(0)) for i in range(3)]
+        rows = [r + [pv[i] if i < 3 else Fraction(0)] for i, r in enumerate(rows)]
+        rows.append(pv + [Fraction(0)] * (len(rows) - 3) + [-mu])
+    return rows
+
+
+def quad(v, Q: Matrix) -> Fraction:
+    """v Q v' for a row v (3,), exact."""
+    return sum((v[i] * Q[i][j] * v[j] for i in range(3) for j in range(3)), Fraction(0))
+
+
 def invariance_matrix(P: Matrix, G, T: Fraction, lam: Fraction, W: Fraction, kappa: Fraction,
                       gains) -> list[list[Fraction]]:
     """M_kappa of the module docstring (5 x 5, or 4 x 4 when W = 0), exact."""
     n = gains
     A = [[Fraction(0), Fraction(1), Fraction(0)], [Fraction(0), Fraction(0), Fraction(1)],
          [-kappa * n[0], -kappa * n[1], -kappa * n[2]]]
-    ap = _mul(_t(A), P)
-    pb = [P[i][2] for i in range(3)]
-    m = [[ap[i][j] + ap[j][i] + lam * P[i][j] for j in range(3)] for i in range(3)]
-    col = [-kappa * pb[i] + G[i] * T for i in range(3)]
-    rows = [m[i] + [col[i]] for i in range(3)] + [col + [-2 * T]]
-    if W == 0:
-        return rows
-    return [r + [pb[i] if i < 3 else Fraction(0)] for i, r in enumerate(rows)] + \
-        [pb + [Fraction(0), -lam / W**2]]
+    B = (Fraction(0), Fraction(0), Fraction(1))
+    channels = () if W == 0 else ((B, lam / W**2),)
+    return sector_matrix(P, A, tuple(-kappa * v for v in B), G, T, lam, channels)
 
 
 @dataclass(frozen=True)
@@ -132,9 +154,8 @@ def verify_saturated(P: Matrix, G, T: Fraction, lam: Fraction,
     if bounds is None:
         return SaturatedVerification(pd, False, False, False, None, (False,), None)
     ng = [pr.gains[i] + G[i] for i in range(3)]
-    quad = sum((ng[i] * Q[i][j] * ng[j] for i in range(3) for j in range(3)), Fraction(0))
     beta_ok = bounds.beta > 0
-    margin = bounds.beta**2 - quad if beta_ok else None
+    margin = bounds.beta**2 - quad(ng, Q) if beta_ok else None
     sector = bool(beta_ok and margin >= 0)
     inv = tuple(bool(ldl_psd([[-v for v in r] for r in
                               invariance_matrix(P, G, T, lam, bounds.W, kp, pr.gains)])[0])
