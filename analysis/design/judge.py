@@ -9,8 +9,11 @@ the linearisation, analysis.practice.lqr), with the vehicle's limits in the Para
   the gain range, against the spec's sample period;
 - the noise-to-command transfer: the instantaneous gain from sensor noise to the command
   (analysis.practice.noise_gain), as the RMS command the spec's noise std drives [deg];
-- the certified region with the limit binding (analysis.certify.saturated; (21) only: the
-  certificate is for (21)'s error dynamics (34b), the LQR has none of this kind);
+- the certified region with the limit binding, by the generalized sector condition, robust
+  over the gain range: for (21) on its error dynamics (34b) (analysis.certify.saturated), for
+  the LQR as the linear law u = u_ref - K x~ on the nonlinear plant (61)
+  (analysis.certify.saturated_linear); both re-verified exactly, both with `cert_interval`
+  the level starts' depth errors inside the set;
 - a Monte Carlo of the saturated, rate-limited, sampled, noisy loop over the spec's level
   starts x both ends of the gain range x the disturbance and its sign (the batch kernel for
   (21); analysis.practice.baseline_sim for the LQR, with the same limit, rate limit, ZOH and
@@ -25,6 +28,7 @@ import numpy as np
 import sympy as sp
 
 from analysis.certify.saturated import saturated_region
+from analysis.certify.saturated_linear import linear_saturated_region
 from analysis.params import Params
 from analysis.practice import (critical_period, gain_21, gain_margin, lqr, model_coefficients,
                                noise_gain, plant)
@@ -89,8 +93,10 @@ def _theorem4(params: Params) -> dict[str, Any]:
             "lam_min": d.lam_min, "N2": d.N2}
 
 
-def _certificate(params: Params, ratio) -> dict[str, Any]:
-    r = saturated_region(params, params.simulation.actuator_limit_deg, tuple(ratio))
+def _certificate(params: Params, ratio, controller: str = "feedback", k_row=None) -> dict[str, Any]:
+    limit = params.simulation.actuator_limit_deg
+    r = (saturated_region(params, limit, tuple(ratio)) if controller == "feedback" else
+         linear_saturated_region(params, list(k_row), limit, tuple(ratio)))
     return {"cert_status": r.status, "cert_width_m": r.width,
             "cert_interval": None if r.depth_interval is None else list(r.depth_interval),
             "cert_limit_binds": r.limit_binds, "cert_reason": r.reason,
@@ -155,10 +161,10 @@ def judge(params: Params, controller: str, settings: dict) -> dict[str, Any]:
     row.update(_noise(k_row, params.practice.noise_std))
     row.update(_theorem4(params) if controller == "feedback" and checks["theorem4"] else
                {"theorem4_applies": None, "hurwitz_margin": None, "lam_min": None, "N2": None})
-    if checks["certificate"] and controller == "feedback":
-        row.update(_certificate(params, ratio))
+    if checks["certificate"]:
+        row.update(_certificate(params, ratio, controller, k_row))
     else:
-        row.update({"cert_status": "not computed" if controller == "feedback" else "none for a linear law",
+        row.update({"cert_status": "not computed",
                     "cert_width_m": 0.0, "cert_interval": None, "cert_limit_binds": None,
                     "cert_reason": "", "certificate": None})
     if checks["monte_carlo"]:
