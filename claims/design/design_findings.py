@@ -1,8 +1,10 @@
 """Findings of the design search on the default spec: the paper's vehicle, a +-20 deg stern
 plane, the suite's practice defaults, the true input gain between the ratio (60) implies and
 the model's. The stored design and search (claims/design/*.json) are inputs to re-verify:
-the certificate is re-checked in exact arithmetic, the simulations and the Routh-Hurwitz
-sets are recomputed; a stored number is only ever quoted as what the search reported."""
+the certificates (the stored design's, and the widest of each controller in the search: (21)
+on (34b), the LQR on the nonlinear (61)) are re-checked in exact arithmetic, the simulations
+and the Routh-Hurwitz sets are recomputed; a stored number is only ever quoted as what the
+search reported."""
 import json
 import math
 from pathlib import Path
@@ -10,7 +12,8 @@ from pathlib import Path
 import numpy as np
 
 from analysis.certify.saturated import reverify
-from analysis.design import default_spec, judge
+from analysis.certify.saturated_linear import reverify_linear
+from analysis.design import default_spec, judge, linear_gain
 from analysis.design.local import simulated_saturated_starts
 from analysis.params import paper
 from claims import Inapplicable, Status, Verdict, claim
@@ -115,6 +118,7 @@ def comparison(ctx):
             p = spec.base.replace({"controller": {"gains": [best21[f"gains[{i}]"] for i in range(3)],
                                                   "sigma": best21["sigma"]}})
             out["feedback"] = (best21, judge(p, "feedback", settings))
+        out["certs"] = {kind: _widest(rows, kind, spec, data["settings"]) for kind in ("LQR", "(21)")}
         c = ctx.params.controller
         out["paper"] = judge(spec.base.replace({"controller": {"gains": list(c.gains), "sigma": c.sigma},
                                                 "proof": {"delta": ctx.params.proof.delta}}),
@@ -180,6 +184,9 @@ def default_spec_finding(ctx):
                      f"recomputed tracks {num(100 * fresh['mc_tracked_fraction'])} % of runs"
                      f" ({_fails(fresh['fails'])}); its saturated certificate over the "
                      f"whole range was {stored['cert_status']} in the search")
+    text, ok = _certificate_part(c["certs"], ev)
+    parts.append(text)
+    agree &= ok
     ev["rerun"] = "reproduce claim design-default-spec; the search: reproduce design examples/design.toml"
     return Verdict(Status.HOLDS if agree else Status.INCONCLUSIVE,
                    recomputed={"feedback_feasible": f21, "lqr_feasible": fl,
@@ -187,6 +194,66 @@ def default_spec_finding(ctx):
                    finding="; ".join(parts) + ("" if agree else
                                               "; a recomputed verdict differs from the stored search"),
                    evidence=ev, figures=("design_pareto",))
+
+
+def _widest(rows, kind, spec, settings):
+    """The stored row of `kind` with the widest verified certificate, its certificate
+    re-verified exactly for the design the row names (the LQR's K recomputed from its
+    weights), and the count of each certificate status; row and region None if none."""
+    mine = [r for r in rows if r["controller"] == kind]
+    counts = {}
+    for r in mine:
+        counts[r["cert_status"]] = counts.get(r["cert_status"], 0) + 1
+    certified = [r for r in mine if r["cert_status"] == "verified" and r.get("certificate")]
+    if not certified:
+        return None, None, counts
+    row = max(certified, key=lambda r: r["cert_width_m"])
+    limit, ratio = spec.base.simulation.actuator_limit_deg, tuple(settings["gain_ratio"])
+    if kind == "LQR":
+        p = spec.base.replace({"practice": {"lqr_q": [row[f"q[{i}]"] for i in range(3)],
+                                            "lqr_r": row["r"]}})
+        region = reverify_linear(row["certificate"], p, list(linear_gain(p, "lqr")[0]), limit, ratio)
+    else:
+        p = spec.base.replace({"controller": {"gains": [row[f"gains[{i}]"] for i in range(3)],
+                                              "sigma": row["sigma"]}})
+        region = reverify(row["certificate"], p, limit, ratio)
+    return row, region, counts
+
+
+def _certificate_part(certs: dict, ev: dict) -> tuple[str, bool]:
+    """The certificate axis in words: each controller's widest certified level-start
+    interval (re-verified here), or how many designs were certified; ok False when a stored
+    certificate does not re-verify."""
+    words, ok = [], True
+    for kind, (row, region, counts) in certs.items():
+        total = sum(counts.values())
+        tally = ", ".join(f"{n} {status}" for status, n in sorted(counts.items()))
+        ev[f"certificate_{'lqr' if kind == 'LQR' else 'feedback'}"] = {
+            "statuses": counts, "widest": None if region is None else region.to_json()}
+        name = "LQR weightings" if kind == "LQR" else "(21) designs"
+        if row is None:
+            words.append(f"none of the {total} {name} was certified ({tally})")
+            continue
+        design = (f"Q = diag({num(row['q[0]'])}, {num(row['q[1]'])}, {num(row['q[2]'])}), "
+                  f"R = {num(row['r'])}" if kind == "LQR" else
+                  f"n = ({', '.join(num(row[f'gains[{i}]']) for i in range(3))}), "
+                  f"sigma = {num(row['sigma'])}")
+        if not region.verified:
+            ok = False
+            words.append(f"the widest stored certificate of the {name} ({design}) does not "
+                         f"re-verify: {region.reason}")
+            continue
+        iv = region.depth_interval
+        inside = "no level start" if iv is None else f"level starts e1(0) in {interval(iv[0], iv[1], unit='m')}"
+        words.append(f"{counts['verified']} of {total} "
+                     f"{name} certified, the widest ({design}) containing {inside}")
+    return ("on the certificate axis (stern-plane limit binding, the whole gain range, every "
+            "|d_q| <= its bound; the widest stored certificate of each controller re-verified "
+            "exactly here): " + "; ".join(words) + ". Each certificate is a set the tracking "
+            "error never leaves; without disturbance and at the model's gain (21) converges to "
+            "the reference inside it, while the LQR, whose reference is the small-angle one, is "
+            "only ultimately bounded there; neither covers the rate limit, ZOH or noise (the "
+            "Monte Carlo does)"), ok
 
 
 def _recheck(pair, ev: dict, key: str):

@@ -4,7 +4,8 @@ re-verify on every run and never trust:
     python -m reproduce.design.store DESIGN_OUT
 
 DESIGN_OUT is the output of `reproduce design examples/design.toml`; its candidates and
-Pareto set become claims/design/default_search.json. The certified design
+Pareto set become claims/design/default_search.json (with each verified certificate's
+rationals, which the record re-verifies exactly). The certified design
 (CERTIFIED: gains, sigma, limit, gain range) is certified afresh and stored with its
 rational certificate in claims/design/certified_design.json.
 """
@@ -24,6 +25,7 @@ HERE = Path(__file__).resolve().parents[2] / "claims" / "design"
 CERTIFIED = {"gains": [1.0, 3.0, 3.0], "sigma": 0.2, "limit_deg": 20.0, "gain_ratio": [0.4, 1.0]}
 KEEP = ("controller", "controller_kind", "sigma", "gains[0]", "gains[1]", "gains[2]", "q[0]",
         "q[1]", "q[2]", "r", "feasible", "fails", "cert_status", "cert_width_m", "cert_reason",
+        "cert_interval", "cert_limit_binds", "certificate",
         "mc_tracked_fraction", "mc_tail_error_m", "mc_rms_u_deg", "mc_peak_u_deg",
         "robust_margin", "gain_ratio_lower", "critical_ts_s", "noise_command_deg", "pareto")
 
@@ -33,6 +35,8 @@ def _num(v: str):
         return None
     if v in ("True", "False"):
         return v == "True"
+    if v[:1] in ("{", "["):
+        return json.loads(v)   # the certificate and its interval, written as JSON in the CSV
     try:
         return float(v)
     except ValueError:

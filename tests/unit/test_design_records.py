@@ -27,3 +27,30 @@ def test_another_vehicle_is_not_answered_by_the_stored_search():
     other = paper().replace({"model": {"input_gain": 10.0}})
     rec = run(get("design-certified-saturated"), Context(other), contain=True)
     assert rec.not_applicable and "reproduce design" in rec.finding
+
+
+def _lqr_rows(tamper):
+    data = F._stored("default_search.json")
+    rows = json.loads(json.dumps(data["rows"]))
+    if tamper:
+        for r in rows:
+            if r["controller"] == "LQR" and r.get("certificate"):
+                r["certificate"]["T"] = "-" + r["certificate"]["T"]
+    return rows, data["settings"]
+
+
+def test_the_stored_lqr_certificate_is_reverified_exactly():
+    from analysis.design import default_spec
+    rows, settings = _lqr_rows(tamper=False)
+    row, region, counts = F._widest(rows, "LQR", default_spec(), settings)
+    assert row is not None and region.verified, region.reason
+    text, ok = F._certificate_part({"LQR": (row, region, counts)}, {})
+    assert ok and "LQR weightings certified" in text
+
+
+def test_a_tampered_stored_lqr_certificate_is_not_trusted():
+    from analysis.design import default_spec
+    rows, settings = _lqr_rows(tamper=True)
+    row, region, counts = F._widest(rows, "LQR", default_spec(), settings)
+    text, ok = F._certificate_part({"LQR": (row, region, counts)}, {})
+    assert not ok and "does not re-verify" in text
