@@ -22,7 +22,8 @@ def _finite(v) -> bool:
 def pareto_figure(rows: list[dict], front: list[int], title: str = "") -> Figure:
     """(a) tail tracking error against RMS stern-plane use, (b) certified level-start width
     against the robustness margin; feasible designs hollow, the Pareto set filled,
-    infeasible ones as grey crosses (where their numbers exist)."""
+    infeasible ones small and grey in their controller's marker (where their numbers exist),
+    so both controllers stay apart on the certificate axis even when no design is feasible."""
     with matplotlib.rc_context(STYLE):
         fig = Figure(figsize=(10, 4.2), layout="constrained")
         axes = [fig.add_subplot(1, 2, k + 1) for k in range(2)]
@@ -38,7 +39,7 @@ def pareto_figure(rows: list[dict], front: list[int], title: str = "") -> Figure
                     continue
                 name = r.get("controller", "(21)")
                 if not r.get("feasible"):
-                    ax.plot(x, y, "x", color=GREY, ms=4, alpha=0.6)
+                    ax.plot(x, y, MARKERS.get(name, "o"), mfc="none", color=GREY, ms=4, alpha=0.8)
                 elif i in on_front:
                     ax.plot(x, y, MARKERS.get(name, "o"), color=COLOURS.get(name), ms=7)
                 else:
@@ -51,8 +52,9 @@ def pareto_figure(rows: list[dict], front: list[int], title: str = "") -> Figure
                    for n in COLOURS]
         handles += [Line2D([], [], marker=MARKERS[n], mfc="none", color=COLOURS[n], ls="",
                            label=f"{n}, feasible") for n in COLOURS]
-        handles.append(Line2D([], [], marker="x", color=GREY, ls="", label="infeasible"))
-        fig.legend(handles=handles, loc="outside lower center", ncol=5, fontsize=8)
+        handles += [Line2D([], [], marker=MARKERS[n], mfc="none", color=GREY, ls="",
+                           label=f"{n}, infeasible") for n in COLOURS]
+        fig.legend(handles=handles, loc="outside lower center", ncol=3, fontsize=8)
         if title:
             fig.suptitle(title, fontsize=10)
     return fig
