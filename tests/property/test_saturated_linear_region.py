@@ -18,7 +18,7 @@ from tests.property.strategies import saturated_seeds
 RATIO = (0.5, 1.0)
 LIMIT_DEG = 20.0
 SIZE = 16
-T_FINAL, DT = 30.0, 0.01
+T_FINAL, DT = 15.0, 0.01   # the largest V of a run comes within a few seconds (poles ~ -1 to -10 1/s)
 # RK4 at dt = 0.01 s on a loop whose fastest pole is ~ -10 1/s: state error ~1e-8, V error
 # ~ |P| 1e-8 ~ 1e-6; the clipped command is only Lipschitz, which costs RK4 its order at the
 # switching instants (still ~dt^2 ~ 1e-4 locally).
@@ -28,7 +28,7 @@ V_TOL = 1e-3
 @pytest.fixture(scope="module")
 def design():
     K = [float(v) for v in linear_gain(paper(), "lqr")[0]]
-    r = linear_saturated_region(paper(), K, LIMIT_DEG, RATIO)
+    r = linear_saturated_region(paper(), K, LIMIT_DEG, RATIO, pitch_budgets=(30.0,))
     assert r.verified, r.reason
     return np.array(K), np.array([[float(v) for v in row] for row in r.P])
 

@@ -24,7 +24,8 @@ def gain():
 
 @pytest.fixture(scope="module")
 def region(gain):
-    return linear_saturated_region(paper(), gain, 20.0, RATIO)
+    # one pitch budget (the one the full search picks here) keeps the fixture to 7 solves
+    return linear_saturated_region(paper(), gain, 20.0, RATIO, pitch_budgets=(30.0,))
 
 
 def test_the_lqr_is_certified_with_the_limit_binding(region):
