@@ -134,3 +134,27 @@ def test_the_judge_gives_lqr_rows_the_certificate_of_their_design(design, limit,
     assert row["cert_status"] == status, row["cert_reason"]
     assert (row["cert_width_m"] > 0) == (status == "verified")
     assert (row["certificate"] is not None) == (status == "verified")
+
+
+def test_the_certificate_does_not_cover_the_rate_limit():
+    """docs/design.md's account of the default spec: the widest-certified LQR of the stored
+    search, from a level start inside its certified set at the model's gain, tracks with the
+    limit, ZOH and noise, and stops tracking when the 40 deg/s rate limit is added."""
+    import dataclasses
+    import json
+    from pathlib import Path
+
+    from analysis.design import load_spec, mc_batch
+    root = Path(__file__).resolve().parents[2]
+    rows = json.loads((root / "claims" / "design" / "default_search.json").read_text())["rows"]
+    row = max((r for r in rows if r["controller"] == "LQR"), key=lambda r: r["cert_width_m"])
+    assert row["cert_interval"][0] < 0 < row["cert_interval"][1]
+    spec = load_spec(root / "examples" / "design.toml")
+    p = spec.base.replace({"practice": {"lqr_q": [row[f"q[{i}]"] for i in range(3)], "lqr_r": row["r"]}})
+    settings = {**spec.settings(), "depth_errors": [0.0, 0.0], "count": 1, "gain_ratio": [1.0, 1.0]}
+    b, _ = mc_batch(p, settings)
+    law = BS.linear_law(np.array(linear_gain(p, "lqr")[0].evalf(), float), b.model)
+    free = BS.simulate(dataclasses.replace(b, actuator_rate=np.full(b.size, 100.0)), law)
+    limited = BS.simulate(b, law)
+    assert free.tracks(settings["track_tol"]).all()
+    assert not limited.tracks(settings["track_tol"]).all()
