@@ -3,7 +3,8 @@ period, sensor noise, the range of the true input gain, the disturbance, the ref
 the starts that must work, the free parameters), each candidate of (21) or of the LQR
 baseline judged by the suite's own machinery (Theorem 4's hypotheses, exact Routh-Hurwitz
 in the input-gain ratio, the critical ZOH period, the noise-to-command gain, the
-saturated-region certificate of analysis.certify.saturated, a Monte Carlo of the
+saturated-region certificates of analysis.certify.saturated ((21)) and
+analysis.certify.saturated_linear (the LQR on (61)), a Monte Carlo of the
 saturated, rate-limited, sampled, noisy loop), and the search: a Sobol design refined by
 coordinate steps, with the Pareto set over tracking error, certified region, actuator use
 and robustness margin. Eqs. (14), (21), (22a), (34b), (61).
