@@ -329,11 +329,12 @@ def _evaluate(c: Claim, ctx: Context) -> Record:
     evidence = {"finding": verdict.finding, **verdict.evidence}
     if verdict.figures:
         evidence["figures"] = list(verdict.figures)
-    record = Record(id=c.id, equations=c.equations, statement=c.statement_for(ctx), printed=c.printed,
-                    recomputed=verdict.recomputed, status=status, evidence=evidence, kind=c.kind,
-                    where=c.where)
-    try:
-        json.dumps(record.to_json(), allow_nan=False)
+    try:   # in JSON's own types (tuples as lists): a record read back from claims.json or
+        # the result cache is then equal to the computed one, so every record is cacheable
+        recomputed, evidence = (json.loads(json.dumps(v, allow_nan=False))
+                                for v in (verdict.recomputed, evidence))
     except (TypeError, ValueError) as exc:
         raise ClaimError(f"{c.id}: verdict is not finite JSON: {exc}") from None
-    return record
+    return Record(id=c.id, equations=c.equations, statement=c.statement_for(ctx), printed=c.printed,
+                  recomputed=recomputed, status=status, evidence=evidence, kind=c.kind,
+                  where=c.where)

@@ -116,3 +116,12 @@ def test_a_cached_figure_keeps_the_alt_text_its_drawing_generated(tmp_path):
     again = evaluate((), (fig,), Context(paper()), contain=False, store_root=tmp_path, jobs=1)
     assert again.counts.hits == 1
     assert fig.alt_text == drawn
+
+
+def test_every_record_of_the_paper_reads_back_equal_so_every_one_is_cached():
+    """A record whose evidence held tuples read back from JSON as lists, was never cached
+    and was recomputed by every warm build (the Monte Carlo among them)."""
+    from claims import run, shared_context
+    from reproduce.evaluate import _cacheable
+    ctx = shared_context(None)   # the session's records (tests/conftest.py fresh_report)
+    assert [c.id for c in all_claims() if not _cacheable(run(c, ctx))] == []
