@@ -18,8 +18,6 @@ import warnings
 from dataclasses import dataclass
 from typing import Any, Callable
 
-from scipy.stats import qmc
-
 from analysis.design.spec import OBJECTIVES, DesignSpec, log_or_linear
 from analysis.params import Params
 
@@ -56,6 +54,7 @@ def initial(spec: DesignSpec) -> list[Candidate]:
         if d == 0:
             out.append(Candidate(ctrl, ()))
             continue
+        from scipy.stats import qmc   # scipy.stats: half a second to import, only for a search
         sampler = qmc.Sobol(d, scramble=True, seed=spec.seed + k)
         with warnings.catch_warnings():   # balance of a non-power-of-2 count: fine here
             warnings.simplefilter("ignore", UserWarning)

@@ -11,7 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import expm
-from scipy.signal import cont2discrete
 
 # Bisection stops when the bracket is narrower than REL_TOL * Ts: the spectral radius of a
 # 3x3 matrix is computed to ~1e-14 and crosses 1 with slope ~|pole| (order 1-10 per s),
@@ -52,7 +51,10 @@ def spectral_radius(a: np.ndarray, b: np.ndarray, k: np.ndarray, ts: float) -> f
 
 
 def spectral_radius_scipy(a: np.ndarray, b: np.ndarray, k: np.ndarray, ts: float) -> float:
-    """The same through scipy.signal.cont2discrete (the re-check's independent route)."""
+    """The same through scipy.signal.cont2discrete (the re-check's independent route;
+    imported here: scipy.signal costs about a second to import, which every command that
+    imports analysis.practice would pay)."""
+    from scipy.signal import cont2discrete
     phi, gamma, *_ = cont2discrete((a, b, np.eye(a.shape[0]), np.zeros((a.shape[0], 1))), ts,
                                    method="zoh")
     return float(np.max(np.abs(np.linalg.eigvals(phi - gamma @ k))))

@@ -17,8 +17,6 @@ from pathlib import Path
 from analysis.design import DesignSpec, candidate_params, load_spec
 from reproduce.design.chart import pareto_figure, svg_bytes
 from reproduce.design.files import parameter_file
-from reproduce.design.run import DESIGN_OUT, run
-from reproduce.sweep import tables
 
 
 @dataclass(frozen=True)
@@ -37,6 +35,7 @@ def _header(spec: DesignSpec, row: dict) -> str:
 
 
 def write(spec: DesignSpec, out: Path, rows, front) -> tuple[Path, ...]:
+    from reproduce.sweep import tables
     out.mkdir(parents=True, exist_ok=True)
     (out / "designs").mkdir(exist_ok=True)
     flat = [{**{k: (json.dumps(v) if isinstance(v, (dict, list)) else v) for k, v in r.items()},
@@ -70,6 +69,9 @@ def design(spec_path, out=None, *, scheduler=None, workers=None, local=False) ->
     if workers is not None and workers < 1:
         raise DesignSpecError(f"--workers must be >= 1, got {workers}")
     spec = load_spec(spec_path)
+    # Dask only when a search runs: the chart module of this package is also a figure of
+    # the report, which needs none of it
+    from reproduce.design.run import DESIGN_OUT, run
     out = Path(out) if out is not None else DESIGN_OUT / Path(spec_path).stem
     result = run(spec, out / ".design-cache", local=local, scheduler=scheduler, workers=workers)
     files = write(spec, out, result.rows, result.front)
