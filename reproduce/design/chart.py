@@ -22,8 +22,9 @@ def _finite(v) -> bool:
 def pareto_figure(rows: list[dict], front: list[int], title: str = "", panels=None) -> Figure:
     """(a) tail tracking error against RMS stern-plane use, (b) certified level-start width
     against the robustness margin; feasible designs hollow, the Pareto set filled,
-    infeasible ones as grey crosses (where their numbers exist). panels: the layout of
-    reproduce.figures._style (default: the two panels in a row)."""
+    infeasible ones small and grey in their controller's marker (where their numbers exist),
+    so both controllers stay apart on the certificate axis even when no design is feasible.
+    panels: the layout of reproduce.figures._style (default: the two panels in a row)."""
     layout = panels or Panels()
     with matplotlib.rc_context(STYLE):
         fig, axes = layout.figure(2, size=(10, 4.2), extra=1.4)
@@ -39,7 +40,7 @@ def pareto_figure(rows: list[dict], front: list[int], title: str = "", panels=No
                     continue
                 name = r.get("controller", "(21)")
                 if not r.get("feasible"):
-                    ax.plot(x, y, "x", color=GREY, ms=4, alpha=0.6)
+                    ax.plot(x, y, MARKERS.get(name, "o"), mfc="none", color=GREY, ms=4, alpha=0.8)
                 elif i in on_front:
                     ax.plot(x, y, MARKERS.get(name, "o"), color=COLOURS.get(name), ms=7)
                 else:
@@ -52,8 +53,9 @@ def pareto_figure(rows: list[dict], front: list[int], title: str = "", panels=No
                    for n in COLOURS]
         handles += [Line2D([], [], marker=MARKERS[n], mfc="none", color=COLOURS[n], ls="",
                            label=f"{n}, feasible") for n in COLOURS]
-        handles.append(Line2D([], [], marker="x", color=GREY, ls="", label="infeasible"))
-        fig.legend(handles=handles, loc="outside lower center", ncol=layout.ncol(5), fontsize=8)
+        handles += [Line2D([], [], marker=MARKERS[n], mfc="none", color=GREY, ls="",
+                           label=f"{n}, infeasible") for n in COLOURS]
+        fig.legend(handles=handles, loc="outside lower center", ncol=layout.ncol(3), fontsize=8)
         if title:
             fig.suptitle(title, fontsize=10)
     return fig
