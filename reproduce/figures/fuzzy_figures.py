@@ -7,7 +7,6 @@ import matplotlib
 
 matplotlib.use("Agg")
 import numpy as np
-from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 
 from analysis.fuzzy import composite as C
