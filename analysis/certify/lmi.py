@@ -94,13 +94,22 @@ def _program(problem: RegionProblem, linear_budget: float | None = None,
     top, corner = (MARGIN, MARGIN) if margin is None else margin
     cons = [0.5 * (lmi + lmi.T) << -np.diag([top] * 3 + [corner] * (size - 3)),
             Q[1, 1] <= slab**2 * (1 - BACKOFF), hi >= lo]
-    for t in (lo, hi):
-        p = cp.reshape(cp.hstack([t, start[0], start[1]]), (3, 1), order="F")
-        cons.append(cp.bmat([[np.ones((1, 1)), p.T], [p, Q]]) >> 0)
+    cons += segment_inside(Q, lo, hi, start)
     if linear_budget is not None:
         n = np.array([float(v) for v in problem.gains])
         cons.append(cp.quad_form(n, Q) <= linear_budget**2 * (1 - BACKOFF))
     return _Program(cp.Problem(cp.Maximize(hi - lo), cons), Q, lo, hi, lam)
+
+
+def segment_inside(Q, lo, hi, offset) -> list:
+    """The segment {(t, d1, d2) : lo <= t <= hi} (d = offset) inside {e : e' Q^-1 e <= 1}:
+    both ends inside ([1, p'; p, Q] >= 0 by the Schur complement), the set being convex."""
+    d = [float(x) for x in offset]
+    out = []
+    for t in (lo, hi):
+        p = cp.reshape(cp.hstack([t, d[0], d[1]]), (3, 1), order="F")
+        out.append(cp.bmat([[np.ones((1, 1)), p.T], [p, Q]]) >> 0)
+    return out
 
 
 def _solve(program: _Program, multiplier: float) -> SdpPoint:

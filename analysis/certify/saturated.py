@@ -52,6 +52,7 @@ import cvxpy as cp
 import numpy as np
 import sympy as sp
 
+from analysis.certify.lmi import segment_inside
 from analysis.certify.problem import sqrt_lower
 from analysis.certify.region import _inward, level_start_interval, rational
 from analysis.certify.saturated_verify import (SaturatedProblem, SaturatedVerification, SetBounds,
@@ -73,8 +74,24 @@ RELATIVE_MARGINS = (1e-7, 1e-5, 1e-3)   # re-solve margins x trace(Q) when round
 BACKOFF = 1e-6           # relative back-off of the budget constraints (clarabel's 1e-8)
 
 
+class LevelCertificate:
+    """What a certified set with the limit binding says of the level starts, from the
+    `status` and `depth_interval` fields of SaturatedRegion and LinearSaturatedRegion."""
+
+    @property
+    def verified(self) -> bool:
+        return self.status == "verified"
+
+    @property
+    def width(self) -> float:
+        """Length of the certified level-start interval [m] (0 when none)."""
+        if not self.verified or self.depth_interval is None:
+            return 0.0
+        return self.depth_interval[1] - self.depth_interval[0]
+
+
 @dataclass(frozen=True)
-class SaturatedRegion:
+class SaturatedRegion(LevelCertificate):
     """The certified invariant set {e' P e <= 1} with the limit binding (or why not).
 
     status : "verified", "empty" (a necessary condition fails: no set of this kind can
@@ -102,16 +119,6 @@ class SaturatedRegion:
     solves: int = 0
     start: str = "level"
 
-    @property
-    def verified(self) -> bool:
-        return self.status == "verified"
-
-    @property
-    def width(self) -> float:
-        """Length of the certified level-start interval [m] (0 when none)."""
-        if not self.verified or self.depth_interval is None:
-            return 0.0
-        return self.depth_interval[1] - self.depth_interval[0]
 
     def to_json(self) -> dict:
         q = lambda f: None if f is None else str(f)  # noqa: E731
@@ -156,10 +163,7 @@ class _Sdp:
         v = n[None, :] @ Q + Y
         cons += [cp.bmat([[cp.reshape(self.beta2, (1, 1), order="F"), v], [v.T, Q]]) >> 0,
                  Q[1, 1] <= self.s2, Q[2, 2] <= self.e3, hi >= lo, Sv >= 1e-9]
-        d = [float(x) for x in offset]
-        for t in (lo, hi):
-            p = cp.reshape(cp.hstack([t, d[0], d[1]]), (3, 1), order="F")
-            cons.append(cp.bmat([[np.ones((1, 1)), p.T], [p, Q]]) >> 0)
+        cons += segment_inside(Q, lo, hi, offset)
         self.lo, self.hi = lo, hi
         self.problem = cp.Problem(cp.Maximize(hi - lo), cons)
 

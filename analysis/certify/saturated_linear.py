@@ -42,7 +42,9 @@ from fractions import Fraction
 import cvxpy as cp
 import numpy as np
 
+from analysis.certify.lmi import segment_inside
 from analysis.certify.region import _inward, level_start_interval, rational
+from analysis.certify.saturated import LevelCertificate
 from analysis.certify.saturated_linear_verify import (LinearProblem, LinearVerification, binds,
                                                       hurwitz, linear_problem, verify_linear)
 from analysis.certify.verify import Matrix, inverse
@@ -59,7 +61,7 @@ BACKOFF = 1e-6                           # relative back-off of the budgets (cla
 
 
 @dataclass(frozen=True)
-class LinearSaturatedRegion:
+class LinearSaturatedRegion(LevelCertificate):
     """The certified invariant set {x~' P x~ <= 1} of a linear law with the limit binding.
 
     status : "verified", "empty" (a necessary condition fails: no certificate of this kind
@@ -85,16 +87,6 @@ class LinearSaturatedRegion:
     solves: int = 0
     start: str = "level"
 
-    @property
-    def verified(self) -> bool:
-        return self.status == "verified"
-
-    @property
-    def width(self) -> float:
-        """Length of the certified level-start interval [m] (0 when none)."""
-        if not self.verified or self.depth_interval is None:
-            return 0.0
-        return self.depth_interval[1] - self.depth_interval[0]
 
     @property
     def ultimate(self) -> float | None:
@@ -162,10 +154,7 @@ class _Sdp:
         cons += [cp.bmat([[np.array([[beta**2 * (1 - BACKOFF)]]), v], [v.T, Q]]) >> 0,
                  Q[1, 1] <= self.e2, hi >= lo, Sv >= 1e-9,
                  mu[0] * wb2 + mu[1] * self.eta2 <= self.lam * (1 - BACKOFF)]
-        d = [float(x) for x in offset]
-        for t in (lo, hi):
-            p = cp.reshape(cp.hstack([t, d[0], d[1]]), (3, 1), order="F")
-            cons.append(cp.bmat([[np.ones((1, 1)), p.T], [p, Q]]) >> 0)
+        cons += segment_inside(Q, lo, hi, offset)
         self.lo, self.hi = lo, hi
         self.problem = cp.Problem(cp.Maximize(hi - lo), cons)
 
