@@ -187,7 +187,11 @@ def _delta_interval(k: VehicleConstants) -> tuple[float, float] | None:
 
 def _pitch_domain(params: Params) -> tuple[int | None, float | None]:
     """(relative degree, smallest |x2| > 0 where L_g L_f^{r-1} h vanishes; None: nowhere)."""
-    system = vehicle(params)
+    return _pitch_domain_of(vehicle(params))
+
+
+@functools.lru_cache(maxsize=64)
+def _pitch_domain_of(system) -> tuple[int | None, float | None]:
     rd = relative_degree(system)
     if rd.r is None:
         return None, None

@@ -2,6 +2,8 @@
 closed-loop error dynamics (34b) under the controller (21)."""
 from __future__ import annotations
 
+import functools
+
 from dataclasses import dataclass
 
 import sympy as sp
@@ -35,7 +37,10 @@ class RelativeDegree:
     vanishing: tuple[sp.Expr, ...]
 
 
+@functools.lru_cache(maxsize=64)
 def relative_degree(system: System) -> RelativeDegree:
+    """The relative degree of `system` (a frozen value: remembered, so the design of every
+    sigma and gains of one model reads it once)."""
     lf = tower(system, system.n)
     vanishing = []
     for k in range(system.n):
