@@ -381,4 +381,5 @@ NEVER_PRINTED = {
     "an empty set as [0, 0] m or 0..0 m": r"\[0, 0\] ?(?:m|s|deg|°)\b|(?<![\d.])0\.\.0 ",
     "Python None/NaN/inf": r"\bNone\b|\bnan\b|\bNaN\b|(?<![\w∞])inf\b",
     "a Python list of strings": r"\['[^']*'",
+    "an empty Python list for nothing": r": \[\](?!\w)",
 }

@@ -162,6 +162,8 @@ def tree(value: Any, key: str | None = None) -> Node:
         return Fields(tuple((label(str(k)), tree(v, str(k))) for k, v in value.items()))
     if _intervals(key, value):
         return Text(fmt.union(value, SIGNIFICANT))
+    if isinstance(value, list) and not value:
+        return Text("none")   # an empty list: nothing of the kind, not the Python "[]"
     if len(_numbers(value)) > MAX_NUMBERS:
         return _summary(value)
     if all(_is_scalar(v) for v in value):

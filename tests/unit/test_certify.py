@@ -161,8 +161,8 @@ def test_the_comparison_with_simulation_holds_on_the_paper_and_fails_on_a_wrong_
     from analysis.startset import start_set
     from claims.dynamic import region_certified as RC
     rec = run(get("region-certified-vs-simulated"), shared_context(None))
-    assert (rec.status, "lie inside" in rec.finding, rec.recomputed["disagree_at_sigma"]) == (
-        Status.CONDITIONAL, True, [])
+    assert (rec.status, "lie inside" in rec.finding, rec.recomputed["inside_at_every_sigma"]) == (
+        Status.CONDITIONAL, True, True)
     narrow = start_set(lambda x: abs(x) < 0.01, -0.5, 0.5, n=21, tol=1e-4)
     monkeypatch.setattr(RC, "simulated", lambda ctx, sigma: narrow)
     bad = run(get("region-certified-vs-simulated"), Context(PAPER))

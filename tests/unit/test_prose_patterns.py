@@ -78,6 +78,7 @@ def test_code_flags_and_starred_names_are_not_rewritten(text, expected):
     ("a Python float repr in a list, set or tuple", "u_range 1.0, sign +1"),
     ("a Python float repr in a list, set or tuple", "on [t₁, t₁ + 8.0] s"),
     ("a hyphen after an equation number turned into a minus", "the (60)−physics plant fails"),
+    ("an empty Python list for nothing", "  - disagree at σ: []"),
 ])
 def test_the_pattern_catches_the_glitch_it_was_added_for(name, glitch):
     assert re.search(PATTERNS[name], glitch)
