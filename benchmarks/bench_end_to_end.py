@@ -136,7 +136,10 @@ def main(argv) -> None:
             again = timed(reproduce("sweep", spec, "--out", str(tmp / "sweep" / "s")), env)
             row("example sweep (30)", first, again, "cold", "cached")
         if "--pytest" in argv:
-            took = timed([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"], env)
+            # as .ci/run runs it (CI=true), on the installed package: PYTHONPATH would shadow
+            # it and fail the install tests
+            took = timed([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"],
+                         {"CI": "true", "PYTHONWARNINGS": "ignore"})
             print(f"{'pytest':24s} {took[0]:.1f} s wall {took[1]:.1f} s CPU  (load {load()})")
         if "--compile" in argv:
             every = timed(reproduce("warmup"), {**env, "NUMBA_CACHE_DIR": str(tmp / "nb1")})
