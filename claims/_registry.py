@@ -216,8 +216,16 @@ def all_claims() -> list[Claim]:
     """Every registered claim, ordered by module file name (leaf names are unique across
     the subpackages) then definition, whatever order the modules were first imported in."""
     _import_all()
-    modules = sorted({c.module for c in _CLAIMS.values()}, key=lambda m: m.rsplit(".", 1)[-1])
-    return sorted(_CLAIMS.values(), key=lambda c: modules.index(c.module))
+    return _in_order(_CLAIMS.values())
+
+
+def _in_order(chosen) -> list[Claim]:
+    """`chosen` ordered by module file name (leaf names are unique across the subpackages),
+    then by definition (registration) within a module."""
+    chosen = list(chosen)
+    modules = sorted({c.module for c in chosen}, key=lambda m: m.rsplit(".", 1)[-1])
+    defined = {cid: k for k, cid in enumerate(_CLAIMS)}
+    return sorted(chosen, key=lambda c: (modules.index(c.module), defined[c.id]))
 
 
 def by_equation(equation: str) -> list[Claim]:
@@ -275,11 +283,7 @@ def get(claim_id: str) -> Claim:
 def some_claims(claim_ids) -> list[Claim]:
     """The claims `claim_ids`, in all_claims' order, importing only their modules (an
     unknown id: KeyError naming the known ones)."""
-    ids = list(claim_ids)
-    found = [get(i) for i in ids]
-    modules = sorted({c.module for c in found}, key=lambda m: m.rsplit(".", 1)[-1])
-    order = {c.id: k for k, c in enumerate(_CLAIMS.values())}
-    return sorted(found, key=lambda c: (modules.index(c.module), order[c.id]))
+    return _in_order(get(i) for i in claim_ids)
 
 
 def run(c: Claim, ctx: Context, *, contain: bool = False) -> Record:

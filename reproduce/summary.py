@@ -11,7 +11,6 @@ Monte Carlo when asked).
 """
 from __future__ import annotations
 
-import functools
 import json
 import math
 from dataclasses import dataclass, field
@@ -156,16 +155,10 @@ def _verdict(d: Design, certified: dict, simulated: dict) -> str:
             f"|e1| -> at most {_num(d.ultimate_e1_47, 'm', 3)}; {where}")
 
 
-@functools.lru_cache(maxsize=4)
-def _design(params: Params) -> Design:
-    """theorem4_design, once per parameter set (the report's pages both print the summary)."""
-    return theorem4_design(params)
-
-
 def design_summary(records, params: Params, demand: dict | None = None) -> DesignSummary:
     """The one-screen summary for `params` from the run's `records` (Records) and the Fig. 5
     run's stern-plane demand (claims.dynamic.sim_global_findings.demand), if given."""
-    d = _design(params)
+    d = theorem4_design(params)   # remembered per parameter set (the report prints it twice)
     by_id = _records_by_id(records)
     certified = _certified(by_id.get("region-certified"), by_id.get("region-certified-vs-simulated"))
     simulated = _simulated(by_id)

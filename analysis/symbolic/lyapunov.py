@@ -43,10 +43,14 @@ def companion_roots(gains) -> tuple[sp.Expr, ...]:
     (s + a)^3, is an ordinary answer here, where Newton-type root finders (nroots) fail
     to converge on it.
     """
-    s = sp.Symbol("s")
-    coeffs = [sp.Integer(1)] + [sp.nsimplify(sp.sympify(n), rational=True) for n in reversed(gains)]
-    poly = sp.Poly(coeffs, s, domain=sp.QQ)
+    poly = characteristic(gains)
     return tuple(poly.all_roots(multiple=True, radicals=False)) if poly.degree() > 0 else ()
+
+
+def characteristic(gains) -> sp.Poly:
+    """s^r + n_r s^{r-1} + ... + n_1 over the rationals (A_pvc's characteristic polynomial)."""
+    coeffs = [sp.Integer(1)] + [sp.nsimplify(sp.sympify(n), rational=True) for n in reversed(gains)]
+    return sp.Poly(coeffs, sp.Symbol("s"), domain=sp.QQ)
 
 
 def _axis_roots(factor: sp.Poly) -> int:
@@ -82,10 +86,7 @@ def companion_eigenvalues(gains, digits: int = 30) -> tuple[complex, ...]:
     of about eps^(1/m)).
     """
     try:
-        s = sp.Symbol("s")
-        coeffs = [sp.Integer(1)] + [sp.nsimplify(sp.sympify(n), rational=True) for n in reversed(gains)]
-        poly = sp.Poly(coeffs, s, domain=sp.QQ)
-        values = [z for f, m in poly.sqf_list()[1] for z in _factor_values(f, digits) * m]
+        values = [z for f, m in characteristic(gains).sqf_list()[1] for z in _factor_values(f, digits) * m]
     except Exception:   # any sympy failure falls back to the always-defined numeric answer
         import numpy as np
         values = list(np.linalg.eigvals(np.array(companion([float(n) for n in gains]), dtype=float)))
