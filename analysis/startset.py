@@ -163,10 +163,13 @@ def _bisect_all(ok: Predicate, brackets, tol: float,
 
 def start_set(ok: Predicate, lo: float, hi: float, n: int = 201, tol: float = 1e-5,
               unit: str = "", fine: Predicate | None = None,
-              notes: tuple[str, ...] = (), step_tol: float | None = None) -> StartSet:
+              notes: tuple[str, ...] = (), step_tol: float | None = None,
+              include=()) -> StartSet:
     """The set of x in [lo, hi] with ok(x), as a union of closed intervals.
 
-    Scan n points, then bisect every change of ok between neighbours to `tol` (edges
+    Scan n points (and the points of `include` inside [lo, hi]: starts another method
+    says belong to the set, e.g. a certified band narrower than one scan step, which the
+    grid alone could step over), then bisect every change of ok between neighbours to `tol` (edges
     reported at the last point found inside). The accuracy check re-evaluates each
     edge's final bracket (inside point True, outside point False, bracket <= tol wide);
     `fine`, if given (the predicate at a finer integrator step), re-finds each edge: the
@@ -178,12 +181,18 @@ def start_set(ok: Predicate, lo: float, hi: float, n: int = 201, tol: float = 1e
     if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi and n >= 2 and tol > 0):
         raise ValueError(f"start_set needs finite lo < hi, n >= 2, tol > 0; got {lo}, {hi}, {n}, {tol}")
     xs = np.linspace(lo, hi, n)
+    extra = [float(x) for x in include if lo < x < hi]
+    if extra:
+        xs = np.unique(np.concatenate([xs, extra]))
+        notes = (*notes, "the scan also probed " + ", ".join(f"{x:.6g}" for x in extra)
+                 + (f" {unit}" if unit else "") + " (given by another method)")
+    m = len(xs)
     vals = np.asarray(ok(xs), bool)
-    evals = n
+    evals = m
     intervals, verified, step_ok = [], True, None
     runs = intervals_of(xs, vals)
     brackets = [br for i, j in runs for br in
-                ([(xs[i], xs[i - 1])] if i > 0 else []) + ([(xs[j], xs[j + 1])] if j < n - 1 else [])]
+                ([(xs[i], xs[i - 1])] if i > 0 else []) + ([(xs[j], xs[j + 1])] if j < m - 1 else [])]
     refined, k = _bisect_all(ok, brackets, tol)
     evals += k
     edges = iter(refined)
@@ -194,7 +203,7 @@ def start_set(ok: Predicate, lo: float, hi: float, n: int = 201, tol: float = 1e
             a, out = next(edges)
             probes += [a, out]
             expect += [True, False]
-        if j < n - 1:
+        if j < m - 1:
             b, out = next(edges)
             probes += [b, out]
             expect += [True, False]
@@ -210,7 +219,7 @@ def start_set(ok: Predicate, lo: float, hi: float, n: int = 201, tol: float = 1e
             shift = max(_edge_shifts(fine, pairs, tol, n_max=(hi - lo) / (n - 1)))
             step_ok = bool(shift <= step_tol)
     elif fine is not None:   # no edge: the finer step must agree on the scan's verdict
-        step_ok = bool(np.array_equal(np.asarray(fine(xs[[0, n // 2, -1]]), bool), vals[[0, n // 2, -1]]))
+        step_ok = bool(np.array_equal(np.asarray(fine(xs[[0, m // 2, -1]]), bool), vals[[0, m // 2, -1]]))
     return StartSet(tuple(intervals), float(lo), float(hi), int(n), float(tol), verified, evals, unit,
                     tuple(notes), bool(widest <= tol * (1 + 1e-9)), step_ok, float(widest),
                     float(shift), float(step_tol))

@@ -109,8 +109,9 @@ class LevelStarts:
 
 def level_start_set(params: Params, what: str = "tracks", *, sigma=None, span: float = SPAN,
                     points: int = POINTS, tol: float = EDGE_TOL, t_final: float = T_LEVEL,
-                    limit_deg: float | None = None) -> LevelStarts:
-    """The set of level-start depth errors with property `what` on [-span, span] m."""
+                    limit_deg: float | None = None, include=()) -> LevelStarts:
+    """The set of level-start depth errors with property `what` on [-span, span] m (the
+    scan also probes the depth errors of `include`: analysis.startset.start_set)."""
     s = float(params.controller.sigma if sigma is None else sigma)
     dt = _steps(t_final, level_step(s))[0]
     limit = None if what != "actuator" else float(
@@ -118,5 +119,5 @@ def level_start_set(params: Params, what: str = "tracks", *, sigma=None, span: f
     lim_rad = None if limit is None else float(np.radians(limit))
     ok = predicate(params, what, sigma=s, t_final=t_final, dt=dt, limit_rad=lim_rad)
     fine = predicate(params, what, sigma=s, t_final=t_final, dt=dt / 2, limit_rad=lim_rad)
-    found = start_set(ok, -span, span, points, tol, unit="m", fine=fine)
+    found = start_set(ok, -span, span, points, tol, unit="m", fine=fine, include=include)
     return LevelStarts(what, found, s, t_final, dt, params.practice.track_tol, limit)

@@ -182,13 +182,15 @@ def roa(ctx):
     return ctx.memo("sim.roa", compute)
 
 
-def level_starts(ctx, what: str = "tracks", sigma=None) -> LS.LevelStarts:
+def level_starts(ctx, what: str = "tracks", sigma=None, include=()) -> LS.LevelStarts:
     """The set of level-start depth errors with property `what` ("tracks", "domain",
     "actuator": analysis.simulation.level_starts), computed once per run and cited by every
-    record that speaks of it (one boundary, one method)."""
+    record that speaks of it (one boundary, one method); `include`: depth errors the scan
+    must probe besides its grid (a certified band narrower than the scan step)."""
     s = float(ctx.params.controller.sigma if sigma is None else sigma)
-    return ctx.memo(f"sim.level_starts.{what}.{s!r}",
-                    lambda: LS.level_start_set(ctx.params, what, sigma=s))
+    include = tuple(float(x) for x in include)
+    return ctx.memo(f"sim.level_starts.{what}.{s!r}" + (f".{include!r}" if include else ""),
+                    lambda: LS.level_start_set(ctx.params, what, sigma=s, include=include))
 
 
 def linear_starts(ctx):

@@ -44,7 +44,6 @@ def actuator(ctx):
     from claims.dynamic.region_certified import region
     limit = ctx.params.simulation.actuator_limit_deg
     d = demand(ctx)
-    sim = level_starts(ctx, "actuator")
     cert = None
     if design(ctx).hurwitz:
         act = region(ctx, actuator_limit=limit)
@@ -53,6 +52,10 @@ def actuator(ctx):
                  "u_bound_deg": (float(np.degrees(float(act.verification.actuator_bound)))
                                  if act.verified and act.verification.actuator_bound is not None else None)}
                 if act is not None else None)
+    # the simulated set also probes the middle of each certified band: a band narrower than
+    # the scan step would otherwise print as "simulated: none" beside "certified: [a, b]"
+    middles = [] if cert is None else [0.5 * (a + b) for a, b in cert["level_starts_m"]]
+    sim = level_starts(ctx, "actuator", include=middles)
     mc = montecarlo_or_none(ctx)
     if mc is not None:
         done = mc.summary.completed

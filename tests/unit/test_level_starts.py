@@ -48,6 +48,25 @@ def test_every_edge_is_bisected_in_the_same_predicate_calls():
              zip(s.intervals, [(-0.5, -0.2), (0.1, 0.4)])]) == (6, True, True, [True, True])
 
 
+def test_a_band_narrower_than_the_scan_step_is_found_where_another_method_points():
+    """A 0.004-wide band between two grid points: the grid alone misses it; probing its
+    middle (as the actuator finding probes the certified band's) finds it, edges to tol."""
+    narrow = band(0.0231, 0.0271)
+    missed = start_set(narrow, -1.0, 1.0, 101, 1e-6)
+    found = start_set(narrow, -1.0, 1.0, 101, 1e-6, include=[0.025])
+    (a, b), = found.intervals
+    assert (missed.empty, abs(a - 0.0231) <= 1e-6, abs(b - 0.0271) <= 1e-6, found.accurate,
+            "also probed 0.025" in found.notes[-1]) == (True, True, True, True, True)
+
+
+def test_the_simulated_actuator_set_holds_the_certified_band_of_a_repeated_root_design():
+    """repeated_root.toml: the certified |u| <= 20 deg band is about 0.012 m wide, under the
+    0.02 m scan step; the simulated set must still contain it."""
+    rec = run(get("finding-actuator-limit"), Context(load(AUDITS / "repeated_root.toml")))
+    (c0, c1), = rec.recomputed["level_starts_within_limit_certified_m"]
+    assert any(a <= c0 and c1 <= b for a, b in rec.recomputed["level_starts_within_limit_simulated_m"])
+
+
 def test_a_wrong_predicate_changes_the_set():
     right = start_set(band(0.05, 0.17), -1.0, 1.0, 201, 1e-6)
     wrong = start_set(band(0.05, 0.27), -1.0, 1.0, 201, 1e-6)
