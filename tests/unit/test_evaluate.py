@@ -4,6 +4,7 @@ a rerun recomputes only what changed."""
 from __future__ import annotations
 
 import json
+import shutil
 
 import pytest
 
@@ -43,41 +44,55 @@ def test_parallel_records_equal_the_serial_ones(subset, serial):
     assert _texts(parallel) == _texts(serial)
 
 
-def test_cached_records_render_byte_identically(subset, serial, tmp_path):
-    first = evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
-    again = evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
+@pytest.fixture(scope="module")
+def stored(subset, tmp_path_factory):
+    """The subset evaluated once into an empty cache folder: (outcome, folder). Each test
+    that needs a filled cache works on a copy of it."""
+    root = tmp_path_factory.mktemp("store")
+    return evaluate(subset, (), Context(paper()), contain=False, store_root=root), root
+
+
+@pytest.fixture
+def store(stored, tmp_path):
+    shutil.copytree(stored[1], tmp_path, dirs_exist_ok=True)
+    return tmp_path
+
+
+def test_an_empty_cache_computes_everything(subset, stored):
+    first, _ = stored
     assert first.computed == len(subset) and first.counts.hits == 0
+
+
+def test_cached_records_render_byte_identically(subset, serial, store):
+    again = evaluate(subset, (), Context(paper()), contain=False, store_root=store)
     assert again.computed == 0 and again.counts.hits == len(subset)
     assert _texts(again.records) == _texts(serial)
 
 
-def test_fresh_recomputes_everything(subset, tmp_path):
-    evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
-    fresh = evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path, fresh=True)
+def test_fresh_recomputes_everything(subset, store):
+    fresh = evaluate(subset, (), Context(paper()), contain=False, store_root=store, fresh=True)
     assert fresh.computed == len(subset) and fresh.counts.hits == 0
 
 
-def test_an_entry_that_does_not_verify_is_recomputed_and_counted(subset, serial, tmp_path):
-    evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
-    entry = next((tmp_path / "claims").rglob("*.json"))
+def test_an_entry_that_does_not_verify_is_recomputed_and_counted(subset, serial, store):
+    entry = next((store / "claims").rglob("*.json"))
     data = json.loads(entry.read_text())
     data["value"]["status"] = "refuted" if data["value"]["status"] != "refuted" else "holds"
     entry.write_text(json.dumps(data))
-    again = evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
+    again = evaluate(subset, (), Context(paper()), contain=False, store_root=store)
     assert again.counts.invalid == 1 and again.computed == 1
     assert _texts(again.records) == _texts(serial)
 
 
-def test_a_changed_module_recomputes_only_its_claims(subset, tmp_path, monkeypatch):
+def test_a_changed_module_recomputes_only_its_claims(subset, store, monkeypatch):
     """Editing analysis.symbolic.diffeo (its digest changes) recomputes exactly the claims
     of the subset whose code reaches it."""
     from reproduce import cache as C
-    evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
     reaching = [c for c in subset if "analysis.symbolic.diffeo" in C.reached(c.module)]
     assert 0 < len(reaching) < len(subset)
     real = C.file_digest
     monkeypatch.setattr(C, "file_digest", lambda m: "edited" if m == "analysis.symbolic.diffeo" else real(m))
-    again = evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
+    again = evaluate(subset, (), Context(paper()), contain=False, store_root=store)
     assert again.computed == len(reaching)
     assert again.counts.hits == len(subset) - len(reaching)
 
