@@ -46,18 +46,31 @@ POINT_SETS = {
 }
 
 
+@pytest.fixture(scope="module")
+def sampled(simulation):
+    """scikit-fuzzy's output at each point set (sampling costs ~0.1 s a point; the order
+    test reuses the random set's)."""
+    cache = {}
+
+    def at(name):
+        if name not in cache:
+            cache[name] = _sampled(simulation, POINT_SETS[name])
+        return cache[name]
+    return at
+
+
 @pytest.mark.parametrize("name", list(POINT_SETS))
-def test_exact_map_agrees_with_scikit_fuzzy_within_the_sampling_bound(simulation, name):
+def test_exact_map_agrees_with_scikit_fuzzy_within_the_sampling_bound(sampled, name):
     pts = POINT_SETS[name]
     exact = F.infer_normalised(pts[:, 0], pts[:, 1])
-    assert np.max(np.abs(_sampled(simulation, pts) - exact)) <= F.sampled_centroid_bound(DX)
+    assert np.max(np.abs(sampled(name) - exact)) <= F.sampled_centroid_bound(DX)
 
 
-def test_the_difference_is_the_sampling_error_of_order_two(simulation):
+def test_the_difference_is_the_sampling_error_of_order_two(sampled):
     # halving dx divides a second-order sampling error by ~4; 2.5 leaves room for the
     # kinks' positions relative to the two grids
     pts = POINT_SETS["random"]
     exact = F.infer_normalised(pts[:, 0], pts[:, 1])
     coarse = np.max(np.abs(_sampled(_build((POINTS - 1) // 2 + 1), pts) - exact))
-    fine = np.max(np.abs(_sampled(simulation, pts) - exact))
+    fine = np.max(np.abs(sampled("random") - exact))
     assert coarse / fine > 2.5
