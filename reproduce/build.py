@@ -17,10 +17,10 @@ from reproduce.images import SVG_RC, _image, figure_bytes  # noqa: E402,F401 (re
 from reproduce import outdir  # noqa: E402
 from reproduce.paths import README, ROOT, Layout  # noqa: E402
 from reproduce.provenance import provenance  # noqa: E402
+from reproduce.uptodate import put_table  # noqa: E402
 
 TITLE = ("Verification of 'Tracking Controller Design for Diving Behavior of an "
          "Unmanned Underwater Vehicle'")
-README_START, README_END = "<!-- findings:start -->", "<!-- findings:end -->"
 
 
 @dataclass(frozen=True)
@@ -30,6 +30,12 @@ class Build:
     figures: tuple
     cached: int = 0       # records and figures read from the result cache
     invalid: int = 0      # cache entries that did not verify (recomputed)
+
+    @property
+    def contained(self) -> bool:
+        """Whether a claim's exception was contained into its record (an error that may
+        not recur: such a build is not remembered as up to date)."""
+        return any("error" in r.evidence for r in self.records)
 
 
 def _seeds(records, params) -> dict:
@@ -75,16 +81,11 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None, *,
                  done.counts.hits, done.counts.invalid)
 
 
-def update_readme(records, readme: Path = README) -> bool:
-    """Replace the findings table between the README markers; False if markers are absent."""
-    text = readme.read_text()
-    if README_START not in text or README_END not in text:
-        return False
-    head, rest = text.split(README_START, 1)
-    _, tail = rest.split(README_END, 1)
+def update_readme(records, readme: Path = README) -> str | None:
+    """Replace the findings table between the README markers; the table, or None if the
+    markers are absent."""
     table = writers.findings_table(records)
-    readme.write_text(f"{head}{README_START}\n{table}\n{README_END}{tail}")
-    return True
+    return table if put_table(table, readme) else None
 
 
 def system_report(system_path: str, params_path: str | None, fresh: bool = False) -> str:

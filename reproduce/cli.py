@@ -108,24 +108,37 @@ def _keys(params) -> str:
 
 
 def _all(args) -> None:
-    from analysis.params import load
-    from reproduce import budget, outdir
-    from reproduce.paths import ROOT, SOURCE_TREE, default_out
+    from analysis.params import load, paper
+    from reproduce import outdir, uptodate
+    from reproduce.cache import default_dir
+    from reproduce.paths import README, ROOT, SOURCE_TREE, default_out
     out = outdir.check(args.out or default_out(args.params), ROOT)
     params = load(args.params)
+    readme = args.params is None and args.out is None and SOURCE_TREE
+    key = uptodate.build_key(params, params == paper())   # before any computing
+    outdir.recover(out)   # a killed run's leftovers
+    entry = None if args.fresh else uptodate.built(out, key, default_dir())
+    if entry is not None:
+        if readme and entry["readme"] is not None:
+            uptodate.put_table(entry["readme"], README)
+        print(f"{out} is up to date: {entry['line']}; nothing recomputed or rewritten (same "
+              f"sources, parameters, libraries and commit as its build; --fresh rebuilds)")
+        return
+    from reproduce import budget
     _budget(budget.estimate(params), "this run", _keys(params), args.force)
     _warm()   # after every input check: a bad input is refused before any compiling
     from claims._registry import count_by_kind, counts_line
     from reproduce.build import build_all, update_readme
-    from reproduce.cache import default_dir
     from reproduce.evaluate import default_jobs
     result = build_all(args.params, out, cache_dir=default_dir(), fresh=args.fresh,
                        jobs=default_jobs())
-    if args.params is None and args.out is None and SOURCE_TREE:
-        update_readme(result.records)
+    table = update_readme(result.records) if readme else None
+    line = (f"{len(result.records)} records ({counts_line(count_by_kind(result.records))}), "
+            f"{len(result.figures)} figures")
+    if not result.contained:
+        uptodate.remember_build(result.layout.out, key, default_dir(), line, table)
     invalid = f", {result.invalid} cache entries did not verify and were recomputed" if result.invalid else ""
-    print(f"wrote {result.layout.out}: {len(result.records)} records "
-          f"({counts_line(count_by_kind(result.records))}), {len(result.figures)} figures; "
+    print(f"wrote {result.layout.out}: {line}; "
           f"{'--fresh: nothing' if args.fresh else result.cached} from the cache{invalid}")
 
 
@@ -151,19 +164,28 @@ def _system(args) -> None:
 
 def _audit(args) -> int:
     """Exit 0 when Theorem 4's guarantee applies to the file's parameters, 1 when not."""
+    from analysis.params import load, paper
+    from reproduce import uptodate
     from reproduce._progress import progress
+    from reproduce.cache import default_dir
     path = None if args.file in ("-", "paper") else args.file
+    params = load(path)
+    key = uptodate.audit_key(params, params == paper(), args.simulate, args.json)
+    answer = uptodate.audited(key, default_dir())
+    if answer is not None:
+        print(answer["text"])
+        return answer["code"]
     if args.simulate:
-        from analysis.params import load
         from claims import get
         from reproduce import budget
         from reproduce.summary import AUDIT_CLAIMS, SIMULATED_CLAIMS
-        params = load(path)
         claims = [get(c) for c in dict.fromkeys(AUDIT_CLAIMS + SIMULATED_CLAIMS)]
         _budget(budget.for_claims(params, claims), "audit --simulate", _keys(params), args.force)
         _warm()
     from reproduce.summary import audit
-    text, code = audit(path, args.simulate, args.json, progress=progress)
+    text, code, complete = audit(path, args.simulate, args.json, progress=progress)
+    if complete:
+        uptodate.remember_audit(key, default_dir(), text, code)
     print(text)
     return code
 

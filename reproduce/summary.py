@@ -308,9 +308,11 @@ def fig5_demand(ctx) -> dict:
 
 
 def audit(params_path: str | None, simulate: bool = False, as_json: bool = False,
-          progress=None) -> tuple[str, int]:
-    """(text, exit code): 0 when the guarantee applies, 1 when it does not."""
+          progress=None) -> tuple[str, int, bool]:
+    """(text, exit code, complete): the code 0 when the guarantee applies, 1 when it does
+    not; complete unless a claim's exception was contained into its record (an answer
+    that may not recur, which reproduce.uptodate does not remember)."""
     params, records, ctx = audit_records(params_path, simulate, progress)
     summary = design_summary(records, params, fig5_demand(ctx))
     text = json.dumps(summary.to_json(), indent=2, allow_nan=False) if as_json else summary.to_text()
-    return text, 0 if summary.applies else 1
+    return text, 0 if summary.applies else 1, not any("error" in r.evidence for r in records)
