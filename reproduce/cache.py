@@ -163,6 +163,7 @@ class Store:
 
 # ---- the code a module reaches ---------------------------------------------------------
 
+@functools.lru_cache(maxsize=None)
 def _file_of(module: str) -> Path | None:
     """The source file of a module of the suite's packages (package: its __init__)."""
     if module.split(".")[0] not in PACKAGES:
@@ -186,9 +187,18 @@ def _resolve(package: str, node: ast.ImportFrom) -> str:
 def _parsed(module: str):
     """(imports, re-exports) of a module's file: imports as [(module, names or None)]
     (None: the whole module is used as a namespace), re-exports {name: defining module}
-    of its `from X import name` statements (how a package __init__ re-exports)."""
+    of its `from X import name` statements (how a package __init__ re-exports).
+
+    Remembered in the cache folder under the module's name and its file's sha256 (parsing
+    every file of the suite costs about a second; reading the entries, milliseconds)."""
     path = _file_of(module)
-    tree = ast.parse(path.read_bytes(), filename=str(path))
+    data = path.read_bytes()
+    key = _digest({"schema": SCHEMA, "imports-of": module, "sha256": hashlib.sha256(data).hexdigest()})
+    store = Store(default_dir(), "imports", _imports_shape)
+    found = store.get(key)
+    if found is not None:
+        return [(base, None if names is None else tuple(names)) for base, names in found[0]], found[1]
+    tree = ast.parse(data, filename=str(path))
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     imports, exports = [], {}
     for node in ast.walk(tree):
@@ -199,7 +209,20 @@ def _parsed(module: str):
             names = tuple(alias.name for alias in node.names)
             imports.append((base, names))
             exports.update({alias.asname or alias.name: base for alias in node.names})
+    try:
+        store.put(key, [imports, exports])
+    except OSError:
+        pass   # a read-only cache folder: parse again next time
     return imports, exports
+
+
+def _imports_shape(value) -> bool:
+    return (isinstance(value, list) and len(value) == 2 and isinstance(value[0], list)
+            and isinstance(value[1], dict)
+            and all(isinstance(i, list) and len(i) == 2 and isinstance(i[0], str)
+                    and (i[1] is None or (isinstance(i[1], list) and all(isinstance(n, str) for n in i[1])))
+                    for i in value[0])
+            and all(isinstance(k, str) and isinstance(v, str) for k, v in value[1].items()))
 
 
 def _targets(base: str, names) -> list[str]:

@@ -151,3 +151,18 @@ def test_library_versions_are_part_of_the_key(monkeypatch):
     monkeypatch.setattr(C, "versions", lambda: {"numpy": "0.0"})
     after = _keys()
     assert all(before[c] != after[c] for c in before)
+
+
+def test_the_import_walk_read_from_the_cache_equals_a_fresh_parse(tmp_path, monkeypatch):
+    """Each file's imports are remembered under its module and sha256: the walk read back
+    reaches the same modules as parsing every file again."""
+    monkeypatch.setenv("REPRODUCE_CACHE_DIR", str(tmp_path))
+    modules = [c.module for c in all_claims()] + ["reproduce.build"]
+    walks = []
+    for _ in range(2):
+        for f in (C._parsed, C.reached):
+            f.cache_clear()
+        walks.append({m: C.reached(m) for m in modules})
+    for f in (C._parsed, C.reached):
+        f.cache_clear()
+    assert walks[0] == walks[1] and any((tmp_path / "imports").rglob("*.json"))
