@@ -281,7 +281,10 @@ def root_text(e, sig: int = 4) -> str:
     e = sp.sympify(e)
     roots = sorted(e.atoms(sp.CRootOf), key=str)
     polys = "; ".join(_short_expr(r.expr, sig) for r in roots)
-    return f"≈ {complex_num(complex(e.evalf()), sig)} (from a root of {polys}; exact in claims.json)"
+    # evalf(n) guarantees n digits; a complex CRootOf refines its isolating box to that
+    # accuracy, so asking for the 15 of the default costs ~200x what the print needs
+    value = complex(e.evalf(max(10, sig + 6)))
+    return f"≈ {complex_num(value, sig)} (from a root of {polys}; exact in claims.json)"
 
 
 def _is_long_rational(text: str) -> bool:
