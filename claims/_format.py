@@ -281,10 +281,35 @@ def root_text(e, sig: int = 4) -> str:
     e = sp.sympify(e)
     roots = sorted(e.atoms(sp.CRootOf), key=str)
     polys = "; ".join(_short_expr(r.expr, sig) for r in roots)
-    # evalf(n) guarantees n digits; a complex CRootOf refines its isolating box to that
-    # accuracy, so asking for the 15 of the default costs ~200x what the print needs
-    value = complex(e.evalf(max(10, sig + 6)))
+    value = complex(e.xreplace({r: _root_value(r) for r in roots}).evalf(30))
     return f"≈ {complex_num(value, sig)} (from a root of {polys}; exact in claims.json)"
+
+
+def _root_value(r):
+    """CRootOf r to 30 digits: the one root of its polynomial (mpmath, 40 digits) inside
+    r's isolating interval, which holds exactly one root; sympy's own refinement (about a
+    second for a complex root) only when not exactly one numerical root falls inside."""
+    import mpmath
+    sp = _sympy()
+    try:
+        box = r._get_interval()
+        with mpmath.workdps(40):
+            def q(v):   # an end of the isolating interval (a rational), exactly
+                return mpmath.mpf(int(v.numerator)) / int(v.denominator)
+            coeffs = [mpmath.mpf(int(c.p)) / int(c.q) for c in map(sp.Rational, r.poly.all_coeffs())]
+            found = mpmath.polyroots(coeffs, maxsteps=400, extraprec=200)
+            if r.is_real:
+                inside = [z for z in found if abs(mpmath.im(z)) < mpmath.mpf(10) ** -30
+                          and q(box.a) <= mpmath.re(z) <= q(box.b)]
+            else:
+                inside = [z for z in found if q(box.ax) <= mpmath.re(z) <= q(box.bx)
+                          and q(box.ay) <= mpmath.im(z) <= q(box.by)]
+            if len(inside) == 1:
+                z = mpmath.mpc(inside[0])
+                return sp.Float(mpmath.nstr(z.real, 32), 30) + sp.I * sp.Float(mpmath.nstr(z.imag, 32), 30)
+    except (AttributeError, mpmath.libmp.NoConvergence, ValueError, TypeError):
+        pass
+    return r.evalf(30)
 
 
 def _is_long_rational(text: str) -> bool:

@@ -55,3 +55,23 @@ def test_one_value_is_not_a_list():
 
 def test_a_one_point_range_is_not_an_interval():
     assert (fmt.span(0.0, 0.0, unit="m"), fmt.span(-0.1, 0.2, unit="m")) == ("only 0 m", "−0.1..0.2 m")
+
+
+ROOTS = ["5*CRootOf(x**3 + 3*x**2 + 6*x + 12, 2)", "5*CRootOf(x**3 + 3*x**2 + 6*x + 12, 0)",
+         "CRootOf(x**6 - 3*x**4 - 36*x**2 - 144, 1)", "CRootOf(x**4 - 10*x**2 + 1, 2)",
+         # two real roots 1e-3 apart (Mignotte-like): the box must pick the right one
+         "CRootOf(x**5 - 2*(1000*x - 1)**2, 0)", "CRootOf(x**5 - 2*(1000*x - 1)**2, 1)",
+         "CRootOf(x**5 - x + 1, 3) + CRootOf(x**5 - x + 1, 0)"]
+
+
+@pytest.mark.parametrize("text", ROOTS)
+def test_a_root_prints_the_value_sympys_refinement_gives(text, monkeypatch):
+    """The numerical root picked by the isolating interval equals sympy's certified
+    refinement (to 1e-20), and the fallback (no numerical root found) prints the same."""
+    import mpmath
+    e = sp.sympify(text)
+    fast = complex(e.xreplace({r: fmt._root_value(r) for r in e.atoms(sp.CRootOf)}).evalf(30))
+    exact = complex(sp.sympify(text).evalf(25))
+    printed = fmt.root_text(text)
+    monkeypatch.setattr(mpmath, "polyroots", lambda *a, **k: [])
+    assert abs(fast - exact) <= 1e-20 * abs(exact) and fmt.root_text(text) == printed
