@@ -78,6 +78,15 @@ def for_claims(params: Params, claims) -> Estimate:
     return estimate(params, any(runs_monte_carlo(c) for c in claims), fixed)
 
 
+def for_build(params: Params, claims) -> Estimate:
+    """`reproduce all`: the claims it still computes (those not in the result cache): the
+    Monte Carlo if one of them runs it, plus CLAIM_SECONDS each, at most FIXED_SECONDS
+    (every claim: the same as `estimate`)."""
+    claims = list(claims)
+    return estimate(params, any(runs_monte_carlo(c) for c in claims),
+                    min(FIXED_SECONDS, CLAIM_SECONDS * len(claims)))
+
+
 def for_sweep(point_params, claims, workers: int) -> Estimate:
     """A sweep: every point's `for_claims`, spread over `workers` processes; memory is
     the client plus each worker's peak."""

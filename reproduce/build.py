@@ -47,7 +47,8 @@ def _seeds(records, params) -> dict:
 
 
 def build_all(params_path: str | None, out: Path, ctx: Context | None = None, *,
-              cache_dir: Path | None = None, fresh: bool = False, jobs: int = 1) -> Build:
+              cache_dir: Path | None = None, fresh: bool = False, jobs: int = 1,
+              before_compute=None) -> Build:
     """Check `out` and validate parameters first (OutDirError, ParameterError before any
     computing), then build into a staging folder and swap it in (reproduce.outdir), so a
     failure or a kill leaves the previous report complete.
@@ -56,6 +57,8 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None, *,
     cache_dir : the result cache (reproduce.cache), or None to compute everything
     fresh : recompute everything (and refresh the cache entries)
     jobs : worker processes for the claims and figures not cached (reproduce.evaluate)
+    before_compute : called with the claims and figures not cached, if any, before
+        computing them (reproduce.evaluate)
     """
     from reproduce.evaluate import evaluate
     out = outdir.check(out, ROOT)
@@ -64,7 +67,7 @@ def build_all(params_path: str | None, out: Path, ctx: Context | None = None, *,
     params = ctx.params
     figures = tuple(all_figures())
     done = evaluate(all_claims(), figures, ctx, contain=not ctx.is_default, store_root=cache_dir,
-                    fresh=fresh, jobs=jobs, progress=progress)
+                    fresh=fresh, jobs=jobs, progress=progress, before_compute=before_compute)
     records, images = done.records, done.images
     prov = provenance(params, _seeds(records, params), ctx.is_default)
 

@@ -124,14 +124,20 @@ def _all(args) -> None:
         print(f"{out} is up to date: {entry['line']}; nothing recomputed or rewritten (same "
               f"sources, parameters, libraries and commit as its build; --fresh rebuilds)")
         return
-    from reproduce import budget
-    _budget(budget.estimate(params), "this run", _keys(params), args.force)
-    _warm()   # after every input check: a bad input is refused before any compiling
+
+    def before_compute(claims, figures):
+        """Only when something is not in the result cache: the estimate of what is (refused
+        beyond the budget unless --force), then the kernel (after every input check, so a
+        bad input is refused before any compiling)."""
+        from reproduce import budget
+        _budget(budget.for_build(params, claims), "this run", _keys(params), args.force)
+        _warm()
+
     from claims._registry import count_by_kind, counts_line
     from reproduce.build import build_all, update_readme
     from reproduce.evaluate import default_jobs
     result = build_all(args.params, out, cache_dir=default_dir(), fresh=args.fresh,
-                       jobs=default_jobs())
+                       jobs=default_jobs(), before_compute=before_compute)
     table = update_readme(result.records) if readme else None
     line = (f"{len(result.records)} records ({counts_line(count_by_kind(result.records))}), "
             f"{len(result.figures)} figures")

@@ -125,12 +125,14 @@ def _task(params, is_default, contain, claim_ids, figure_names, seeded, threads)
 
 
 def evaluate(claims, figures, ctx: Context, *, contain: bool, store_root=None, fresh=False,
-             jobs: int = 1, progress=None) -> Outcome:
+             jobs: int = 1, progress=None, before_compute=None) -> Outcome:
     """Every claim's record and every figure's SVG for ctx.params.
 
     store_root : the cache folder, or None for no cache (every result computed)
     fresh : compute everything, then refresh the cache entries
     jobs : worker processes (1: in this process, on `ctx` itself)
+    before_compute : called with (claims, figures) still to compute, when there are any,
+        before computing them (the CLI's budget check and kernel warm-up)
     """
     progress = progress or (lambda items, label, total=None: items)
     params, is_default = ctx.params, ctx.is_default
@@ -164,6 +166,8 @@ def evaluate(claims, figures, ctx: Context, *, contain: bool, store_root=None, f
                 counts.invalid_paths += s.counts.invalid_paths
     todo_claims = [c for c in claims if c.id not in records]
     todo_figs = [f for f in figures if f.name not in images]
+    if before_compute is not None and (todo_claims or todo_figs):
+        before_compute(todo_claims, todo_figs)
     if jobs <= 1 or len(todo_claims) + len(todo_figs) <= 1:
         for record in records.values():
             ctx._memo.setdefault(f"record:{record.id}", record)

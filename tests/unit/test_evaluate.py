@@ -77,9 +77,20 @@ def test_a_changed_module_recomputes_only_its_claims(subset, tmp_path, monkeypat
     assert 0 < len(reaching) < len(subset)
     real = C.file_digest
     monkeypatch.setattr(C, "file_digest", lambda m: "edited" if m == "analysis.symbolic.diffeo" else real(m))
-    again = evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
+    asked = []
+    again = evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path,
+                     before_compute=lambda claims, figures: asked.append([c.id for c in claims]))
     assert again.computed == len(reaching)
     assert again.counts.hits == len(subset) - len(reaching)
+    assert asked == [[c.id for c in reaching]]   # the budget and warm-up see only these
+
+
+def test_nothing_to_compute_asks_for_no_budget_or_warm_up(subset, tmp_path):
+    evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path)
+    asked = []
+    evaluate(subset, (), Context(paper()), contain=False, store_root=tmp_path,
+             before_compute=lambda *a: asked.append(a))
+    assert asked == []
 
 
 def test_every_cached_record_of_the_report_renders_byte_identically(fresh_report):

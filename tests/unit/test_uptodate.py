@@ -31,7 +31,7 @@ def fake_build(monkeypatch, tmp_path):
     and the result cache in a folder of the test's own."""
     calls = []
 
-    def build_all(params_path, out, cache_dir=None, fresh=False, jobs=1):
+    def build_all(params_path, out, cache_dir=None, fresh=False, jobs=1, before_compute=None):
         calls.append(fresh)
         return Build(Layout(outdir.replace(out, _writer(f"build {len(calls)}"))), (), ())
 
