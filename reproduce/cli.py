@@ -59,6 +59,8 @@ def _parser() -> argparse.ArgumentParser:
                        help="also run the simulations (Monte Carlo: simulated region, actuator demand)")
     audit.add_argument("--json", action="store_true", help="print the summary as JSON")
     audit.add_argument("--force", action="store_true", help=FORCE_HELP)
+    audit.add_argument("--watch", action="store_true",
+                       help="audit again each time the file changes, in this process (Ctrl-C ends)")
     comp = sub.add_parser("compare", help="records whose status or headline numbers differ "
                                           "between two parameter files (- or paper: the paper's)")
     comp.add_argument("a")
@@ -169,18 +171,38 @@ def _system(args) -> None:
 
 
 def _audit(args) -> int:
-    """Exit 0 when Theorem 4's guarantee applies to the file's parameters, 1 when not."""
+    """Exit 0 when Theorem 4's guarantee applies to the file's parameters, 1 when not;
+    with --watch, answer again on every change of the file until Ctrl-C."""
+    path = None if args.file in ("-", "paper") else args.file
+    if not args.watch:
+        text, code = _audit_once(path, args)
+        print(text)
+        return code
+    if path is None:
+        from analysis.params import ParameterError
+        raise ParameterError("--watch needs a parameter file to watch, not the paper's parameters")
+    from reproduce.watch import watch
+
+    def error(exc):
+        answer = _error(exc)
+        return None if answer is None else " ".join(answer[1].split())
+
+    watch(Path(path), lambda: _audit_once(path, args)[0], error)
+    return 0
+
+
+def _audit_once(path: str | None, args) -> tuple[str, int]:
+    """The audit's screen and exit code: from the result cache when the same file was
+    audited with the same code (reproduce.uptodate), else computed and remembered."""
     from analysis.params import load, paper
     from reproduce import uptodate
     from reproduce._progress import progress
     from reproduce.cache import default_dir
-    path = None if args.file in ("-", "paper") else args.file
     params = load(path)
     key = uptodate.audit_key(params, params == paper(), args.simulate, args.json)
     answer = uptodate.audited(key, default_dir())
     if answer is not None:
-        print(answer["text"])
-        return answer["code"]
+        return answer["text"], answer["code"]
     if args.simulate:
         from claims import get
         from reproduce import budget
@@ -192,8 +214,7 @@ def _audit(args) -> int:
     text, code, complete = audit(path, args.simulate, args.json, progress=progress)
     if complete:
         uptodate.remember_audit(key, default_dir(), text, code)
-    print(text)
-    return code
+    return text, code
 
 
 def _compare(args) -> None:
