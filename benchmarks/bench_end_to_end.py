@@ -3,8 +3,12 @@
 Rows (each a command run as a user runs it, in a subprocess, wall and CPU seconds):
 
   reproduce all, cold      serial uncached (REPRODUCE_JOBS=1, --fresh) vs parallel, empty cache
-  reproduce all, warm      serial uncached vs parallel, every entry cached
-  reproduce audit          empty cache vs cached
+  reproduce all, cached    serial uncached vs parallel, every entry cached, into a new folder
+                           (what an edit that reaches no claim costs)
+  reproduce all, unchanged serial uncached vs the same command again (the folder up to date)
+  reproduce audit          empty cache vs the same file again
+  audit, next design       a new design in a fresh process vs in `audit --watch` (one process
+                           that audited another design before)
   audit --simulate         empty cache vs cached
   one sweep point          default claims, mc_size 100 (reproduce.sweep.point, in one process)
   region search            one multiplier search: an SDP built per multiplier vs one
@@ -47,6 +51,9 @@ def load() -> str:
     return "%.1f" % os.getloadavg()[0]
 
 
+_last_stdout: list[str] = []   # the stdout lines of the last timed command
+
+
 def timed(cmd, env=None, cwd=None) -> tuple[float, float]:
     """(wall, CPU) seconds of one subprocess; a failure stops the benchmark."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -58,6 +65,7 @@ def timed(cmd, env=None, cwd=None) -> tuple[float, float]:
     if out.returncode not in (0, 1):
         sys.exit(f"failed ({out.returncode}): {' '.join(map(str, cmd))}\n{out.stderr[-2000:]}")
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    _last_stdout[:] = out.stdout.split()
     return wall, cpu
 
 
@@ -84,6 +92,15 @@ from reproduce.sweep.point import DEFAULT_CLAIMS, evaluate_point
 p = paper()
 p = replace(p, simulation=replace(p.simulation, mc_size=100))
 evaluate_point(p, DEFAULT_CLAIMS)
+"""
+
+WATCH = """
+import sys, time
+from reproduce.summary import audit
+audit(sys.argv[1])                    # what --watch has done before the edit
+start = time.perf_counter()
+audit(sys.argv[2])
+print(time.perf_counter() - start)
 """
 
 SEARCH = """
@@ -113,12 +130,24 @@ def main(argv) -> None:
         old_all = timed(reproduce("all", "--out", out, "--fresh"), serial)
         cold = timed(reproduce("all", "--out", out), new)
         row("reproduce all, cold", old_all, cold, "serial, uncached", "parallel, cold")
-        warm = timed(reproduce("all", "--out", out), new)
-        row("reproduce all, warm", old_all, warm, "serial, uncached", "cached")
+        warm = timed(reproduce("all", "--out", str(tmp / "out" / "other")), new)
+        row("reproduce all, cached", old_all, warm, "serial, uncached", "cached, new folder")
+        same = timed(reproduce("all", "--out", out), new)
+        row("reproduce all, unchanged", old_all, same, "serial, uncached", "up to date")
         audit_env = {**env, "REPRODUCE_CACHE_DIR": str(tmp / "audit-cache")}
         first = timed(reproduce("audit", "paper"), audit_env)
         again = timed(reproduce("audit", "paper"), audit_env)
-        row("reproduce audit", first, again, "uncached", "cached")
+        row("reproduce audit", first, again, "uncached", "same file again")
+        designs = []
+        for k, sigma in enumerate((0.137, 0.138, 0.139)):
+            designs.append(tmp / f"design{k}.toml")
+            designs[-1].write_text(f"[controller]\nsigma = {sigma}\n")
+        fresh = timed(reproduce("audit", str(designs[0])), audit_env)
+        timed(python(WATCH) + [str(designs[1]), str(designs[2])], audit_env)
+        second = float(_last_stdout[-1])
+        print(f"{'audit, next design':24s} {'fresh process':>22s} {fresh[0]:7.1f} s wall "
+              f"{fresh[1]:7.1f} s CPU | {'--watch':>18s} {second:7.1f} s wall (the second "
+              f"design in one process) | {fresh[0] / second:5.1f}x wall  (load {load()})", flush=True)
         first = timed(reproduce("audit", "paper", "--simulate"), audit_env)
         again = timed(reproduce("audit", "paper", "--simulate"), audit_env)
         row("audit --simulate", first, again, "uncached (claims)", "cached")
