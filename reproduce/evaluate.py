@@ -23,7 +23,6 @@ from multiprocessing import get_context
 
 from claims import Context, Kind, Record, Status, get, run
 from reproduce import cache as C
-from reproduce.figures import remember
 from reproduce.paths import narrow_name
 
 # dynamic/region_certified reads only sim.depth_limits besides its own LMI memo
@@ -188,6 +187,8 @@ def evaluate(claims, figures, ctx: Context, *, contain: bool, store_root=None, f
             fig_store.put(keys[f"figure:{f.name}"], {"wide": wide.decode("latin-1"),
                                                      "narrow": None if narrow is None else narrow.decode("latin-1")})
     files = {}
+    if figures:   # matplotlib comes with the figures package: an audit draws none
+        from reproduce.figures import remember
     for f in figures:
         wide, narrow = images[f.name]
         remember(f.name, wide, narrow)

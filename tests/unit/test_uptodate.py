@@ -182,3 +182,10 @@ def test_the_up_to_date_answer_imports_no_numerical_library(tmp_path):
     done = subprocess.run([sys.executable, "-c", SCRIPT, str(tmp_path / "out")], env=env,
                           capture_output=True, text=True, cwd=tmp_path)
     assert json.loads(done.stdout.splitlines()[-1]) == [0, []], done.stderr
+
+
+def test_the_audit_imports_no_plotting_library():
+    """An audit draws no figure: the evaluation and the summary leave matplotlib out."""
+    done = subprocess.run([sys.executable, "-c", "import sys, reproduce.summary, reproduce.evaluate; "
+                           "print('matplotlib' in sys.modules)"], capture_output=True, text=True)
+    assert done.stdout.strip() == "False", done.stderr
