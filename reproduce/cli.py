@@ -59,6 +59,8 @@ def _parser() -> argparse.ArgumentParser:
                        help="also run the simulations (Monte Carlo: simulated region, actuator demand)")
     audit.add_argument("--json", action="store_true", help="print the summary as JSON")
     audit.add_argument("--force", action="store_true", help=FORCE_HELP)
+    audit.add_argument("--watch", action="store_true",
+                       help="audit again each time the file changes, in this process (Ctrl-C ends)")
     comp = sub.add_parser("compare", help="records whose status or headline numbers differ "
                                           "between two parameter files (- or paper: the paper's)")
     comp.add_argument("a")
@@ -108,24 +110,43 @@ def _keys(params) -> str:
 
 
 def _all(args) -> None:
-    from analysis.params import load
-    from reproduce import budget, outdir
-    from reproduce.paths import ROOT, SOURCE_TREE, default_out
+    from analysis.params import load, paper
+    from reproduce import outdir, uptodate
+    from reproduce.cache import default_dir
+    from reproduce.paths import README, ROOT, SOURCE_TREE, default_out
     out = outdir.check(args.out or default_out(args.params), ROOT)
     params = load(args.params)
-    _budget(budget.estimate(params), "this run", _keys(params), args.force)
-    _warm()   # after every input check: a bad input is refused before any compiling
+    readme = args.params is None and args.out is None and SOURCE_TREE
+    key = uptodate.build_key(params, params == paper())   # before any computing
+    outdir.recover(out)   # a killed run's leftovers
+    entry = None if args.fresh else uptodate.built(out, key, default_dir())
+    if entry is not None:
+        if readme and entry["readme"] is not None:
+            uptodate.put_table(entry["readme"], README)
+        print(f"{out} is up to date: {entry['line']}; nothing recomputed or rewritten (same "
+              f"sources, parameters, libraries and commit as its build; --fresh rebuilds)")
+        return
+
+    def before_compute(claims, figures):
+        """Only when something is not in the result cache: the estimate of what is (refused
+        beyond the budget unless --force), then the kernel (after every input check, so a
+        bad input is refused before any compiling)."""
+        from reproduce import budget
+        _budget(budget.for_build(params, claims), "this run", _keys(params), args.force)
+        _warm()
+
     from claims._registry import count_by_kind, counts_line
     from reproduce.build import build_all, update_readme
-    from reproduce.cache import default_dir
     from reproduce.evaluate import default_jobs
     result = build_all(args.params, out, cache_dir=default_dir(), fresh=args.fresh,
-                       jobs=default_jobs())
-    if args.params is None and args.out is None and SOURCE_TREE:
-        update_readme(result.records)
+                       jobs=default_jobs(), before_compute=before_compute)
+    table = update_readme(result.records) if readme else None
+    line = (f"{len(result.records)} records ({counts_line(count_by_kind(result.records))}), "
+            f"{len(result.figures)} figures")
+    if not result.contained:
+        uptodate.remember_build(result.layout.out, key, default_dir(), line, table)
     invalid = f", {result.invalid} cache entries did not verify and were recomputed" if result.invalid else ""
-    print(f"wrote {result.layout.out}: {len(result.records)} records "
-          f"({counts_line(count_by_kind(result.records))}), {len(result.figures)} figures; "
+    print(f"wrote {result.layout.out}: {line}; "
           f"{'--fresh: nothing' if args.fresh else result.cached} from the cache{invalid}")
 
 
@@ -150,22 +171,50 @@ def _system(args) -> None:
 
 
 def _audit(args) -> int:
-    """Exit 0 when Theorem 4's guarantee applies to the file's parameters, 1 when not."""
-    from reproduce._progress import progress
+    """Exit 0 when Theorem 4's guarantee applies to the file's parameters, 1 when not;
+    with --watch, answer again on every change of the file until Ctrl-C."""
     path = None if args.file in ("-", "paper") else args.file
+    if not args.watch:
+        text, code = _audit_once(path, args)
+        print(text)
+        return code
+    if path is None:
+        from analysis.params import ParameterError
+        raise ParameterError("--watch needs a parameter file to watch, not the paper's parameters")
+    from reproduce.watch import watch
+
+    def error(exc):
+        answer = _error(exc)
+        return None if answer is None else " ".join(answer[1].split())
+
+    watch(Path(path), lambda: _audit_once(path, args)[0], error)
+    return 0
+
+
+def _audit_once(path: str | None, args) -> tuple[str, int]:
+    """The audit's screen and exit code: from the result cache when the same file was
+    audited with the same code (reproduce.uptodate), else computed and remembered."""
+    from analysis.params import load, paper
+    from reproduce import uptodate
+    from reproduce._progress import progress
+    from reproduce.cache import default_dir
+    params = load(path)
+    key = uptodate.audit_key(params, params == paper(), args.simulate, args.json)
+    answer = uptodate.audited(key, default_dir())
+    if answer is not None:
+        return answer["text"], answer["code"]
     if args.simulate:
-        from analysis.params import load
         from claims import get
         from reproduce import budget
         from reproduce.summary import AUDIT_CLAIMS, SIMULATED_CLAIMS
-        params = load(path)
         claims = [get(c) for c in dict.fromkeys(AUDIT_CLAIMS + SIMULATED_CLAIMS)]
         _budget(budget.for_claims(params, claims), "audit --simulate", _keys(params), args.force)
         _warm()
     from reproduce.summary import audit
-    text, code = audit(path, args.simulate, args.json, progress=progress)
-    print(text)
-    return code
+    text, code, complete = audit(path, args.simulate, args.json, progress=progress)
+    if complete:
+        uptodate.remember_audit(key, default_dir(), text, code)
+    return text, code
 
 
 def _compare(args) -> None:
