@@ -100,11 +100,13 @@ def _mapped(pid: int, name: str) -> bool:
 @pytest.mark.skipif(not Path("/proc/self/maps").exists(), reason="needs /proc")
 @pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)],
                          ids=["SIGINT", "SIGTERM"])
-def test_a_signal_while_the_libraries_import_is_one_line(sig, code):
+def test_a_signal_while_the_libraries_import_is_one_line(sig, code, tmp_path):
     """The signal arrives once numpy's extension is mapped, i.e. during the imports main
-    does after installing its handlers."""
+    does after installing its handlers (an empty result cache of its own: an audit already
+    answered in the session's cache would not import numpy at all)."""
+    env = {**os.environ, "REPRODUCE_CACHE_DIR": str(tmp_path)}
     child = subprocess.Popen([sys.executable, "-c", "import sys; from reproduce.cli import main; "
-                              "sys.exit(main(['audit', 'paper']))"], cwd=ROOT,
+                              "sys.exit(main(['audit', 'paper']))"], cwd=ROOT, env=env,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 30
     while not _mapped(child.pid, "numpy") and time.monotonic() < deadline and child.poll() is None:
