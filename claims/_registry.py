@@ -272,6 +272,15 @@ def _import_for(claim_ids) -> None:
         _import_all()
 
 
+def known_ids() -> list[str]:
+    """Every claim's id, importing only the modules that compute their ids at import (the
+    others are read from the sources: `_index`)."""
+    literal, computed = _index()
+    for module in computed:
+        importlib.import_module(module)
+    return sorted(set(literal) | set(_CLAIMS))
+
+
 def get(claim_id: str) -> Claim:
     _import_for([claim_id])
     try:

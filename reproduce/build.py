@@ -9,7 +9,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 from analysis.params import load  # noqa: E402
-from claims import Context, all_claims, get, run  # noqa: E402
+from claims import Context, all_claims  # noqa: E402
 from reproduce import page, writers  # noqa: E402
 from reproduce._progress import progress  # noqa: E402
 from reproduce.figures import all_figures  # noqa: E402
@@ -114,8 +114,3 @@ def system_report(system_path: str, params_path: str | None, fresh: bool = False
         text = "\n".join(lines)
         store.put(key, text)
     return text
-
-
-def one_claim(claim_id: str, params_path: str | None):
-    params = load(params_path)
-    return run(get(claim_id), Context(params, progress=progress))

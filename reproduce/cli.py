@@ -48,6 +48,7 @@ def _parser() -> argparse.ArgumentParser:
     one.add_argument("id")
     one.add_argument("--params", metavar="FILE")
     one.add_argument("--force", action="store_true", help=FORCE_HELP)
+    one.add_argument("--fresh", action="store_true", help="recompute, ignoring the result cache")
     system = sub.add_parser("system", help="check Theorem 4's zero-dynamics hypotheses on your system file")
     system.add_argument("file", help="TOML system file (layout: analysis/systems/files.py, examples: analysis/systems/*.toml)")
     system.add_argument("--params", metavar="FILE", help="for the reference of the tracking check")
@@ -151,16 +152,27 @@ def _all(args) -> None:
 
 
 def _claim(args) -> None:
+    """One claim's verdict line and record: from the result cache where `reproduce all` (or
+    an earlier `reproduce claim`) left an entry for the same code and parameters, else
+    computed (estimated and announced first) and remembered."""
     from analysis.params import load
-    from claims import get
-    from reproduce import budget
+    from claims import Context, get
+    from claims._registry import known_ids
+    from reproduce._progress import progress
+    from reproduce.cache import default_dir
+    from reproduce.evaluate import evaluate
     params, claim = load(args.params), get(args.id)
-    _budget(budget.for_claims(params, [claim]), f"claim {args.id}", _keys(params), args.force)
-    from reproduce.build import one_claim
-    record = one_claim(args.id, args.params)   # a simulating claim announces a compile
-    from claims import all_claims
+    ctx = Context(params, progress=progress)
+
+    def before_compute(claims, figures):
+        from reproduce import budget
+        _budget(budget.for_claims(params, claims), f"claim {args.id}", _keys(params), args.force)
+
+    done = evaluate([claim], (), ctx, contain=False, store_root=default_dir(), fresh=args.fresh,
+                    before_compute=before_compute)   # a simulating claim announces a compile
+    record = done.records[0]
     from reproduce.writers import claim_terminal
-    print(claim_terminal(record, [c.id for c in all_claims()]))
+    print(claim_terminal(record, known_ids()))
     print(json.dumps({"printed": record.printed, "recomputed": record.recomputed,
                       "evidence": record.evidence}, indent=2))
 

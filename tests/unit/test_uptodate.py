@@ -189,3 +189,18 @@ def test_the_audit_imports_no_plotting_library():
     done = subprocess.run([sys.executable, "-c", "import sys, reproduce.summary, reproduce.evaluate; "
                            "print('matplotlib' in sys.modules)"], capture_output=True, text=True)
     assert done.stdout.strip() == "False", done.stderr
+
+
+def test_reproduce_claim_reads_the_record_reproduce_all_would_cache(tmp_path, capsys, monkeypatch):
+    """`reproduce claim ID` keeps its record in the result cache: the second call prints
+    the same without running the claim; --fresh runs it again."""
+    from reproduce import evaluate as E
+    ran = []
+    real = E.run
+    monkeypatch.setattr(E, "run", lambda c, ctx, contain=False: (ran.append(c.id), real(c, ctx, contain=contain))[1])
+    monkeypatch.setenv("REPRODUCE_CACHE_DIR", str(tmp_path))
+    outs = []
+    for extra in ((), (), ("--fresh",)):
+        assert cli.main(["claim", "lyapunov-63", *extra]) == 0
+        outs.append(capsys.readouterr().out)
+    assert ran == ["lyapunov-63", "lyapunov-63"] and outs[0] == outs[1] == outs[2]
