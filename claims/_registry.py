@@ -6,6 +6,7 @@ import functools
 import importlib
 import json
 import pkgutil
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -177,6 +178,27 @@ class Context:
         if key not in self._memo:
             self._memo[key] = compute()
         return self._memo[key]
+
+    def shared(self, key: str, params: Params, compute: Callable[[Params], Any]) -> Any:
+        """compute(params) once per process for `key` and `params`, the parameters the
+        computation is given (the run's own, or derived from them, e.g. another sigma):
+        the value is a function of the two alone, so every Context of the process reuses
+        it (the points of a sweep on one worker share the maps at the fixed sigmas of
+        ROA_SIGMAS). Also remembered in this context under `key`."""
+        if key not in self._memo:
+            full = (key, params.digest())
+            if full in _VALUES:
+                _VALUES.move_to_end(full)
+            else:
+                _VALUES[full] = compute(params)
+                while len(_VALUES) > SHARED_SIZE:
+                    _VALUES.popitem(last=False)
+            self._memo[key] = _VALUES[full]
+        return self._memo[key]
+
+
+SHARED_SIZE = 256   # values of Context.shared kept per process, least recently used dropped
+_VALUES: "OrderedDict[tuple[str, str], Any]" = OrderedDict()
 
 
 _CLAIMS: dict[str, Claim] = {}

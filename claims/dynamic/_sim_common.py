@@ -7,7 +7,7 @@ Readings of the constants of (41)-(55):
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -177,9 +177,21 @@ def roa(ctx):
     and the parameters' own sigma."""
     def compute():
         sigmas = sorted(set(ROA_SIGMAS) | {ctx.params.controller.sigma}, reverse=True)
-        return {s: SC.roa_map(ctx.params, s, ROA_DEPTHS, ROA_PITCHES)
+        return {s: ctx.shared(f"sim.roa.{s!r}", at_sigma(ctx.params, s),
+                              lambda p, s=s: SC.roa_map(p, s, ROA_DEPTHS, ROA_PITCHES))
                 for s in ctx.progress(sigmas, "region of attraction")}
     return ctx.memo("sim.roa", compute)
+
+
+def at_sigma(params, sigma):
+    """`params` with controller.sigma = sigma: what a computation at another sigma is
+    given, so that its value depends on exactly the parameters it is keyed by
+    (Context.shared)."""
+    if float(sigma) == params.controller.sigma:
+        return params
+    # not Params.replace: its consistency checks speak of a user's file, and a computation
+    # at a map's sigma must not be refused for a combination the user did not write
+    return replace(params, controller=replace(params.controller, sigma=float(sigma)))
 
 
 def level_starts(ctx, what: str = "tracks", sigma=None, include=()) -> LS.LevelStarts:
@@ -189,8 +201,9 @@ def level_starts(ctx, what: str = "tracks", sigma=None, include=()) -> LS.LevelS
     must probe besides its grid (a certified band narrower than the scan step)."""
     s = float(ctx.params.controller.sigma if sigma is None else sigma)
     include = tuple(float(x) for x in include)
-    return ctx.memo(f"sim.level_starts.{what}.{s!r}" + (f".{include!r}" if include else ""),
-                    lambda: LS.level_start_set(ctx.params, what, sigma=s, include=include))
+    return ctx.shared(f"sim.level_starts.{what}.{s!r}" + (f".{include!r}" if include else ""),
+                      at_sigma(ctx.params, s),
+                      lambda p: LS.level_start_set(p, what, sigma=s, include=include))
 
 
 def linear_starts(ctx):

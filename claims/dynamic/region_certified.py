@@ -11,7 +11,7 @@ from analysis.symbolic.lyapunov import hurwitz_minors
 from analysis.symbolic.model import exact
 from claims import Inapplicable, Status, Verdict, claim
 from claims._format import EMPTY, num, plain_list, start_set, union
-from claims.dynamic._sim_common import ROA_SIGMAS, level_starts
+from claims.dynamic._sim_common import ROA_SIGMAS, at_sigma, level_starts
 
 
 def sigmas(ctx) -> list[float]:
@@ -20,10 +20,10 @@ def sigmas(ctx) -> list[float]:
 
 
 def region(ctx, sigma=None, actuator_limit=None):
-    """certified_region(ctx.params, ...), memoised per run."""
+    """certified_region at sigma, computed once per process (Context.shared)."""
     s = ctx.params.controller.sigma if sigma is None else sigma
-    return ctx.memo(f"certify.region.{s!r}.{actuator_limit!r}",
-                    lambda: certified_region(ctx.params, sigma=s, actuator_limit=actuator_limit))
+    return ctx.shared(f"certify.region.{s!r}.{actuator_limit!r}", at_sigma(ctx.params, s),
+                      lambda p: certified_region(p, sigma=s, actuator_limit=actuator_limit))
 
 
 def simulated(ctx, sigma):
