@@ -44,11 +44,16 @@ def _path(arg: str) -> str | None:
 
 
 def records_for(arg: str, full: bool, progress=None):
-    from claims import Context, all_claims, run
+    """{claim id: record} on `arg`'s parameters, from the result cache where `reproduce all`,
+    an audit or an earlier compare left an entry for the same code and parameters."""
+    from claims import Context, all_claims
     from claims._registry import silent
+    from reproduce.cache import default_dir
+    from reproduce.evaluate import evaluate
     ctx = Context(load(_path(arg)), progress=progress or silent)
-    return {c.id: run(c, ctx, contain=True) for c in all_claims()
-            if full or c.module.startswith(CHEAP_PACKAGES)}
+    chosen = [c for c in all_claims() if full or c.module.startswith(CHEAP_PACKAGES)]
+    done = evaluate(chosen, (), ctx, contain=True, store_root=default_dir(), progress=progress)
+    return {r.id: r for r in done.records}
 
 
 def compare(a: str, b: str, full: bool = False, progress=None) -> str:
