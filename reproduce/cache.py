@@ -34,6 +34,7 @@ import json
 import os
 import stat
 import tempfile
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -70,6 +71,10 @@ def _entry_digest(key: str, value: Any) -> str:
     return _digest({"key": key, "value": value}, sort_keys=False)
 
 
+class CacheNotWritten(UserWarning):
+    """The result cache folder cannot be written: results are not remembered."""
+
+
 @dataclass
 class Counts:
     """What a run did with the cache: entries read, computed (absent), invalid (present
@@ -78,6 +83,7 @@ class Counts:
     misses: int = 0
     invalid: int = 0
     invalid_paths: list = field(default_factory=list)
+    unwritten: int = 0
 
 
 class Store:
@@ -86,6 +92,7 @@ class Store:
     check(value) -> bool says whether a verified value has the shape its reader needs."""
 
     def __init__(self, root: Path, namespace: str = "", check: Callable[[Any], bool] | None = None):
+        self.base = Path(root)
         self.root = Path(root) / namespace if namespace else Path(root)
         self.check = check or (lambda value: True)
         self.counts = Counts()
@@ -99,7 +106,7 @@ class Store:
         a link in its place is refused, never waited on."""
         try:
             fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_NOFOLLOW | getattr(os, "O_CLOEXEC", 0))
-        except FileNotFoundError:
+        except (FileNotFoundError, NotADirectoryError):   # absent, or the folder is not one
             return None
         except OSError as exc:
             raise ValueError(f"cannot open: {exc.strerror}") from None
@@ -147,18 +154,33 @@ class Store:
         sits at the entry's path (an invalid file, a FIFO, a link) is replaced; a
         directory there is left alone and the entry not written."""
         target = self.path(key)
-        target.parent.mkdir(parents=True, exist_ok=True)
-        if target.is_dir() and not target.is_symlink():
+        try:
+            target.parent.mkdir(parents=True, exist_ok=True)
+            if target.is_dir() and not target.is_symlink():
+                return
+            fd, tmp = tempfile.mkstemp(prefix=f".{key[:8]}-", suffix=".tmp", dir=target.parent)
+        except OSError as exc:
+            self._unwritable(exc)
             return
-        fd, tmp = tempfile.mkstemp(prefix=f".{key[:8]}-", suffix=".tmp", dir=target.parent)
         try:
             with os.fdopen(fd, "wb") as f:
                 f.write(_canonical({"key": key, "value": value,
                                     "sha256": _entry_digest(key, value)}, sort_keys=False))
             os.replace(tmp, target)
+        except OSError as exc:
+            Path(tmp).unlink(missing_ok=True)
+            self._unwritable(exc)
         except BaseException:
             Path(tmp).unlink(missing_ok=True)
             raise
+
+    def _unwritable(self, exc: OSError) -> None:
+        """A cache that cannot be written (read-only, full, not a folder) costs the next run
+        its time, never this run its answer: one warning, the result still returned."""
+        self.counts.unwritten += 1
+        warnings.warn(f"the result cache {self.base} cannot be written "
+                      f"({exc.strerror or exc}); results are computed but not remembered "
+                      f"(set REPRODUCE_CACHE_DIR to a folder that can be)", CacheNotWritten, stacklevel=3)
 
 
 # ---- the code a module reaches ---------------------------------------------------------
@@ -209,10 +231,7 @@ def _parsed(module: str):
             names = tuple(alias.name for alias in node.names)
             imports.append((base, names))
             exports.update({alias.asname or alias.name: base for alias in node.names})
-    try:
-        store.put(key, [imports, exports])
-    except OSError:
-        pass   # a read-only cache folder: parse again next time
+    store.put(key, [imports, exports])   # a cache that cannot be written: parsed again next time
     return imports, exports
 
 

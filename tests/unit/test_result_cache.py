@@ -166,3 +166,11 @@ def test_the_import_walk_read_from_the_cache_equals_a_fresh_parse(tmp_path, monk
     for f in (C._parsed, C.reached):
         f.cache_clear()
     assert walks[0] == walks[1] and any((tmp_path / "imports").rglob("*.json"))
+
+
+def test_a_cache_that_cannot_be_written_warns_and_the_result_still_comes(tmp_path):
+    (tmp_path / "file").write_text("not a folder")
+    store = C.Store(tmp_path / "file" / "cache", "claims")
+    with pytest.warns(C.CacheNotWritten, match="cannot be written"):
+        store.put(KEY, ROW)
+    assert store.get(KEY) is None and (store.counts.misses, store.counts.invalid, store.counts.unwritten) == (1, 0, 1)
