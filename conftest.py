@@ -15,11 +15,12 @@ def pytest_configure(config):
     if path is None:
         return
     from analysis.params import ParameterError, load
-    from reproduce.budget import refusal
     try:
         params = load(path)
     except ParameterError as exc:
         raise pytest.UsageError(f"--params: {exc}") from None
+    # after the file is read: the estimate imports the simulation (~3 s), a bad file needs none
+    from reproduce.budget import refusal
     why = None if config.getoption("--force") else refusal(params)
     if why:
         raise pytest.UsageError(f"--params: {why}")
