@@ -82,11 +82,36 @@ def quadratic_form_at_origin(cl: ClosedLoop, expr: sp.Expr) -> sp.Matrix:
     jac0 = cl.nf.jacobian.subs(at0)
     scale = sp.diag(*([cl.sigma ** i for i in range(cl.nf.r)] + [1] * cl.nf.n_eta))
     lin = (scale * jac0).inv()                      # dx / d(e_bar, eta) at 0
-    variables = list(xs) + list(cl.theta)
-    hess = sp.hessian(expr, variables).subs({**at0, **{t: 0 for t in cl.theta}}) / 2
+    hess = hessian_at_origin(expr, list(xs) + list(cl.theta)) / 2
     p = len(cl.theta)
     change = sp.diag(lin, sp.eye(p))
     return (change.T * hess * change).applyfunc(sp.expand)
+
+
+def quadratic_forms_41(cl: ClosedLoop, m22s) -> list[sp.Matrix]:
+    """quadratic_form_at_origin of gap_41(cl, m22) for each m22 in m22s, exactly: the gap is
+    affine in m22 (gap_41(m22) = gap_41(0) + m22 ||eta||^2), so the large Hessian of V' is
+    taken once and the eta term's added per m22."""
+    base = quadratic_form_at_origin(cl, gap_41(cl, 0))
+    if not cl.nf.n_eta:
+        return [base for _ in m22s]
+    eta_sq = quadratic_form_at_origin(cl, (cl.nf.eta.T * cl.nf.eta)[0])
+    return [(base + sp.sympify(m22) * eta_sq).applyfunc(sp.expand) for m22 in m22s]
+
+
+def hessian_at_origin(expr: sp.Expr, variables) -> sp.Matrix:
+    """The Hessian of expr at variables = 0, exactly. Entry (i, j) is differentiated on the
+    plane of v_i, v_j alone (the other variables set to 0 first): the derivatives in v_i,
+    v_j do not involve the others, and the restricted expression is far smaller than the
+    whole (a symbolic Hessian of the full gap, substituted afterwards, took seconds)."""
+    n = len(variables)
+    hess = sp.zeros(n, n)
+    for i in range(n):
+        for j in range(i, n):
+            vi, vj = variables[i], variables[j]
+            plane = expr.subs({v: 0 for v in variables if v not in (vi, vj)})
+            hess[i, j] = hess[j, i] = sp.diff(plane, vi, vj).subs({vi: 0, vj: 0})
+    return hess
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,7 @@ import sympy as sp
 from analysis.symbolic.lie import error_dynamics_residual
 from analysis.systems.sos import ldl_psd
 from analysis.systems.files import shipped_system
-from analysis.systems.check import (SLACK, bound_47, bound_49, closed_loop, gap_41, quadratic_form_at_origin,
+from analysis.systems.check import (SLACK, bound_47, bound_49, closed_loop, gap_41, quadratic_forms_41,
                                simulate, tracking_23b_search)
 from analysis.systems.constants import _r, general_constants, linearisation_unstable
 from analysis.symbolic.interval import DomainError
@@ -159,8 +159,7 @@ def m22_verdict(spec, pre=None) -> Verdict:
     nf, gc = pre or analysed(spec)
     cl = closed_loop(nf, gc)
     out = {}
-    for label, m22 in (("derived", gc.m22), ("printed", gc.m22_printed)):
-        q = quadratic_form_at_origin(cl, gap_41(cl, _r(m22)))
+    for label, q in zip(("derived", "printed"), quadratic_forms_41(cl, [_r(gc.m22), _r(gc.m22_printed)])):
         psd, _ = ldl_psd([[-sp.Rational(v) for v in q.row(i)] for i in range(q.rows)]) \
             if all(v.is_Rational for v in q) else (None, None)
         out[label] = (psd, q)
