@@ -5,7 +5,7 @@ Groups: the claims of one subject (`claims.<subject>`, e.g. every dynamic claim 
 the Monte Carlo of `dynamic/_sim_common.py` through `Context.memo`) run in one worker with
 one Context; modules in SEPARATE, whose memos no other module reads, are groups of their
 own so the two cores stay busy. A figure goes to the group of the first claims subject its
-module imports (it reads the same memos). The workers are spawned (numba's threads and
+module imports itself (it reads the same memos). The workers are spawned (numba's threads and
 fork do not mix) and each runs numba on cores // workers threads.
 
 The records do not depend on the grouping: every memo is a pure function of the
@@ -38,14 +38,29 @@ def group_of_claim(c) -> str:
 
 
 def group_of_figure(fig) -> str:
-    """The first claims subject the figure's module imports (see the module docstring)."""
-    module = fig_module(fig)
-    for name in sorted(C.reached(module)):
+    """The first claims subject the figure's module imports itself (see the module docstring)."""
+    direct = claims_imported(fig_module(fig))
+    for name in direct:
         if name in SEPARATE:
             return name
-    subjects = [n.split(".")[1] for n in sorted(C.reached(module))
-                if n.startswith("claims.") and n.count(".") >= 2 and not n.split(".")[1].startswith("_")]
+    subjects = [n.split(".")[1] for n in direct
+                if n.count(".") >= 2 and not n.split(".")[1].startswith("_")]
     return subjects[0] if subjects else "figures"
+
+
+def claims_imported(module: str) -> list[str]:
+    """The claims modules whose names `module` imports at its top level, in import order:
+    where its figures' memos are computed. Not the transitive closure: a practice claim's
+    use of one dynamic memo had put every practice figure in the dynamic group, which then
+    recomputed the practice group's baseline table and sweeps."""
+    import importlib
+    import types
+    names = []
+    for value in vars(importlib.import_module(module)).values():
+        name = value.__name__ if isinstance(value, types.ModuleType) else getattr(value, "__module__", None)
+        if isinstance(name, str) and name.startswith("claims.") and name not in names:
+            names.append(name)
+    return names
 
 
 def fig_module(fig) -> str:
