@@ -133,12 +133,19 @@ def simulate(b: Batch, law: Callable, progress=None, noise=None) -> BaselineRun:
     draws = (noise_draws(b) if noise is None else noise) if noisy else None
     noise = np.zeros((n, 3))
     # the disturbance at every stage time, evaluated once: t_n, t_n + h/2 (columns 2n, 2n+1)
-    theta = b.disturbance(b.t0 + 0.5 * h * np.arange(2 * b.nsteps + 1))
+    # (stored one row per stage time: a contiguous row per use, not a strided column)
+    theta = np.ascontiguousarray(b.disturbance(b.t0 + 0.5 * h * np.arange(2 * b.nsteps + 1)).T)
+    amp, freq = b.ref[:, 0], b.ref[:, 1]
 
     def rhs(t, y, u, col):
-        d = theta[:, col]
-        return np.stack([-cp * np.sin(y[:, 1]), y[:, 2],
-                         y[:, 2] / ap + np.sin(y[:, 1]) / bp + kp * u + d], axis=1)
+        # the same operations in the same order as one np.stack of the three rows, without
+        # its per-call overhead (the loop runs once per step and stage in Python)
+        out = np.empty_like(y)
+        s2 = np.sin(y[:, 1])
+        out[:, 0] = -cp * s2
+        out[:, 1] = y[:, 2]
+        out[:, 2] = y[:, 2] / ap + s2 / bp + kp * u + theta[col]
+        return out
 
     steps = range(b.nsteps + 1)
     for step in (steps if progress is None else progress(steps, "baseline run")):
@@ -152,7 +159,7 @@ def simulate(b: Batch, law: Callable, progress=None, noise=None) -> BaselineRun:
         if rate is not None:
             delta = ua if delta is None else delta + np.clip(ua - delta, -rate, rate)
             ua = delta
-        e1 = np.abs(x[:, 0] - b.ref[:, 0] * np.sin(b.ref[:, 1] * t))
+        e1 = np.abs(x[:, 0] - amp * np.sin(freq * t))
         out["x2"] = np.where(alive, np.maximum(out["x2"], np.abs(x[:, 1])), out["x2"])
         out["u"] = np.where(alive, np.maximum(out["u"], np.abs(hold)), out["u"])
         out["ua"] = np.where(alive, np.maximum(out["ua"], np.abs(ua)), out["ua"])
@@ -179,7 +186,7 @@ def simulate(b: Batch, law: Callable, progress=None, noise=None) -> BaselineRun:
         y4 = x + h * k3
         k4 = rhs(t + h, y4, control(t + h, y4), 2 * step + 2)
         new = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        bad = ~np.all(np.isfinite(new), axis=1) | (np.abs(new).max(axis=1) > DIVERGED)
+        bad = ~(np.abs(new).max(axis=1) <= DIVERGED)   # beyond DIVERGED, infinite or NaN
         alive &= ~bad
         x = np.where(alive[:, None], new, x)
     rms = np.sqrt(out["sq"] / max(tail_n, 1))
