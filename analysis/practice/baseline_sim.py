@@ -24,7 +24,7 @@ import numpy as np
 from numba import njit
 
 from analysis.simulation._kernel import gaussian3
-from analysis.simulation.core import Batch
+from analysis.simulation.core import Batch, noise_keys
 
 # A state beyond this is a divergence (the plant itself never leaves a bounded set under
 # a stabilising law; 1e6 m or rad is far past every scenario's scale).
@@ -90,11 +90,11 @@ def law_21(b: Batch) -> Callable:
 
 
 @njit(cache=True)
-def _normals(seed, rows, count):
-    out = np.empty((rows, count, 3))
-    for i in range(rows):
+def _normals(keys, count):
+    out = np.empty((keys.shape[0], count, 3))
+    for i in range(keys.shape[0]):
         for k in range(count):
-            out[i, k, 0], out[i, k, 1], out[i, k, 2] = gaussian3(seed, i, k)
+            out[i, k, 0], out[i, k, 1], out[i, k, 2] = gaussian3(keys[i], k)
     return out
 
 
@@ -104,7 +104,7 @@ def noise_draws(b: Batch) -> np.ndarray:
     msamp = int(b.sample_steps[0])
     count = b.nsteps + 1 if msamp == 0 else b.nsteps // msamp + 1
     std = np.zeros((b.size, 3)) if b.noise_std is None else np.asarray(b.noise_std, float)
-    return _normals(np.uint64(b.noise_seed), b.size, count) * std[:, None, :]
+    return _normals(noise_keys(b), count) * std[:, None, :]
 
 
 def simulate(b: Batch, law: Callable, progress=None, noise=None) -> BaselineRun:

@@ -94,12 +94,33 @@ def _uniform(h):
 
 
 @njit(cache=True)
-def gaussian3(seed, traj, sample):
-    """Three standard normals, a pure function of (seed, trajectory, sample index):
+def start_keys(seed, bits):
+    """(B,) uint64: each trajectory's noise key, splitmix64 chained over the seed and the
+    bit patterns `bits` (B, 3) uint64 of its start x0 (core.noise_keys): a pure function of
+    (seed, start), so the same start draws the same noise whatever batch, row or call it is
+    in (a key of the row would tie a start's noise to its place in the batch)."""
+    out = np.empty(bits.shape[0], dtype=np.uint64)
+    base = _splitmix(np.uint64(seed) ^ _GOLDEN)
+    for i in range(bits.shape[0]):
+        key = base
+        for j in range(bits.shape[1]):
+            key = _splitmix(key + bits[i, j])
+        out[i] = key
+    return out
+
+
+def noise_keys_of(seed, x0) -> np.ndarray:
+    """start_keys of the starts x0 (B, 3), -0.0 read as 0.0 (the same start)."""
+    bits = np.ascontiguousarray(np.asarray(x0, dtype=np.float64) + 0.0).view(np.uint64)
+    return start_keys(np.uint64(seed), bits)
+
+
+@njit(cache=True)
+def gaussian3(key, sample):
+    """Three standard normals, a pure function of (trajectory key, sample index):
     counter-based (splitmix64 of the counters, then Box-Muller), so a draw does not
     depend on the order in which trajectories or samples are computed."""
-    key = _splitmix(_splitmix(_splitmix(np.uint64(seed) ^ _GOLDEN) + np.uint64(traj))
-                    + np.uint64(sample))
+    key = _splitmix(np.uint64(key) + np.uint64(sample))
     u1 = _uniform(_splitmix(key + _GOLDEN))
     u2 = _uniform(_splitmix(key + np.uint64(2) * _GOLDEN))
     u3 = _uniform(_splitmix(key + np.uint64(3) * _GOLDEN))
@@ -197,7 +218,7 @@ def integrate(x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_val, pc_wid
     de)); switch_radius (B,) (< 0: never); env (B,J,4) = (a, b, c, f) of |e1(t)| <=
     a exp(-b t) + c sup_{s<=t} |theta(s)| + f; lyap (B,R,N_LY) the readings of (41), (46),
     (55) (rows LY_*), checked every mon_every steps; opts None or (plant (B,4), act (B,3)
-    = (limit, rate, initial), sample_every (B,), noise_std (B,3), noise_seed uint64) (see
+    = (limit, rate, initial), sample_every (B,), noise_std (B,3), noise keys (B,) uint64) (see
     `core`); tab_a (S,S), tab_b (S,), tab_c (S,): an explicit Runge-Kutta tableau (c_0 =
     0, at most MAX_STAGES stages); t0: the start time (monitors, integrals, envelopes and
     control samples count from t0); tol: the state tolerance granted to (46) and (55).
@@ -304,10 +325,10 @@ def _chunk(first, used, x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_v
     for l in range(L):
         amp[l] = ref[row[l], 0]
     # practical options (pruned when opts is None)
-    noise_seed = np.uint64(0)
+    noise_keys = np.zeros(1, dtype=np.uint64)
     noise_on = False
     if opts is not None:
-        plant, act, sample_every, noise_std, noise_seed = opts
+        plant, act, sample_every, noise_std, noise_keys = opts
         for l in range(L):
             b = row[l]
             W[CP + l], W[IAP + l] = plant[b, 0], 1.0 / plant[b, 1]
@@ -389,7 +410,7 @@ def _chunk(first, used, x0, model, ctrl, ref, sin_amp, sin_freq, sin_phase, pc_v
                 for l in range(L):
                     if W[ISSAMPLE + l] != 0.0 and W[ALIVE + l] != 0.0:
                         k_n = n if W[MSAMP + l] == 0.0 else int(W[KSAMP + l])
-                        g_a, g_b, g_c = gaussian3(noise_seed, row[l], k_n)
+                        g_a, g_b, g_c = gaussian3(noise_keys[row[l]], k_n)
                         W[NZ0 + l] = W[NSTD0 + l] * g_a
                         W[NZ1 + l] = W[NSTD1 + l] * g_b
                         W[NZ2 + l] = W[NSTD2 + l] * g_c

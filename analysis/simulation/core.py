@@ -37,8 +37,10 @@ each None = off, and off leaves every output bit for bit as without it):
 - `noise_std` (B, 3) or (3,): white Gaussian noise on (x1, x2, x3) added to the state the
   controller sees, drawn once per control sample (once per integration step without
   `sample_period`, held over the step's stages), from a counter-based generator of
-  (`noise_seed`, trajectory row, sample index) (`measurement_noise` returns the draws),
-  so results do not depend on thread scheduling. The switch rule of (56) reads the
+  (`noise_seed`, the trajectory's start x0, sample index) (`noise_keys`; `measurement_noise`
+  returns the draws), so results depend neither on thread scheduling nor on where a start
+  sits in its batch: the same start draws the same noise in any batch (rows with the same
+  start in one batch draw the same noise too: common random numbers). The switch rule of (56) reads the
   measured e_bar; the monitors read the true state.
 `Trajectories.u_applied` is the applied angle beside the command `u`; monitors
 `max_abs_u_applied`, `rms_u` (RMS of the applied angle over the step ends t >= t_tail)
@@ -339,13 +341,19 @@ def _actuator(b: Batch) -> np.ndarray:
 
 def _options(b: Batch):
     """The kernel's `opts`: None when every practical option is off (the kernel's plain
-    specialisation), else (plant, actuator, steps per sample, noise std, noise seed)."""
+    specialisation), else (plant, actuator, steps per sample, noise std, noise keys)."""
     if all(getattr(b, f) is None for f in PRACTICE):
         return None
     c = np.ascontiguousarray
     noise = np.zeros((b.size, 3)) if b.noise_std is None else b.noise_std
     return (c(b.true_plant, float), c(_actuator(b)), c(b.sample_steps), c(noise, float),
-            np.uint64(b.noise_seed))
+            noise_keys(b))
+
+
+def noise_keys(b: Batch) -> np.ndarray:
+    """(B,) uint64: each trajectory's measurement-noise key, from (noise_seed, its start
+    x0) alone (-0.0 read as 0.0), so a start gets the same noise in any batch layout."""
+    return K.noise_keys_of(b.noise_seed, b.x0)
 
 
 def _table(b: Batch):
@@ -458,5 +466,6 @@ def warmup(notify=None, every: bool = True) -> bool:
         warnings.simplefilter("ignore", KernelCompiling)
         for extra in extras[:len(kinds)]:
             simulate(batch(p, t_final=0.02, **extra))
-    K.gaussian3(np.uint64(0), 0, 0)
+    K.gaussian3(np.uint64(0), 0)
+    K.start_keys(np.uint64(0), np.zeros((1, 3), np.uint64))
     return due

@@ -25,11 +25,11 @@ from analysis.simulation import _kernel as K
 def measurement_noise(b: Batch, samples) -> np.ndarray:  # noqa: F821
     """The noise the kernel adds to (x1, x2, x3) at control samples `samples` (ints),
     shape (B, len(samples), 3): noise_std times the counter-based normals of
-    (noise_seed, trajectory row, sample index)."""
+    (noise_seed, trajectory start, sample index)."""
     samples = np.asarray(samples, dtype=np.int64)
     std = np.zeros((b.size, 3)) if b.noise_std is None else np.asarray(b.noise_std, float)
-    g = np.array([[K.gaussian3(np.uint64(b.noise_seed), i, int(k)) for k in samples]
-                  for i in range(b.size)]).reshape(b.size, len(samples), 3)
+    g = np.array([[K.gaussian3(key, int(k)) for k in samples]
+                  for key in K.noise_keys_of(b.noise_seed, b.x0)]).reshape(b.size, len(samples), 3)
     return g * std[:, None, :]
 
 

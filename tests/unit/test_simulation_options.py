@@ -138,6 +138,28 @@ def test_noise_seed_changes_the_run():
     assert np.abs(a.x - b.x).max() > 1e-6
 
 
+NOISY = dict(noise_std=[1e-3, 1e-3, 1e-2], noise_seed=3, sample_period=0.05)
+
+
+@pytest.mark.parametrize("layout", ["reversed", "other-rows", "alone", "second-chunk"])
+def test_a_start_draws_the_same_noise_in_any_batch_layout(layout):
+    # the noise is keyed by the start, not by its row: the third start (in row 2 of X0)
+    # has the same trajectory reversed, beside other starts, alone, and in the kernel's
+    # second chunk of lanes (row 66)
+    other = np.column_stack([np.linspace(-0.3, 0.3, 70), np.zeros(70), np.zeros(70)])
+    x0 = {"reversed": X0[::-1], "other-rows": np.vstack([other[:2], X0[2:], other[2:4]]),
+          "alone": X0[2:], "second-chunk": np.vstack([other[:66], X0[2:], other[66:]])}[layout]
+    row = {"reversed": 0, "other-rows": 2, "alone": 0, "second-chunk": 66}[layout]
+    first = S.simulate(S.batch(P, x0=X0, t_final=T, **NOISY))
+    again = S.simulate(S.batch(P, x0=x0, t_final=T, **NOISY))
+    assert np.array_equal(again.x[row], first.x[2]) and np.array_equal(again.u[row], first.u[2])
+
+
+def test_the_noise_differs_between_starts():
+    g = S.measurement_noise(S.batch(P, x0=X0, t_final=T, **NOISY), np.arange(10))
+    assert np.abs(g[0] - g[1]).min() > 0 and np.abs(g[1] - g[2]).min() > 0
+
+
 def test_sampled_command_sees_the_measured_state():
     b = S.batch(P, x0=X0, t_final=1.0, sample_period=0.05, noise_std=[1e-3, 1e-3, 1e-2],
                 noise_seed=11)
