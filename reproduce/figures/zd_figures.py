@@ -25,18 +25,25 @@ X0_DEPTH = 0.01   # initial output error; the other states start at 0 (chosen, i
 def draw(ctx, panels) -> Figure:
     fig, axes = panels.figure(len(SYSTEMS), size=(9, 3.6))
     for ax, name in zip(axes, SYSTEMS):
-        spec = ctx.memo(f"zd.spec.{name}", lambda name=name: shipped_system(name))
-        nf, gc = ctx.memo(f"zd.analysed.{name}", lambda spec=spec: analysed(spec))
-        cl = closed_loop(nf, gc)
-        bound = np.array([float(b) for b in spec.theta_bound])
-        x0 = np.zeros(spec.system.n)
-        x0[0] = X0_DEPTH
-        tr = simulate(cl, x0, lambda t: bound * np.sin(t), 10.0)
-        ax.semilogy(tr.t, np.maximum(np.abs(tr.e1), 1e-12), label="|e1|")
-        ax.semilogy(tr.t, bound_47(cl, tr, float(np.sqrt(bound @ bound))), "--", label="(47)")
-        ax.set_title(f"{name}: N2 = {float(gc.n2):.3g}", loc="right")
+        t, e1, b47, n2 = ctx.memo(f"zd.fig_bound47.{name}", lambda name=name: _run(ctx, name))
+        ax.semilogy(t, np.maximum(np.abs(e1), 1e-12), label="|e1|")
+        ax.semilogy(t, b47, "--", label="(47)")
+        ax.set_title(f"{name}: N2 = {n2:.3g}", loc="right")
         ax.set_xlabel("t [s]")
         ax.set_ylabel("|e1| and bound (47) (log scale)")
         ax.legend(loc="best")
     letter(axes)
     return fig
+
+
+def _run(ctx, name):
+    """(t, e1, (47)'s bound, N2) of the figure's run of system `name`: once per build (the
+    wide and the narrow rendering draw the same run)."""
+    spec = ctx.memo(f"zd.spec.{name}", lambda: shipped_system(name))
+    nf, gc = ctx.memo(f"zd.analysed.{name}", lambda: analysed(spec))
+    cl = closed_loop(nf, gc)
+    bound = np.array([float(b) for b in spec.theta_bound])
+    x0 = np.zeros(spec.system.n)
+    x0[0] = X0_DEPTH
+    tr = simulate(cl, x0, lambda t: bound * np.sin(t), 10.0)
+    return tr.t, tr.e1, bound_47(cl, tr, float(np.sqrt(bound @ bound))), float(gc.n2)
