@@ -24,7 +24,7 @@ import numpy as np
 from numba import njit
 
 from analysis.simulation._kernel import gaussian3
-from analysis.simulation.core import Batch
+from analysis.simulation.core import Batch, noise_keys
 
 # A state beyond this is a divergence (the plant itself never leaves a bounded set under
 # a stabilising law; 1e6 m or rad is far past every scenario's scale).
@@ -90,11 +90,11 @@ def law_21(b: Batch) -> Callable:
 
 
 @njit(cache=True)
-def _normals(seed, rows, count):
-    out = np.empty((rows, count, 3))
-    for i in range(rows):
+def _normals(keys, count):
+    out = np.empty((keys.shape[0], count, 3))
+    for i in range(keys.shape[0]):
         for k in range(count):
-            out[i, k, 0], out[i, k, 1], out[i, k, 2] = gaussian3(seed, i, k)
+            out[i, k, 0], out[i, k, 1], out[i, k, 2] = gaussian3(keys[i], k)
     return out
 
 
@@ -104,7 +104,7 @@ def noise_draws(b: Batch) -> np.ndarray:
     msamp = int(b.sample_steps[0])
     count = b.nsteps + 1 if msamp == 0 else b.nsteps // msamp + 1
     std = np.zeros((b.size, 3)) if b.noise_std is None else np.asarray(b.noise_std, float)
-    return _normals(np.uint64(b.noise_seed), b.size, count) * std[:, None, :]
+    return _normals(noise_keys(b), count) * std[:, None, :]
 
 
 def simulate(b: Batch, law: Callable, progress=None, noise=None) -> BaselineRun:
@@ -133,12 +133,19 @@ def simulate(b: Batch, law: Callable, progress=None, noise=None) -> BaselineRun:
     draws = (noise_draws(b) if noise is None else noise) if noisy else None
     noise = np.zeros((n, 3))
     # the disturbance at every stage time, evaluated once: t_n, t_n + h/2 (columns 2n, 2n+1)
-    theta = b.disturbance(b.t0 + 0.5 * h * np.arange(2 * b.nsteps + 1))
+    # (stored one row per stage time: a contiguous row per use, not a strided column)
+    theta = np.ascontiguousarray(b.disturbance(b.t0 + 0.5 * h * np.arange(2 * b.nsteps + 1)).T)
+    amp, freq = b.ref[:, 0], b.ref[:, 1]
 
     def rhs(t, y, u, col):
-        d = theta[:, col]
-        return np.stack([-cp * np.sin(y[:, 1]), y[:, 2],
-                         y[:, 2] / ap + np.sin(y[:, 1]) / bp + kp * u + d], axis=1)
+        # the same operations in the same order as one np.stack of the three rows, without
+        # its per-call overhead (the loop runs once per step and stage in Python)
+        out = np.empty_like(y)
+        s2 = np.sin(y[:, 1])
+        out[:, 0] = -cp * s2
+        out[:, 1] = y[:, 2]
+        out[:, 2] = y[:, 2] / ap + s2 / bp + kp * u + theta[col]
+        return out
 
     steps = range(b.nsteps + 1)
     for step in (steps if progress is None else progress(steps, "baseline run")):
@@ -152,7 +159,7 @@ def simulate(b: Batch, law: Callable, progress=None, noise=None) -> BaselineRun:
         if rate is not None:
             delta = ua if delta is None else delta + np.clip(ua - delta, -rate, rate)
             ua = delta
-        e1 = np.abs(x[:, 0] - b.ref[:, 0] * np.sin(b.ref[:, 1] * t))
+        e1 = np.abs(x[:, 0] - amp * np.sin(freq * t))
         out["x2"] = np.where(alive, np.maximum(out["x2"], np.abs(x[:, 1])), out["x2"])
         out["u"] = np.where(alive, np.maximum(out["u"], np.abs(hold)), out["u"])
         out["ua"] = np.where(alive, np.maximum(out["ua"], np.abs(ua)), out["ua"])
@@ -179,7 +186,7 @@ def simulate(b: Batch, law: Callable, progress=None, noise=None) -> BaselineRun:
         y4 = x + h * k3
         k4 = rhs(t + h, y4, control(t + h, y4), 2 * step + 2)
         new = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        bad = ~np.all(np.isfinite(new), axis=1) | (np.abs(new).max(axis=1) > DIVERGED)
+        bad = ~(np.abs(new).max(axis=1) <= DIVERGED)   # beyond DIVERGED, infinite or NaN
         alive &= ~bad
         x = np.where(alive[:, None], new, x)
     rms = np.sqrt(out["sq"] / max(tail_n, 1))
