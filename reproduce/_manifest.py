@@ -122,6 +122,16 @@ def _manifest(folder: Path, kind: Kind) -> dict[str, list] | None | str:
     return files
 
 
+def recorded(folder: Path, kind: Kind = REPORT) -> dict[str, list] | None:
+    """The files `folder`'s manifest lists, {relative path: [size, sha256]} as `listing`
+    gives them, or None without a manifest of that form (none, the first pass's marker, or
+    files pending); whether the folder still matches it: `foreign`."""
+    files = _manifest(Path(folder), kind)
+    if not isinstance(files, dict) or any(e is PENDING for e in files.values()):
+        return None
+    return files
+
+
 def is_report(folder: Path, kind: Kind = REPORT) -> bool:
     """Whether `folder` holds a manifest of this suite (whether it verifies: `foreign`)."""
     return _manifest(Path(folder), kind) is not None

@@ -12,9 +12,9 @@ sources alone (no claim, figure or numerical library is imported to compute it):
 - for a build, its provenance (the source commit, whether the source is modified, the
   lock file), which the report prints.
 
-A build's entry holds the listing (size and sha256 of every file) of the folder it wrote;
-the folder is up to date when its files are exactly that listing (the check reads every
-file), so an edited, added or removed file rebuilds. An audit's entry holds its text and
+A build's entry holds the files its folder's manifest lists (size and sha256 of each);
+the folder is up to date when its manifest lists the same and the folder is exactly its
+manifest (the check reads every file once), so an edited, added or removed file rebuilds. An audit's entry holds its text and
 exit code. Entries live in the result cache (`reproduce.cache.Store`: verified on read).
 """
 from __future__ import annotations
@@ -24,7 +24,7 @@ import functools
 from pathlib import Path
 
 from reproduce import cache as C
-from reproduce._manifest import REPORT, foreign, listing
+from reproduce._manifest import REPORT, foreign, recorded
 from reproduce.paths import ROOT
 
 SCHEMA = 1   # bump when an entry's layout or a key's ingredients change
@@ -71,16 +71,19 @@ def _audit_shape(value) -> bool:
 
 def built(out: Path, key: str, root: Path) -> dict | None:
     """The entry of the build `out` holds when it holds exactly the files that build wrote
-    under `key` (its manifest verifying, every file's size and sha256 as listed), else None."""
+    under `key`: its manifest lists them, and the folder is exactly its manifest (`foreign`
+    reads every file's size and sha256), else None."""
     entry = C.Store(root, "builds", _build_shape).get(key)
-    if entry is None or not Path(out).is_dir() or foreign(out, REPORT) is not None:
+    if entry is None or recorded(out, REPORT) != entry["files"] or foreign(out, REPORT) is not None:
         return None
-    return entry if listing(Path(out), REPORT) == entry["files"] else None
+    return entry
 
 
 def remember_build(out: Path, key: str, root: Path, line: str, readme: str | None) -> None:
-    C.Store(root, "builds", _build_shape).put(
-        key, {"files": listing(Path(out), REPORT), "line": line, "readme": readme})
+    """Remember the build just written to `out`: the files its manifest lists."""
+    files = recorded(out, REPORT)
+    if files is not None:
+        C.Store(root, "builds", _build_shape).put(key, {"files": files, "line": line, "readme": readme})
 
 
 def audited(key: str, root: Path) -> dict | None:
