@@ -114,6 +114,12 @@ class Record:
         return "not_applicable" in self.evidence
 
     @property
+    def contained(self) -> bool:
+        """The check raised and `run(contain=True)` turned the exception into this record
+        (evidence["error"]): an answer that may not recur, so no cache remembers it."""
+        return "error" in self.evidence
+
+    @property
     def vacuous(self) -> bool:
         """The claim holds only because it promises nothing (reason in evidence["vacuous"])."""
         return "vacuous" in self.evidence

@@ -35,7 +35,7 @@ class Build:
     def contained(self) -> bool:
         """Whether a claim's exception was contained into its record (an error that may
         not recur: such a build is not remembered as up to date)."""
-        return any("error" in r.evidence for r in self.records)
+        return any(r.contained for r in self.records)
 
 
 def _seeds(records, params) -> dict:

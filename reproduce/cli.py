@@ -197,7 +197,7 @@ def _audit(args) -> int:
 
     def error(exc):
         answer = _error(exc)
-        return None if answer is None else " ".join(answer[1].split())
+        return None if answer is None else _one_line(answer[1])
 
     watch(Path(path), lambda: _audit_once(path, args)[0], error)
     return 0
@@ -315,6 +315,14 @@ _BAD_INPUT = (("analysis._checks", "ParameterError"), ("analysis.systems.files",
 MAX_MESSAGE = 400   # characters of one error line (every quote in it is capped at 80)
 
 
+def _one_line(message: str) -> str:
+    """An error message as the one line the CLI prints: whitespace folded, at most MAX_MESSAGE."""
+    line = " ".join(message.split())
+    if len(line) > MAX_MESSAGE:
+        line = line[:MAX_MESSAGE - 25] + f"... ({len(line)} chars)"
+    return line
+
+
 def _is(exc: BaseException, names) -> bool:
     return any(isinstance(exc, getattr(sys.modules[m], n)) for m, n in names if m in sys.modules)
 
@@ -357,9 +365,7 @@ def main(argv: list[str] | None = None) -> int:
         if answer is None:
             raise
         code, message = answer
-        line = " ".join(message.split())
-        if len(line) > MAX_MESSAGE:
-            line = line[:MAX_MESSAGE - 25] + f"... ({len(line)} chars)"
+        line = _one_line(message)
         print(f"reproduce: error: {line}", file=sys.stderr)
         return code
     finally:

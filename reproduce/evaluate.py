@@ -108,7 +108,7 @@ def _cacheable(record: Record) -> bool:
     solver crash may not recur), and its JSON form reads back equal (a tuple or a
     non-string key in its evidence would come back as a list or a string and could
     render differently, so such a record is recomputed instead)."""
-    if "error" in record.evidence:
+    if record.contained:
         return False
     try:
         back = record_from_json(json.loads(json.dumps(record.to_json(), allow_nan=False)))

@@ -315,4 +315,4 @@ def audit(params_path: str | None, simulate: bool = False, as_json: bool = False
     params, records, ctx = audit_records(params_path, simulate, progress)
     summary = design_summary(records, params, fig5_demand(ctx))
     text = json.dumps(summary.to_json(), indent=2, allow_nan=False) if as_json else summary.to_text()
-    return text, 0 if summary.applies else 1, not any("error" in r.evidence for r in records)
+    return text, 0 if summary.applies else 1, not any(r.contained for r in records)

@@ -72,7 +72,7 @@ def _check(overrides, hurwitz):
     problems = []
     for cid, rec in records.items():
         text = f"{rec.statement} | {rec.finding}"
-        if "error" in rec.evidence:
+        if rec.contained:
             problems.append(f"{cid}: Python error: {rec.finding}")
         json.dumps(rec.to_json(), allow_nan=False)       # raises on NaN / inf
         if _NON_FINITE.search(text):
