@@ -27,8 +27,8 @@ from dataclasses import dataclass
 import cvxpy as cp
 import numpy as np
 
+from analysis.certify._resolve import Resolver
 from analysis.certify.problem import RegionProblem
-from analysis.systems.sos import solve
 
 # Strict margin of the LMI: M(Q) <= -MARGIN * I. The optimum makes the LMI singular;
 # the margin keeps it strictly negative so that rounding P to 12 significant digits
@@ -64,13 +64,14 @@ def _floats(problem: RegionProblem):
 @dataclass(frozen=True)
 class _Program:
     """The SDP of `solve_sdp` with the multiplier as a cvxpy Parameter: built and
-    canonicalised once, then re-solved per multiplier (cvxpy's DPP path skips the
-    canonicalisation, which costs more than clarabel's solve at this size)."""
+    canonicalised once, then re-solved per multiplier (`Resolver`: cvxpy's per-solve data
+    path costs more than clarabel's solve at this size; the numbers are cvxpy's own)."""
     problem: cp.Problem
     Q: cp.Variable
     lo: cp.Variable
     hi: cp.Variable
     multiplier: cp.Parameter
+    resolve: Resolver
 
 
 def _program(problem: RegionProblem, linear_budget: float | None = None,
@@ -98,7 +99,8 @@ def _program(problem: RegionProblem, linear_budget: float | None = None,
     if linear_budget is not None:
         n = np.array([float(v) for v in problem.gains])
         cons.append(cp.quad_form(n, Q) <= linear_budget**2 * (1 - BACKOFF))
-    return _Program(cp.Problem(cp.Maximize(hi - lo), cons), Q, lo, hi, lam)
+    sdp = cp.Problem(cp.Maximize(hi - lo), cons)
+    return _Program(sdp, Q, lo, hi, lam, Resolver(sdp))
 
 
 def segment_inside(Q, lo, hi, offset) -> list:
@@ -118,7 +120,7 @@ def _solve(program: _Program, multiplier: float) -> SdpPoint:
         # "solution may be inaccurate" is cvxpy's word for status optimal_inaccurate,
         # which is rejected below; the warning itself adds nothing
         warnings.simplefilter("ignore", UserWarning)
-        out = solve(program.problem)
+        out = program.resolve()
     Q, lo, hi = program.Q, program.lo, program.hi
     if out.status != "optimal" or Q.value is None:
         return SdpPoint(multiplier, out.status, -math.inf, None, None)

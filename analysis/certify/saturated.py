@@ -52,6 +52,7 @@ import cvxpy as cp
 import numpy as np
 import sympy as sp
 
+from analysis.certify._resolve import Resolver
 from analysis.certify.lmi import segment_inside
 from analysis.certify.problem import sqrt_lower
 from analysis.certify.region import _inward, level_start_interval, rational
@@ -61,7 +62,6 @@ from analysis.certify.saturated_verify import (SaturatedProblem, SaturatedVerifi
 from analysis.certify.verify import Matrix, inverse
 from analysis.params import Params
 from analysis.symbolic.lyapunov import hurwitz_minors
-from analysis.systems.sos import solve
 
 # Budgets the SDP is solved for (chosen): the pitch [deg] and pitch rate [rad/s] the set
 # may reach; the exact check recomputes every bound from the certificate, so a budget only
@@ -166,6 +166,7 @@ class _Sdp:
         cons += segment_inside(Q, lo, hi, offset)
         self.lo, self.hi = lo, hi
         self.problem = cp.Problem(cp.Maximize(hi - lo), cons)
+        self.resolve = Resolver(self.problem)
 
     def __call__(self, lam: float, budget, margin: float = MARGIN):
         """(width, Q, Y, S) at multiplier lam for budget (slab^2, e3, bounds), or None."""
@@ -178,7 +179,7 @@ class _Sdp:
         self.s2.value, self.e3.value = s2 * (1 - BACKOFF), e3b**2 * (1 - BACKOFF)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
-            out = solve(self.problem)
+            out = self.resolve()
         if out.status != "optimal" or self.Q.value is None:
             return None
         Qv = 0.5 * (self.Q.value + self.Q.value.T)

@@ -42,6 +42,7 @@ from fractions import Fraction
 import cvxpy as cp
 import numpy as np
 
+from analysis.certify._resolve import Resolver
 from analysis.certify.lmi import segment_inside
 from analysis.certify.region import _inward, level_start_interval, rational
 from analysis.certify.saturated import LevelCertificate
@@ -49,7 +50,6 @@ from analysis.certify.saturated_linear_verify import (LinearProblem, LinearVerif
                                                       hurwitz, linear_problem, verify_linear)
 from analysis.certify.verify import Matrix, inverse
 from analysis.params import Params
-from analysis.systems.sos import solve
 
 # Budgets (chosen): the pitch [deg] the set may reach; wider gives a larger set but a larger
 # nonlinear term eta. The exact check recomputes every bound from P, so a budget only steers.
@@ -157,6 +157,7 @@ class _Sdp:
         cons += segment_inside(Q, lo, hi, offset)
         self.lo, self.hi = lo, hi
         self.problem = cp.Problem(cp.Maximize(hi - lo), cons)
+        self.resolve = Resolver(self.problem)
 
     def __call__(self, lam: float, e2: float, eta: float, margin: float = MARGIN):
         """(width, Q, Y, S, mu) at multiplier lam and |x~2| budget e2 [rad], or None."""
@@ -164,7 +165,7 @@ class _Sdp:
         self.e2.value, self.eta2.value = e2**2 * (1 - BACKOFF), eta**2
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
-            out = solve(self.problem)
+            out = self.resolve()
         if out.status != "optimal" or self.Q.value is None:
             return None
         Qv = 0.5 * (self.Q.value + self.Q.value.T)
