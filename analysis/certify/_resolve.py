@@ -19,9 +19,15 @@ How, and why the answers are bit for bit those of `problem.solve`:
    scipy slices. That split is compared, bitwise, with cvxpy's own data at the first
    solve: if it ever differs (another cvxpy), every solve goes through `problem.solve`;
 3. clarabel is called through the chain (`SolvingChain.solve_via_data`, the public
-   entry `problem.solve` uses, with its solver cache and options), and the result is
-   mapped back with `problem.unpack_results`, given only the primal part of the solution,
-   so the variables' values and the status (and its errors) are cvxpy's own.
+   entry `problem.solve` uses, with its options), and the result is mapped back with
+   `problem.unpack_results`, given only the primal part of the solution, so the variables'
+   values and the status (and its errors) are cvxpy's own.
+
+Every solve builds a new clarabel solver (warm_start off): an answer never depends on
+which values were solved before. `problem.solve` would offer clarabel its previous solver
+to update, which keeps the first data's equilibration; clarabel refuses that for these
+programs (their PSD cones are chordally decomposed), so it builds a new one too and the
+numbers are the same.
 
 The objective, bounds and quadratic term must not depend on the parameters (they are taken
 from the first solve); the problems here satisfy that, `Resolver` refuses others.
@@ -142,5 +148,5 @@ class Resolver:
                 self._plain = True
         else:
             data, chain, inverse = self._affine.at(problem), self._affine.chain, self._inverse
-        solution = chain.solve_via_data(problem, data, True, False, {})
+        solution = chain.solve_via_data(problem, data, False, False, {})
         problem.unpack_results(_Primal.of(solution), chain, inverse)

@@ -62,51 +62,62 @@ def _floats(problem: RegionProblem):
 
 
 @dataclass(frozen=True)
-class _Program:
-    """The SDP of `solve_sdp` with the multiplier as a cvxpy Parameter: built and
-    canonicalised once, then re-solved per multiplier (`Resolver`: cvxpy's per-solve data
-    path costs more than clarabel's solve at this size; the numbers are cvxpy's own)."""
+class Program:
+    """The SDP of `solve_sdp` for one RegionProblem with every number that varies between
+    its solves as a cvxpy Parameter (the multiplier, the slab, the linear budget, the
+    segment's line and the margins): built and canonicalised once, then re-solved
+    (`Resolver`: cvxpy's per-solve data path costs more than clarabel's solve at this size;
+    the numbers are cvxpy's own). Canonicalising costs about 30 clarabel solves, so one
+    Program serves a whole certified region: every search and every margin re-solve.
+    Whether the budget constraint exists is structural: `budget` says which it has."""
+    region: RegionProblem
+    budget: bool
     problem: cp.Problem
     Q: cp.Variable
     lo: cp.Variable
     hi: cp.Variable
     multiplier: cp.Parameter
+    slab2: cp.Parameter
+    budget2: cp.Parameter | None
+    offset: cp.Parameter
+    margins: tuple[cp.Parameter, cp.Parameter]
     resolve: Resolver
 
 
-def _program(problem: RegionProblem, linear_budget: float | None = None,
-             slab: float | None = None, offset=None,
-             margin: tuple[float, float] | None = None) -> _Program:
-    """The SDP for the constraints (see solve_sdp), the multiplier left as a parameter."""
-    A, start = _floats(problem)
-    start = start if offset is None else np.asarray(offset, float)
+def program(problem: RegionProblem, budget: bool = False) -> Program:
+    """The SDP of solve_sdp (with the linear-budget constraint if `budget`), its numbers
+    left as parameters; set by `_solve`."""
+    A, _ = _floats(problem)
     wb = float(problem.w_bar)
-    slab = float(problem.slab) if slab is None else slab
     Q = cp.Variable((3, 3), PSD=True)
     lo, hi = cp.Variable(), cp.Variable()
     lam = cp.Parameter(nonneg=True)
+    slab2, offset = cp.Parameter(), cp.Parameter(2)
+    top, corner = cp.Parameter(), cp.Parameter()
     lyap = Q @ A.T + A @ Q + lam * Q
     if wb > 0:
         b = np.array([[0.0], [0.0], [1.0]])
         lmi = cp.bmat([[lyap, b], [b.T, cp.reshape(-lam / wb**2, (1, 1), order="F")]])
+        margin = top * np.diag([1.0, 1.0, 1.0, 0.0]) + corner * np.diag([0.0, 0.0, 0.0, 1.0])
     else:
         lmi = lyap
-    size = lmi.shape[0]
-    top, corner = (MARGIN, MARGIN) if margin is None else margin
-    cons = [0.5 * (lmi + lmi.T) << -np.diag([top] * 3 + [corner] * (size - 3)),
-            Q[1, 1] <= slab**2 * (1 - BACKOFF), hi >= lo]
-    cons += segment_inside(Q, lo, hi, start)
-    if linear_budget is not None:
+        margin = top * np.eye(3)
+    cons = [0.5 * (lmi + lmi.T) << -margin, Q[1, 1] <= slab2, hi >= lo]
+    cons += segment_inside(Q, lo, hi, offset)
+    budget2 = cp.Parameter() if budget else None
+    if budget:
         n = np.array([float(v) for v in problem.gains])
-        cons.append(cp.quad_form(n, Q) <= linear_budget**2 * (1 - BACKOFF))
+        cons.append(cp.quad_form(n, Q) <= budget2)
     sdp = cp.Problem(cp.Maximize(hi - lo), cons)
-    return _Program(sdp, Q, lo, hi, lam, Resolver(sdp))
+    return Program(problem, budget, sdp, Q, lo, hi, lam, slab2, budget2, offset, (top, corner),
+                   Resolver(sdp))
 
 
 def segment_inside(Q, lo, hi, offset) -> list:
-    """The segment {(t, d1, d2) : lo <= t <= hi} (d = offset) inside {e : e' Q^-1 e <= 1}:
-    both ends inside ([1, p'; p, Q] >= 0 by the Schur complement), the set being convex."""
-    d = [float(x) for x in offset]
+    """The segment {(t, d1, d2) : lo <= t <= hi} (d = offset, numbers or a cvxpy Parameter
+    of shape (2,)) inside {e : e' Q^-1 e <= 1}: both ends inside ([1, p'; p, Q] >= 0 by the
+    Schur complement), the set being convex."""
+    d = offset if isinstance(offset, cp.Expression) else [float(x) for x in offset]
     out = []
     for t in (lo, hi):
         p = cp.reshape(cp.hstack([t, d[0], d[1]]), (3, 1), order="F")
@@ -114,8 +125,29 @@ def segment_inside(Q, lo, hi, offset) -> list:
     return out
 
 
-def _solve(program: _Program, multiplier: float) -> SdpPoint:
+def _set(program: Program, multiplier: float, linear_budget: float | None = None,
+         slab: float | None = None, offset=None,
+         margin: tuple[float, float] | None = None) -> None:
+    """The parameters for one solve (see solve_sdp), computed as the constants were when
+    each solve built its own program (so the data are the same to the bit)."""
+    problem = program.region
+    if (linear_budget is not None) != program.budget:
+        raise ValueError(f"linear_budget must be {'given' if program.budget else 'None'} for "
+                         f"this program, got {linear_budget!r}")
+    _, start = _floats(problem)
+    start = start if offset is None else np.asarray(offset, float)
+    slab = float(problem.slab) if slab is None else slab
     program.multiplier.value = multiplier
+    program.slab2.value = slab**2 * (1 - BACKOFF)
+    program.offset.value = np.array([float(x) for x in start])
+    for param, value in zip(program.margins, (MARGIN, MARGIN) if margin is None else margin):
+        param.value = value
+    if program.budget:
+        program.budget2.value = linear_budget**2 * (1 - BACKOFF)
+
+
+def _solve(program: Program, multiplier: float, **constraints) -> SdpPoint:
+    _set(program, multiplier, **constraints)
     with warnings.catch_warnings():
         # "solution may be inaccurate" is cvxpy's word for status optimal_inaccurate,
         # which is rejected below; the warning itself adds nothing
@@ -128,17 +160,29 @@ def _solve(program: _Program, multiplier: float) -> SdpPoint:
                     (float(lo.value), float(hi.value)), 0.5 * (Q.value + Q.value.T))
 
 
+def _program_for(problem: RegionProblem, given: Program | None, linear_budget) -> Program:
+    if given is None:
+        return program(problem, linear_budget is not None)
+    if given.region is not problem:
+        raise ValueError("program must be built for this problem (lmi.program(problem))")
+    return given
+
+
 def solve_sdp(problem: RegionProblem, multiplier: float, linear_budget: float | None = None,
               slab: float | None = None, offset=None,
-              margin: tuple[float, float] | None = None) -> SdpPoint:
+              margin: tuple[float, float] | None = None,
+              program: Program | None = None) -> SdpPoint:
     """maximise hi - lo over Q for a fixed multiplier (see the module docstring).
 
     linear_budget : bound on |n . e_bar| over the set (actuator constraint), or None
     slab : bound on |e_bar2| over the set (default the problem's pitch slab)
     offset : (e_bar2, e_bar3) of the segment's line (default the level start's)
     margin : (top-left, bottom-right) strict margins of the LMI, default MARGIN for both
+    program : `program(problem, budget)` to re-solve (default a new one)
     """
-    return _solve(_program(problem, linear_budget, slab, offset, margin), multiplier)
+    sdp = _program_for(problem, program, linear_budget)
+    return _solve(sdp, multiplier, linear_budget=linear_budget, slab=slab, offset=offset,
+                  margin=margin)
 
 
 def relative_margins(problem: RegionProblem, point: SdpPoint):
@@ -157,18 +201,23 @@ def decay_bound(problem: RegionProblem) -> float:
 
 
 def search(problem: RegionProblem, grid: int = GRID, golden: int = GOLDEN_STEPS,
-           **constraints) -> tuple[SdpPoint, list[SdpPoint]]:
+           program: Program | None = None, **constraints) -> tuple[SdpPoint, list[SdpPoint]]:
     """The best SDP over the multiplier (`grid` geometric points, `golden` refinements),
-    and every point solved (in order); constraints go to `solve_sdp`."""
-    program = _program(problem, **constraints)
+    and every point solved (in order); constraints go to `solve_sdp`, and so does `program`
+    (to re-solve one program across searches)."""
+    sdp = _program_for(problem, program, constraints.get("linear_budget"))
+
+    def at(x: float) -> SdpPoint:
+        return _solve(sdp, x, **constraints)
+
     if problem.w_bar == 0:
-        point = _solve(program, 0.0)
+        point = at(0.0)
         return point, [point]
     top = decay_bound(problem)
     if top <= 0:
         return SdpPoint(0.0, "A_pvc not Hurwitz", -math.inf, None, None), []
     values = top * np.geomspace(1e-4, 0.999, grid)
-    points = [_solve(program, float(x)) for x in values]
+    points = [at(float(x)) for x in values]
     k = int(np.argmax([p.width for p in points]))
     if not math.isfinite(points[k].width):
         return points[k], points
@@ -177,18 +226,18 @@ def search(problem: RegionProblem, grid: int = GRID, golden: int = GOLDEN_STEPS,
     ratio = (math.sqrt(5) - 1) / 2
     best = points[k]
     x1, x2 = b - ratio * (b - a), a + ratio * (b - a)
-    f1, f2 = _solve(program, x1), _solve(program, x2)
+    f1, f2 = at(x1), at(x2)
     points += [f1, f2]
     for _ in range(golden):
         if f1.width >= f2.width:
             b, x2, f2 = x2, x1, f1
             x1 = b - ratio * (b - a)
-            f1 = _solve(program, x1)
+            f1 = at(x1)
             points.append(f1)
         else:
             a, x1, f1 = x1, x2, f2
             x2 = a + ratio * (b - a)
-            f2 = _solve(program, x2)
+            f2 = at(x2)
             points.append(f2)
     best = max([best, f1, f2], key=lambda p: p.width)
     return best, points

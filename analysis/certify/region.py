@@ -126,14 +126,15 @@ OFFSETS = {"level": None, "reference": ON_REFERENCE}
 
 
 def _certify(problem: RegionProblem, point: lmi.SdpPoint, solves: int, sigma: float,
-             start: str = "level", constraints: dict | None = None) -> CertifiedRegion:
+             start: str, constraints: dict, program: lmi.Program) -> CertifiedRegion:
     """Round and re-verify `point`; if the rounding breaks it, re-solve at its multiplier
     with margins scaled to the LMI (lmi.relative_margins) and try again."""
     region = _rounded_region(problem, point, solves, sigma, start)
     if region.verified or point.Q is None:
         return region
     for margin in lmi.relative_margins(problem, point):
-        again = lmi.solve_sdp(problem, point.multiplier, margin=margin, **(constraints or {}))
+        again = lmi.solve_sdp(problem, point.multiplier, margin=margin, program=program,
+                              **constraints)
         solves += 1
         if again.Q is None:
             break
@@ -190,26 +191,28 @@ def certified_region(params: Params, *, sigma: float | None = None,
                                f"below |c| sin(pitch_max) = "
                                f"{float(abs(problem.model[0]) * problem.sin_pitch_max):.4g} m/s", **base)
     if problem.actuator_limit is None:
-        best, points = lmi.search(problem)
-        region = _certify(problem, best, len(points), s)
+        program = lmi.program(problem)
+        best, points = lmi.search(problem, program=program)
+        region = _certify(problem, best, len(points), s, "level", {}, program)
         if best.Q is not None:
             return region
         # no ellipsoid meets the level-start line: is there an invariant ellipsoid at all?
         # Every set {e' P e <= 1} contains its centre, the reference (e_bar = 0), so the
         # same SDP on the line through it is feasible exactly when one exists.
-        other, more = lmi.search(problem, offset=(0.0, 0.0))
-        found = _certify(problem, other, len(points) + len(more), s, "reference")
+        other, more = lmi.search(problem, program=program, offset=(0.0, 0.0))
+        found = _certify(problem, other, len(points) + len(more), s, "reference", {}, program)
         return replace(found, level_search=best.status)
     return _with_actuator(problem, s)
 
 
 def _with_actuator(problem: RegionProblem, sigma: float) -> CertifiedRegion:
     """The widest verified set through the level starts, else through the starts on the
-    reference (`CertifiedRegion.start`)."""
-    region = _actuator_search(problem, sigma, "level")
+    reference (`CertifiedRegion.start`); one SDP program serves every search."""
+    program = lmi.program(problem, budget=True)
+    region = _actuator_search(problem, sigma, "level", program)
     if region.verified:
         return region
-    other = _actuator_search(problem, sigma, "reference")
+    other = _actuator_search(problem, sigma, "reference", program)
     if other.verified:
         return replace(other, solves=region.solves + other.solves,
                        level_search=region.reason or "infeasible")
@@ -218,7 +221,8 @@ def _with_actuator(problem: RegionProblem, sigma: float) -> CertifiedRegion:
                                   f"line or through the reference ({region.reason})")
 
 
-def _actuator_search(problem: RegionProblem, sigma: float, start: str) -> CertifiedRegion:
+def _actuator_search(problem: RegionProblem, sigma: float, start: str,
+                     program: lmi.Program) -> CertifiedRegion:
     """Try each pitch budget and share (ACTUATOR_PITCHES x ACTUATOR_SHARES); the widest
     verified set wins, else the last attempt's reason."""
     c, k = (abs(float(v)) for v in (problem.model[0], problem.model[3]))
@@ -234,9 +238,10 @@ def _actuator_search(problem: RegionProblem, sigma: float, start: str) -> Certif
             budget = share * sigma**3 * c * k * math.cos(pitch) * limit
             constraints = dict(linear_budget=budget, slab=slab,
                                offset=None if OFFSETS[start] is None else (0.0, 0.0))
-            point, points = lmi.search(problem, **constraints, **ACTUATOR_SEARCH)
+            point, points = lmi.search(problem, program=program, **constraints,
+                                       **ACTUATOR_SEARCH)
             solves += len(points)
-            region = _certify(problem, point, solves, sigma, start, constraints)
+            region = _certify(problem, point, solves, sigma, start, constraints, program)
             last = region
             if point.Q is None:
                 break   # a smaller share of the limit is infeasible too
