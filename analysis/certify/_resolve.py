@@ -8,44 +8,55 @@ scipy.sparse constructions and slices (`ParamConeProg.apply_parameters`), and re
 dual variable of the PSD cones (nothing here reads them). Clarabel's own time is the floor.
 
 How, and why the answers are bit for bit those of `problem.solve`:
-1. the first solve is cvxpy's own: `get_problem_data` canonicalises the problem and keeps
-   the affine map from the parameters to the problem data (the reduced tensor of
-   `ParamConeProg`, DPP); its data are what clarabel receives;
-2. every later solve lets the chain's reductions update their parameters
-   (`update_parameters`, as cvxpy's fast path does: nonneg parameters are re-lowered),
-   builds cvxpy's parameter vector with cvxpy's function and multiplies it by the same
-   tensor with the same sparse product (`reduced_mat @ vec`); the values array is then
-   split into A (negated, as `ConicSolver.apply` does) and b directly instead of through
-   scipy slices. That split is compared, bitwise, with cvxpy's own data at the first
-   solve: if it ever differs (another cvxpy), every solve goes through `problem.solve`;
-3. clarabel is called through the chain (`SolvingChain.solve_via_data`, the public
-   entry `problem.solve` uses, with its options), and the result is mapped back with
-   `problem.unpack_results`, given only the primal part of the solution, so the variables'
-   values and the status (and its errors) are cvxpy's own.
+1. the first call canonicalises with cvxpy's own `get_problem_data`, which keeps the
+   affine map from the parameters to the problem data (the reduced tensor of
+   `ParamConeProg`, DPP);
+2. every solve lets the chain's reductions update their parameters (`update_parameters`,
+   as cvxpy's fast path does: nonneg parameters are re-lowered), builds cvxpy's parameter
+   vector with cvxpy's function and multiplies it by the same tensor with the same sparse
+   product (`reduced_mat @ vec`); the values array is then split into A (negated, as
+   `ConicSolver.apply` does) and b directly instead of through scipy slices. That split is
+   compared, bitwise, with cvxpy's own data at the first call: if it ever differs (another
+   cvxpy), every solve goes through `problem.solve`;
+3. clarabel is called as cvxpy's interface calls it (`clarabel_conif.CLARABEL.
+   solve_via_data`: the empty quadratic term through `scipy.sparse.triu`, the cones by
+   its `dims_to_solver_cones`, the settings by its `parse_solver_opts`), and the result is
+   mapped back with `problem.unpack_results`, given only the primal part of the solution,
+   so the variables' values and the status (and its errors) are cvxpy's own.
 
-Every solve builds a new clarabel solver (warm_start off): an answer never depends on
-which values were solved before. `problem.solve` would offer clarabel its previous solver
-to update, which keeps the first data's equilibration; clarabel refuses that for these
-programs (their PSD cones are chordally decomposed), so it builds a new one too and the
-numbers are the same.
+Every solve builds a new clarabel solver: an answer never depends on which values were
+solved before. `problem.solve` would offer clarabel its previous solver to update, which
+keeps the first data's equilibration; clarabel refuses that for these programs (their PSD
+cones are chordally decomposed), so it builds a new one too and the numbers are the same.
 
 The objective, bounds and quadratic term must not depend on the parameters (they are taken
-from the first solve); the problems here satisfy that, `Resolver` refuses others.
+from the first call); the problems here satisfy that, `Resolver` refuses others.
 """
 from __future__ import annotations
 
 import time
 from dataclasses import dataclass
 
+import clarabel
 import cvxpy as cp
 import cvxpy.settings as s
 import numpy as np
 import scipy.sparse as sps
 from cvxpy.cvxcore.python import canonInterface
+from cvxpy.reductions.solvers.conic_solvers.clarabel_conif import CLARABEL, dims_to_solver_cones
+from cvxpy.reductions.solvers.conic_solvers.conic_solver import ConicSolver
 
 from analysis.systems.sos import Solve, solve
 
 SOLVER = "CLARABEL"
+
+
+def assign(param: cp.Parameter, value) -> None:
+    """param.value = value, skipped when the value is already that (cvxpy validates every
+    assignment, which costs about a tenth of a solve; most parameters of a search keep
+    their value from one solve to the next)."""
+    if param.value is None or not np.array_equal(param.value, value):
+        param.value = value
 
 
 @dataclass(frozen=True)
@@ -76,6 +87,9 @@ class _Affine:
         self.cut = int(indptr[-2])   # values after it are the offset column, b
         self.indices, self.indptr = indices, indptr
         self.shape = (int(shape[0]), int(shape[1]) - 1)
+        c = data[s.C]
+        self.P = sps.triu(sps.csc_array((c.size, c.size))).tocsc()
+        self.cones = dims_to_solver_cones(data[ConicSolver.DIMS])
 
     def parameter_free(self) -> bool:
         """The objective c, the bounds and P do not depend on the parameters."""
@@ -97,6 +111,15 @@ class _Affine:
         b = np.zeros(self.shape[0])
         b[self.indices[self.cut:]] = flat[self.cut:]
         return {**self.data, s.A: A, s.B: b}
+
+    def solve(self, data: dict):
+        """clarabel on `data`, called as cvxpy's CLARABEL.solve_via_data calls it (a new
+        solver; no quadratic term: `parameter_free` checked P is None)."""
+        A, b = data[s.A], data[s.B]
+        if np.isnan(A.data).any() or np.isnan(b).any():
+            raise ValueError("problem data contain NaN")   # as cvxpy's own check refuses
+        settings = CLARABEL.parse_solver_opts(False, {})
+        return clarabel.DefaultSolver(self.P, data[s.C], A, b, self.cones, settings).solve()
 
     def matches(self, problem: cp.Problem) -> bool:
         """`at` reproduces cvxpy's own data bit for bit (at the current values)."""
@@ -141,12 +164,14 @@ class Resolver:
                 raise cp.error.ParameterError(f"parameter {p.name()} has no value")
         if self._affine is None:
             data, chain, inverse = problem.get_problem_data(SOLVER, solver_opts={})
-            affine = _Affine(data, chain) if s.PARAM_PROB in data else None
-            if affine is not None and affine.parameter_free() and affine.matches(problem):
-                self._affine, self._inverse = affine, inverse
-            else:
+            fits = s.PARAM_PROB in data and data[s.PARAM_PROB].reduced_A.problem_data_index
+            affine = _Affine(data, chain) if fits else None
+            if affine is None or not affine.parameter_free() or not affine.matches(problem):
                 self._plain = True
-        else:
-            data, chain, inverse = self._affine.at(problem), self._affine.chain, self._inverse
-        solution = chain.solve_via_data(problem, data, False, False, {})
-        problem.unpack_results(_Primal.of(solution), chain, inverse)
+                solution = chain.solve_via_data(problem, data, True, False, {})
+                problem.unpack_results(solution, chain, inverse)
+                return
+            self._affine, self._inverse = affine, inverse
+        affine = self._affine
+        solution = affine.solve(affine.at(problem))
+        problem.unpack_results(_Primal.of(solution), affine.chain, self._inverse)

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import cvxpy as cp
 import numpy as np
 
-from analysis.certify._resolve import Resolver
+from analysis.certify._resolve import Resolver, assign
 from analysis.certify.problem import RegionProblem
 
 # Strict margin of the LMI: M(Q) <= -MARGIN * I. The optimum makes the LMI singular;
@@ -137,13 +137,13 @@ def _set(program: Program, multiplier: float, linear_budget: float | None = None
     _, start = _floats(problem)
     start = start if offset is None else np.asarray(offset, float)
     slab = float(problem.slab) if slab is None else slab
-    program.multiplier.value = multiplier
-    program.slab2.value = slab**2 * (1 - BACKOFF)
-    program.offset.value = np.array([float(x) for x in start])
+    assign(program.multiplier, multiplier)
+    assign(program.slab2, slab**2 * (1 - BACKOFF))
+    assign(program.offset, np.array([float(x) for x in start]))
     for param, value in zip(program.margins, (MARGIN, MARGIN) if margin is None else margin):
-        param.value = value
+        assign(param, value)
     if program.budget:
-        program.budget2.value = linear_budget**2 * (1 - BACKOFF)
+        assign(program.budget2, linear_budget**2 * (1 - BACKOFF))
 
 
 def _solve(program: Program, multiplier: float, **constraints) -> SdpPoint:

@@ -52,7 +52,7 @@ import cvxpy as cp
 import numpy as np
 import sympy as sp
 
-from analysis.certify._resolve import Resolver
+from analysis.certify._resolve import Resolver, assign
 from analysis.certify.lmi import segment_inside
 from analysis.certify.problem import sqrt_lower
 from analysis.certify.region import _inward, level_start_interval, rational
@@ -171,12 +171,12 @@ class _Sdp:
     def __call__(self, lam: float, budget, margin: float = MARGIN):
         """(width, Q, Y, S) at multiplier lam for budget (slab^2, e3, bounds), or None."""
         s2, e3b, bound = budget
-        self.margin.value = margin
         W = float(bound.W)
-        self.lam.value = lam
-        self.corner.value = -lam / W**2 if W > 0 else 0.0
-        self.beta2.value = float(bound.beta) ** 2 * (1 - BACKOFF)
-        self.s2.value, self.e3.value = s2 * (1 - BACKOFF), e3b**2 * (1 - BACKOFF)
+        for param, value in ((self.margin, margin), (self.lam, lam),
+                             (self.corner, -lam / W**2 if W > 0 else 0.0),
+                             (self.beta2, float(bound.beta) ** 2 * (1 - BACKOFF)),
+                             (self.s2, s2 * (1 - BACKOFF)), (self.e3, e3b**2 * (1 - BACKOFF))):
+            assign(param, value)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
             out = self.resolve()

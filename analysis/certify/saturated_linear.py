@@ -42,7 +42,7 @@ from fractions import Fraction
 import cvxpy as cp
 import numpy as np
 
-from analysis.certify._resolve import Resolver
+from analysis.certify._resolve import Resolver, assign
 from analysis.certify.lmi import segment_inside
 from analysis.certify.region import _inward, level_start_interval, rational
 from analysis.certify.saturated import LevelCertificate
@@ -161,8 +161,9 @@ class _Sdp:
 
     def __call__(self, lam: float, e2: float, eta: float, margin: float = MARGIN):
         """(width, Q, Y, S, mu) at multiplier lam and |x~2| budget e2 [rad], or None."""
-        self.lam.value, self.margin.value = lam, margin
-        self.e2.value, self.eta2.value = e2**2 * (1 - BACKOFF), eta**2
+        for param, value in ((self.lam, lam), (self.margin, margin),
+                             (self.e2, e2**2 * (1 - BACKOFF)), (self.eta2, eta**2)):
+            assign(param, value)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
             out = self.resolve()

@@ -1,22 +1,26 @@
 """The region's SDP re-solved fast (analysis.certify.lmi, analysis.certify._resolve) gives
 what cvxpy's own path gives, to the bit: the parametrised program's data are those of a
 program built with the numbers as constants, the fast re-solve returns the SdpPoint of a
-plain `problem.solve`, and another design changes the answer (so the comparison can fail)."""
+plain `problem.solve` (also for the saturated certificate's program), and another design
+changes the answer (so the comparison can fail)."""
 from __future__ import annotations
 
+import functools
+import math
 import warnings
 
 import cvxpy as cp
 import numpy as np
 import pytest
 
-from analysis.certify import lmi, region_problem
+from analysis.certify import lmi, region_problem, saturated
 from analysis.params import paper
 from analysis.systems.sos import solve
 
 PAPER = region_problem(paper())
 NO_DISTURBANCE = region_problem(paper().replace({"disturbance": {"amplitude": 0.0}}))
 OTHER_GAINS = region_problem(paper().replace({"controller": {"gains": [6.0, 11.0, 6.0]}}))
+SATURATED_DESIGN = {"controller": {"gains": [1.0, 3.0, 3.0], "sigma": 0.1}}
 TOP = lmi.decay_bound(PAPER)
 # multipliers across the grid's range, and two with no solution: lambda = 0 with a
 # disturbance (the corner -lambda / w_bar^2 must be < 0) and lambda > 2 alpha
@@ -119,3 +123,22 @@ def test_another_design_changes_the_answer(fast):
 def test_a_program_with_the_budget_needs_one():
     with pytest.raises(ValueError, match="linear_budget must be given"):
         lmi.solve_sdp(PAPER, 0.1, program=lmi.program(PAPER, budget=True))
+
+
+def _saturated_points(resolve_plain: bool) -> list:
+    """The saturated certificate's SDP (six parameters) over its multiplier grid, by the
+    fast path or, with `resolve_plain`, by cvxpy's own `problem.solve`."""
+    sp_ = saturated.saturated_problem(paper().replace(SATURATED_DESIGN), 20.0, (0.8, 1.0))
+    budget = saturated._budget_bounds(sp_, math.radians(20.0), 0.5)
+    sdp = saturated._Sdp(sp_, sp_.base.start_offset)
+    if resolve_plain:
+        sdp.resolve = functools.partial(solve, sdp.problem)
+    top = saturated._decay(sp_)
+    return [sdp(float(x), budget) for x in top * np.geomspace(1e-3, 0.9, 4)]
+
+
+def test_the_saturated_programs_fast_resolve_is_cvxpys_own_solve():
+    fast, plain = _saturated_points(False), _saturated_points(True)
+    as_bytes = [None if p is None else tuple(np.asarray(v).tobytes() for v in p) for p in fast]
+    assert any(p is not None for p in fast) and as_bytes == [
+        None if p is None else tuple(np.asarray(v).tobytes() for v in p) for p in plain]
