@@ -3,7 +3,8 @@
 |x2| <= pitch_max (optionally also within an actuator limit on |u| of (21)), for every
 disturbance |theta| <= its bound, with the reference's derivatives bounded as in (4).
 The problem data in exact rationals (`problem`); the S-procedure LMI in Q = P^-1, one
-SDP (cvxpy + clarabel) per value of the multiplier in a 1-D search (`lmi`); the exact
+SDP (cvxpy + clarabel) per value of the multiplier in a 1-D search (`lmi`; one program
+per region, canonicalised once and re-solved by `_resolve` with cvxpy's own data); the exact
 re-verification of the rounded certificate, positive definiteness and the LMI by exact
 LDL^T and the containment in rational arithmetic (`verify`); and the region read off in
 the quantities compared with simulation, the level-start interval of depth errors and
