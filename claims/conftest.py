@@ -7,7 +7,9 @@ a claim passes where it holds (or holds on its stated domain) and fails with
 its evidence where its condition fails for FILE's parameters; a claim that fails
 as it does on the paper's parameters (an error of the paper, e.g. (23d)'s rate)
 stays an xfail. `inconclusive` (not applicable, not comparable, not decided) is a
-skip with its reason. The terminal summary counts the claims by kind and status.
+skip with its reason. When tests/ runs too and builds the session's report
+(tests/conftest.py), the items read its records instead of computing them. The
+terminal summary counts the claims by kind and status.
 """
 from __future__ import annotations
 
@@ -46,6 +48,9 @@ class ClaimItem(pytest.Item):
 
     def runtest(self):
         ctx = _context(self.config)
+        report = self.config.pluginmanager.get_plugin("uuv_session_report")
+        if report is not None and report.needed:   # tests/conftest.py: the session's report
+            report.load()                          # puts its records into ctx
         record = run(self.claim, ctx)
         self.user_properties += [("status", record.status.value), ("kind", record.kind.value),
                                  ("not_applicable", record.not_applicable),

@@ -4,6 +4,9 @@ import os
 import pickle
 import subprocess
 import sys
+import tempfile
+import threading
+import time
 from pathlib import Path
 
 from hypothesis import HealthCheck, settings
@@ -18,8 +21,11 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 import pytest  # noqa: E402
 
 
-# The session's report is built in a process of its own while the tests that do not read it
-# run here (pytest_collection_modifyitems puts the readers last): the two use both cores.
+# The session's report is built once, in a process of its own, while the tests that do not
+# read it run (pytest_collection_modifyitems puts the readers last). Under pytest-xdist
+# (the default: `-n auto` in pyproject.toml) the first worker to start a test starts it and
+# every worker reads the same build, through a folder the controller creates for the
+# session (SESSION_DIR, inherited by the workers).
 REPORT_PROCESS = """
 import pickle, sys
 from pathlib import Path
@@ -31,75 +37,157 @@ Path(sys.argv[2]).write_bytes(pickle.dumps((str(built.layout.out), built.records
                                             built.invalid)))
 """
 ROOT = Path(__file__).parents[1]
+SESSION_DIR = "UUV_TEST_SESSION_DIR"
+REPORT_WAIT = 1800.0   # seconds a reader waits for the build before it fails
 
 
-def _needs_report(session) -> bool:
-    return (not session.config.getoption("--params")
-            and any("fresh_report" in getattr(it, "fixturenames", ()) for it in session.items))
+class SessionReport:
+    """`reproduce all --fresh` on the paper's defaults (the in-process build_all, one
+    process, no result cache), once for every process of the session. Registered as the
+    plugin "uuv_session_report", so claims/conftest.py's items reuse its records too.
+
+    - `needed`: whether some collected test reads it (set at collection; never under
+      --params, whose records are the user's).
+    - `start()`: at a process's first test; the first process of the session to call it
+      (an O_EXCL marker file) starts the build, and a thread records its exit code.
+    - `load()`: wait for the exit code; the Build, its records put into
+      claims.shared_context(None) (once per process); pytest.fail with the log's tail
+      when the build failed.
+    """
+
+    def __init__(self, folder: Path):
+        self.folder, self.needed, self.proc, self._thread, self._build = folder, False, None, None, None
+
+    def start(self) -> None:
+        try:
+            os.close(os.open(self.folder / "started", os.O_CREAT | os.O_EXCL | os.O_WRONLY))
+        except FileExistsError:
+            return
+        log = (self.folder / "build.log").open("w")
+        self.proc = subprocess.Popen(
+            [sys.executable, "-c", REPORT_PROCESS, str(self.folder / "report"),
+             str(self.folder / "records.pickle")], cwd=ROOT, stdin=subprocess.DEVNULL,
+            stdout=log, stderr=subprocess.STDOUT)
+        log.close()
+        self._thread = threading.Thread(target=self._record_exit, daemon=True)
+        self._thread.start()
+
+    def _record_exit(self) -> None:
+        code = self.proc.wait()
+        part = self.folder / "exit.part"
+        part.write_text(str(code))
+        part.replace(self.folder / "exit")
+
+    def stop(self, abandon: bool) -> None:
+        """At this process's end: the build it started is waited for (another process may
+        still read it), or terminated when the session is abandoned (-x, Ctrl-C)."""
+        if self.proc is None:
+            return
+        if abandon and self.proc.poll() is None:
+            self.proc.terminate()
+        self.proc.wait()
+        self._thread.join()
+
+    def load(self):
+        if self._build is None:
+            self._build = self._read()
+        return self._build
+
+    def _read(self):
+        from claims import shared_context
+        from reproduce.build import Build
+        from reproduce.figures import all_figures, remember
+        from reproduce.paths import Layout, narrow_name
+        done, waited = self.folder / "exit", 0.0
+        while not done.is_file():
+            if waited > REPORT_WAIT:
+                pytest.fail(f"the session's report build did not finish in {REPORT_WAIT:.0f} s",
+                            pytrace=False)
+            time.sleep(0.2)
+            waited += 0.2
+        if done.read_text() != "0":
+            pytest.fail(f"the session's report build failed (exit {done.read_text()}):\n"
+                        + (self.folder / "build.log").read_text()[-4000:], pytrace=False)
+        out, records, cached, invalid = pickle.loads((self.folder / "records.pickle").read_bytes())
+        ctx = shared_context(None)
+        for record in records:
+            ctx._memo.setdefault(f"record:{record.id}", record)
+        layout, figures = Layout(Path(out)), tuple(all_figures())
+        for f in figures:   # as reproduce.evaluate does for images drawn in another process
+            narrow = layout.figure(narrow_name(f.name))
+            remember(f.name, layout.figure(f.name).read_bytes(),
+                     narrow.read_bytes() if narrow.is_file() else None)
+        return Build(layout, records, figures, cached, invalid)
+
+
+def _report(config) -> SessionReport:
+    return config.pluginmanager.get_plugin("uuv_session_report")
 
 
 @pytest.fixture(scope="session", autouse=True)
-def _report_process(request, tmp_path_factory):
-    """Start `reproduce all --fresh` on the paper's defaults (the in-process build_all, one
-    process, no result cache) at the session's first test, when some test reads it."""
-    if not _needs_report(request.session):
-        yield None
-        return
-    work = tmp_path_factory.mktemp("report")
-    log = (work / "build.log").open("w")
-    proc = subprocess.Popen([sys.executable, "-c", REPORT_PROCESS, str(work / "report"),
-                             str(work / "records.pickle")], cwd=ROOT, stdin=subprocess.DEVNULL,
-                            stdout=log, stderr=subprocess.STDOUT)
-    yield proc, work
-    if proc.poll() is None:   # the session ended (or was interrupted) before a reader waited
-        proc.terminate()
-        proc.wait(timeout=60)
-    log.close()
+def _report_process(request):
+    """Start the session's report at this process's first test, when some test reads it."""
+    report = _report(request.config)
+    if report.needed:
+        report.start()
+    yield report
+    session = request.session
+    report.stop(abandon=bool(session.shouldstop or session.shouldfail))
+
+
+@pytest.fixture(autouse=True)
+def _report_records(request, _report_process):
+    """The tests that read the paper's records through claims.shared_context(None) (rank 2
+    in pytest_collection_modifyitems) find the session report's records there."""
+    if _report_process.needed and _rank(request.node) == 2:
+        _report_process.load()
 
 
 @pytest.fixture(scope="session")
 def fresh_report(request, _report_process):
-    """`reproduce all --fresh` on the paper's defaults into a temporary folder, once per
-    session (started by _report_process); its records land in claims.shared_context(None),
-    so the claim items collected from claims/ reuse them instead of computing them again."""
+    """The session's report (SessionReport): its Build; its records land in
+    claims.shared_context(None), so the claim items collected from claims/ reuse them
+    instead of computing them again."""
     if request.config.getoption("--params"):
         pytest.skip("the committed report is for the paper's defaults")
-    from claims import shared_context
-    from reproduce.build import Build
-    from reproduce.figures import all_figures, remember
-    from reproduce.paths import Layout, narrow_name
-    proc, work = _report_process
-    if proc.wait() != 0:
-        pytest.fail(f"the session's report build failed (exit {proc.returncode}):\n"
-                    + (work / "build.log").read_text()[-4000:], pytrace=False)
-    out, records, cached, invalid = pickle.loads((work / "records.pickle").read_bytes())
-    ctx = shared_context(None)
-    for record in records:
-        ctx._memo.setdefault(f"record:{record.id}", record)
-    layout, figures = Layout(Path(out)), tuple(all_figures())
-    for f in figures:   # as reproduce.evaluate does for images drawn in another process
-        narrow = layout.figure(narrow_name(f.name))
-        remember(f.name, layout.figure(f.name).read_bytes(),
-                 narrow.read_bytes() if narrow.is_file() else None)
-    return Build(layout, records, figures, cached, invalid)
+    return _report_process.load()
 
 
+TESTS = Path(__file__).parent
+_RANKS: dict[Path, int] = {}
+
+
+def _rank(item) -> int:
+    """0 a test module that does not read the session's report, 1 one with a test taking
+    fresh_report, 2 one reading the paper's records through the shared context, 3 a claim
+    item of claims/."""
+    path = Path(str(item.path))
+    return _RANKS.get(path, 0)
+
+
+@pytest.hookimpl(tryfirst=True)   # before pytest-xdist reads the groups
 def pytest_collection_modifyitems(session, config, items):
     """Whole test modules that read the session's report run after the other tests, and
     before the claim items of claims/ (which reuse its records), so the report builds while
     the others run: first the modules with the fresh_report fixture, then those reading its
-    records through the shared context (claims.shared_context), so they find them."""
-    tests = Path(__file__).parent
-    rank: dict[Path, int] = {}
+    records through the shared context (claims.shared_context), so they find them. Under
+    pytest-xdist the tests of the session's Dask cluster go to one worker, as do the
+    browser's (one cluster, one Chromium)."""
     for it in items:
         path = Path(str(it.path))
-        if tests not in path.parents:
-            rank[path] = 3
+        if TESTS not in path.parents:
+            _RANKS[path] = 3
         elif "fresh_report" in getattr(it, "fixturenames", ()):
-            rank[path] = 1
-        elif path not in rank:
-            rank[path] = 2 if "shared_context" in path.read_text() else 0
-    items[:] = sorted(items, key=lambda it: rank[Path(str(it.path))])
+            _RANKS[path] = 1
+        elif path not in _RANKS:
+            _RANKS[path] = 2 if "shared_context" in path.read_text() else 0
+        if "dask_scheduler" in getattr(it, "fixturenames", ()):
+            it.add_marker(pytest.mark.xdist_group("dask"))
+        elif TESTS / "browser" in path.parents:
+            it.add_marker(pytest.mark.xdist_group("browser"))
+    items[:] = sorted(items, key=_rank)
+    _report(config).needed = (not config.getoption("--params")
+                              and any(_rank(it) in (1, 2) for it in items))
 
 
 @pytest.fixture(scope="session")
@@ -115,14 +203,30 @@ def dask_scheduler():
 
 def pytest_configure(config):
     """The result cache of every command the tests run (reproduce.cache) goes to a folder
-    of this session, so tests never read a user's cached results nor write beside them."""
-    import tempfile
-    os.environ["REPRODUCE_CACHE_DIR"] = tempfile.mkdtemp(prefix="uuv-test-cache-")
+    of this session, so tests never read a user's cached results nor write beside them;
+    the session's report to another. The controller (or the only process) creates both;
+    pytest-xdist's workers inherit them."""
+    if not hasattr(config, "workerinput"):
+        os.environ["REPRODUCE_CACHE_DIR"] = tempfile.mkdtemp(prefix="uuv-test-cache-")
+        os.environ[SESSION_DIR] = tempfile.mkdtemp(prefix="uuv-test-session-")
+    config.pluginmanager.register(SessionReport(Path(os.environ[SESSION_DIR])),
+                                  "uuv_session_report")
+
+
+def pytest_xdist_auto_num_workers(config):
+    """`-n auto` (pyproject.toml): one worker per core this process may use, at most 4 (the
+    session's report build, about two minutes on one core, bounds the wall time beyond
+    that); none when only files are named (`pytest tests/unit/test_x.py`), whose tests take
+    less than the workers' start-up. `-n 2` asks for workers anyway, `-n 0` for none."""
+    if all(Path(arg.split("::")[0]).is_file() for arg in config.args):
+        return 0
+    return max(1, min(len(os.sched_getaffinity(0)), 4))
 
 
 def pytest_sessionstart(session):
     """Compile the simulation kernel before the first test, saying so when it is due,
-    so no test's time hides a one-off numba compilation."""
+    so no test's time hides a one-off numba compilation (under pytest-xdist the
+    controller compiles before it starts the workers, which then load it)."""
     from analysis.simulation.core import warmup
     reporter = session.config.pluginmanager.get_plugin("terminalreporter")
     warmup(notify=(lambda m: reporter.write_line(m)) if reporter else None)

@@ -91,7 +91,7 @@ def test_no_disturbance_gives_finite_verdicts():
 
 
 def _pytest(*args) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *args],
+    return subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-n", "0", *args],
                           cwd=ROOT, capture_output=True, text=True, timeout=600)
 
 
@@ -100,7 +100,7 @@ def test_pytest_params_passes_a_good_design(design, pytester):
     """In this process (the claim modules are already imported; the next test runs pytest
     as a user does, in a process of its own)."""
     done = pytester.runpytest_inprocess(
-        "-q", "-p", "no:cacheprovider", "--rootdir", str(ROOT), "-c", str(ROOT / "pyproject.toml"),
+        "-q", "-p", "no:cacheprovider", "-n", "0", "--rootdir", str(ROOT), "-c", str(ROOT / "pyproject.toml"),
         "--params", str(AUDITS / f"{design}.toml"),
         *(str(ROOT / f) for f in ("claims/model/eq62_lyapunov.py", "claims/proof/eq22_constants.py",
                                   "claims/proof/eq41_iss.py")))

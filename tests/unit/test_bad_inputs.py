@@ -225,7 +225,7 @@ PYTEST_BAD = [
 def test_pytest_with_bad_params_is_one_usage_error_at_start_up(tmp_path, text, line):
     bad = tmp_path / "bad.toml"
     bad.write_text(text)
-    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-n", "0",
                           "--params", str(bad), "claims/model/eq62_lyapunov.py"],
                          cwd=ROOT, capture_output=True, text=True, timeout=120)
     lines = [line for line in (run.stdout + run.stderr).splitlines() if line.strip()]
