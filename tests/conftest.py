@@ -39,6 +39,10 @@ Path(sys.argv[2]).write_bytes(pickle.dumps((str(built.layout.out), built.records
 ROOT = Path(__file__).parents[1]
 SESSION_DIR = "UUV_TEST_SESSION_DIR"
 REPORT_WAIT = 1800.0   # seconds a reader waits for the build before it fails
+# The last third of the tests wait for the report, so its build goes first: the processes
+# running tests lower their own priority by this much once it has started (the build keeps
+# the default), and the build gets a core of its own while the others run.
+TEST_NICENESS = 10
 
 
 class SessionReport:
@@ -126,10 +130,12 @@ def _report(config) -> SessionReport:
 
 @pytest.fixture(scope="session", autouse=True)
 def _report_process(request):
-    """Start the session's report at this process's first test, when some test reads it."""
+    """Start the session's report at this process's first test, when some test reads it;
+    then this process yields the cores to the build (TEST_NICENESS)."""
     report = _report(request.config)
     if report.needed:
         report.start()
+        os.nice(TEST_NICENESS)
     yield report
     session = request.session
     report.stop(abandon=bool(session.shouldstop or session.shouldfail))
@@ -165,14 +171,25 @@ def _rank(item) -> int:
     return _RANKS.get(path, 0)
 
 
+def _group(item, path: Path) -> str:
+    """The pytest-xdist group of a test: its module, so that a module's fixtures (a built
+    wheel, a design search, rendered records) are computed once, not once per worker;
+    the tests of the session's Dask cluster share one group, as do the browser's (one
+    cluster, one Chromium)."""
+    if "dask_scheduler" in getattr(item, "fixturenames", ()):
+        return "dask"
+    if TESTS / "browser" in path.parents:
+        return "browser"
+    return str(path.relative_to(ROOT)) if ROOT in path.parents else str(path)
+
+
 @pytest.hookimpl(tryfirst=True)   # before pytest-xdist reads the groups
 def pytest_collection_modifyitems(session, config, items):
     """Whole test modules that read the session's report run after the other tests, and
     before the claim items of claims/ (which reuse its records), so the report builds while
     the others run: first the modules with the fresh_report fixture, then those reading its
     records through the shared context (claims.shared_context), so they find them. Under
-    pytest-xdist the tests of the session's Dask cluster go to one worker, as do the
-    browser's (one cluster, one Chromium)."""
+    pytest-xdist each module's tests go to one worker (`_group`)."""
     for it in items:
         path = Path(str(it.path))
         if TESTS not in path.parents:
@@ -181,10 +198,7 @@ def pytest_collection_modifyitems(session, config, items):
             _RANKS[path] = 1
         elif path not in _RANKS:
             _RANKS[path] = 2 if "shared_context" in path.read_text() else 0
-        if "dask_scheduler" in getattr(it, "fixturenames", ()):
-            it.add_marker(pytest.mark.xdist_group("dask"))
-        elif TESTS / "browser" in path.parents:
-            it.add_marker(pytest.mark.xdist_group("browser"))
+        it.add_marker(pytest.mark.xdist_group(_group(it, path)))
     items[:] = sorted(items, key=_rank)
     _report(config).needed = (not config.getoption("--params")
                               and any(_rank(it) in (1, 2) for it in items))
