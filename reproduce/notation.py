@@ -105,8 +105,14 @@ def _id_pattern(known: tuple[str, ...]) -> re.Pattern:
 
 def segments(text: str, ids: Iterable[str] = ()) -> list[Segment]:
     """`text` as a list of (kind, piece); `ids` are claim ids to keep and mark."""
-    text = _unrepr(str(text))
-    known = tuple(sorted(set(ids), key=lambda i: (-len(i), i)))
+    return list(_segments(str(text), tuple(sorted(set(ids), key=lambda i: (-len(i), i)))))
+
+
+@functools.lru_cache(maxsize=65536)
+def _segments(text: str, known: tuple[str, ...]) -> tuple[Segment, ...]:
+    """segments, remembered: a report renders the same texts (units, names, the same
+    sentence in Markdown, HTML and the terminal) many times over."""
+    text = _unrepr(text)
     out: list[Segment] = []
     if known:
         pieces = _id_pattern(known).split(text)
@@ -117,7 +123,7 @@ def segments(text: str, ids: Iterable[str] = ()) -> list[Segment]:
             out.append(("id", piece))
         else:
             out.extend(_math(piece))
-    return _merge(out)
+    return tuple(_merge(out))
 
 
 def _math(text: str) -> list[Segment]:

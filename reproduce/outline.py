@@ -55,9 +55,9 @@ def section_of(record) -> str:
 
 def sections(records) -> list[Section]:
     """The non-empty sections in paper order, each with its records in reading order."""
-    out = []
+    out, anchors = [], [section_of(r) for r in records]
     for anchor, title in (*SECTIONS, SYSTEMS):
-        mine = [r for r in records if section_of(r) == anchor]
+        mine = [r for r, a in zip(records, anchors) if a == anchor]
         if anchor != SYSTEMS[0]:
             mine.sort(key=lambda r: equation_key(r.equations[0]))
         if mine:
