@@ -14,7 +14,8 @@ Rows (each a command run as a user runs it, in a subprocess, wall and CPU second
   region search            one multiplier search: an SDP built per multiplier vs one
                            parametrised SDP (analysis.certify.lmi)
   example sweep (--sweep)  examples/sigma_gain_small.toml, cold and cached
-  pytest (--pytest)        the README's test command
+  pytest (--pytest)        the README's test command: in one process (-n 0) vs on every
+                           core (pytest-xdist, the default)
   first compile (--compile) numba with an empty cache (NUMBA_CACHE_DIR in a temporary
                            folder): every specialisation vs the plain one only
 
@@ -167,9 +168,10 @@ def main(argv) -> None:
         if "--pytest" in argv:
             # as .ci/run runs it (CI=true), on the installed package: PYTHONPATH would shadow
             # it and fail the install tests
-            took = timed([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"],
-                         {"CI": "true", "PYTHONWARNINGS": "ignore"})
-            print(f"{'pytest':24s} {took[0]:.1f} s wall {took[1]:.1f} s CPU  (load {load()})")
+            test_env = {"CI": "true", "PYTHONWARNINGS": "ignore"}
+            test = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"]
+            serial = timed([*test, "-n", "0"], test_env)
+            row("pytest", serial, timed(test, test_env), "one process (-n 0)", "on every core")
         if "--compile" in argv:
             every = timed(reproduce("warmup"), {**env, "NUMBA_CACHE_DIR": str(tmp / "nb1")})
             plain = timed(python("from analysis.simulation.core import warmup; warmup(every=False)"),
