@@ -11,8 +11,10 @@ Rows (each a command run as a user runs it, in a subprocess, wall and CPU second
                            that audited another design before)
   audit --simulate         empty cache vs cached
   one sweep point          default claims, mc_size 100 (reproduce.sweep.point, in one process)
-  region search            one multiplier search: an SDP built per multiplier vs one
-                           parametrised SDP (analysis.certify.lmi)
+  certified region, 20°    the paper's certified region with the 20° stern-plane limit
+                           (about 160 SDPs): the previous path (a cvxpy program per search,
+                           each solve through problem.solve; benchmarks/bench_sdp.py) vs
+                           the re-solve path (analysis.certify._resolve)
   example sweep (--sweep)  examples/sigma_gain_small.toml, cold and cached
   pytest (--pytest)        the README's test command: in one process (-n 0) vs on every
                            core (pytest-xdist, the default)
@@ -106,14 +108,10 @@ print(time.perf_counter() - start)
 
 SEARCH = """
 import sys
+sys.path.insert(0, "benchmarks")
+from bench_sdp import region
 from analysis.params import paper
-from analysis.certify import lmi
-from analysis.certify.problem import region_problem
-problem = region_problem(paper())
-if sys.argv[1] == "old":
-    lmi._solve = lambda program, x, _p=problem: lmi.solve_sdp(_p, x)   # one SDP built per value
-for _ in range(3):
-    lmi.search(problem)
+region(paper(), 20.0, old=sys.argv[1] == "old")
 """
 
 
@@ -157,7 +155,7 @@ def main(argv) -> None:
               f"{point[1]:.1f} s CPU, imports included  (load {load()})", flush=True)
         old = timed(python(SEARCH) + ["old"], env)
         new_search = timed(python(SEARCH) + ["new"], env)
-        row("region search x3", old, new_search, "SDP built per value", "one parametrised SDP",
+        row("certified region, 20°", old, new_search, "previous SDP path", "re-solve path",
             "  (imports included on both sides)")
         if "--sweep" in argv:
             spec = str(ROOT / "examples" / "sigma_gain_small.toml")

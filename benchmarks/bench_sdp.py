@@ -149,13 +149,20 @@ def _key(r) -> tuple:
     return (r.status, r.P, r.multiplier, r.depth_interval, r.level_interval, r.solves, r.start)
 
 
-def whole(params, limit) -> tuple[float, float, bool, int]:
-    """(old, new) CPU seconds of certified_region, same certificate, solves."""
-    t_new, new = _cpu(lambda: certified_region(params, actuator_limit=limit))
+def region(params, limit, old: bool = False):
+    """certified_region by the fast path, or (old) by the previous one."""
+    if not old:
+        return certified_region(params, actuator_limit=limit)
     with mock.patch.object(lmi, "search", _old_search), \
             mock.patch.object(lmi, "solve_sdp", _old_solve_sdp), \
             mock.patch.object(lmi, "program", lambda *a, **k: None):
-        t_old, old = _cpu(lambda: certified_region(params, actuator_limit=limit))
+        return certified_region(params, actuator_limit=limit)
+
+
+def whole(params, limit) -> tuple[float, float, bool, int]:
+    """(old, new) CPU seconds of certified_region, same certificate, solves."""
+    t_new, new = _cpu(lambda: region(params, limit))
+    t_old, old = _cpu(lambda: region(params, limit, old=True))
     return t_old, t_new, _key(old) == _key(new), new.solves
 
 
