@@ -42,7 +42,8 @@ REPORT_WAIT = 1800.0   # seconds a reader waits for the build before it fails
 # The last third of the tests wait for the report, so its build goes first: the processes
 # running tests lower their own priority by this much once it has started (the build keeps
 # the default), and the build gets a core of its own while the others run.
-TEST_NICENESS = 10
+TEST_NICENESS = 5     # the build is one process: weight 1024 against 335 per worker gives it a
+                      # core, and other users' work (nice 0) still leaves the tests a third
 
 
 class SessionReport:

@@ -94,10 +94,11 @@ def test_bad_out_is_refused_before_computing(tmp_path, capsys, monkeypatch, make
     monkeypatch.chdir(tmp_path)   # so that "." is not also the repository root
     out = make(tmp_path)
     before = sorted(p.name for p in tmp_path.rglob("*"))
-    start = time.monotonic()
+    start = os.times()
     code = main(["all", "--out", str(out)])
     err = capsys.readouterr().err.strip().splitlines()
-    assert (code, len(err), fragment in err[0], time.monotonic() - start < 5,
+    spent = [a - b for a, b in zip(os.times()[:4], start[:4])]   # CPU, not wall: see test_bad_inputs
+    assert (code, len(err), fragment in err[0], sum(spent) < 5,
             sorted(p.name for p in tmp_path.rglob("*"))) == (2, 1, True, True, before)
 
 
