@@ -21,8 +21,10 @@ CPU time (the machine is shared) in one run:
 from __future__ import annotations
 
 import math
+import sys
 import time
 import warnings
+from pathlib import Path
 from unittest import mock
 
 import clarabel
@@ -35,31 +37,12 @@ from analysis.certify import certified_region, lmi, region_problem
 from analysis.params import paper
 from analysis.systems.sos import solve
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from tests.constant_sdp import constant_program  # noqa: E402  (the previous program)
+
 REPEAT = 5
 DESIGNS = {"paper": paper(),
            "gains (6, 11, 6)": paper().replace({"controller": {"gains": [6.0, 11.0, 6.0]}})}
-
-
-def _old_program(problem, linear_budget=None, slab=None, offset=None, margin=None):
-    """The previous lmi._program: the multiplier a Parameter, every other number a constant."""
-    A = np.array([[float(v) for v in row] for row in problem.A])
-    start = [float(v) for v in (problem.start_offset if offset is None else offset)]
-    wb, slab = float(problem.w_bar), float(problem.slab) if slab is None else slab
-    Q = cp.Variable((3, 3), PSD=True)
-    lo, hi = cp.Variable(), cp.Variable()
-    lam = cp.Parameter(nonneg=True)
-    lyap = Q @ A.T + A @ Q + lam * Q
-    b = np.array([[0.0], [0.0], [1.0]])
-    M = (cp.bmat([[lyap, b], [b.T, cp.reshape(-lam / wb**2, (1, 1), order="F")]])
-         if wb > 0 else lyap)
-    top, corner = (lmi.MARGIN, lmi.MARGIN) if margin is None else margin
-    cons = [0.5 * (M + M.T) << -np.diag([top] * 3 + [corner] * (M.shape[0] - 3)),
-            Q[1, 1] <= slab**2 * (1 - lmi.BACKOFF), hi >= lo]
-    cons += lmi.segment_inside(Q, lo, hi, start)
-    if linear_budget is not None:
-        n = np.array([float(v) for v in problem.gains])
-        cons.append(cp.quad_form(n, Q) <= linear_budget**2 * (1 - lmi.BACKOFF))
-    return cp.Problem(cp.Maximize(hi - lo), cons), Q, lo, hi, lam
 
 
 def _old_solve(program, multiplier: float) -> lmi.SdpPoint:
@@ -76,7 +59,7 @@ def _old_solve(program, multiplier: float) -> lmi.SdpPoint:
 
 def _old_search(problem, grid=lmi.GRID, golden=lmi.GOLDEN_STEPS, program=None, **constraints):
     """The previous lmi.search: a new constant program per call (`program` ignored)."""
-    old = _old_program(problem, **constraints)
+    old = constant_program(problem, **constraints)
     if problem.w_bar == 0:
         point = _old_solve(old, 0.0)
         return point, [point]
@@ -109,7 +92,7 @@ def _old_search(problem, grid=lmi.GRID, golden=lmi.GOLDEN_STEPS, program=None, *
 
 
 def _old_solve_sdp(problem, multiplier, program=None, **constraints):
-    return _old_solve(_old_program(problem, **constraints), multiplier)
+    return _old_solve(constant_program(problem, **constraints), multiplier)
 
 
 def _cpu(f):
@@ -132,7 +115,7 @@ def per_solve(params) -> tuple[float, float, float, float]:
     (setup and solve), and clarabel's own solve_time (its iterations only)."""
     problem = region_problem(params)
     grid = [float(x) for x in lmi.decay_bound(problem) * np.geomspace(1e-4, 0.999, lmi.GRID)]
-    old, new = _old_program(problem), lmi.program(problem)
+    old, new = constant_program(problem), lmi.program(problem)
     _old_solve(old, grid[0]), lmi._solve(new, grid[0])        # canonicalise both first
     t_old, _ = _cpu(lambda: [_old_solve(old, x) for _ in range(REPEAT) for x in grid])
     t_new, _ = _cpu(lambda: [lmi._solve(new, x) for _ in range(REPEAT) for x in grid])

@@ -17,6 +17,8 @@ from analysis.certify import lmi, region_problem, saturated
 from analysis.params import paper
 from analysis.systems.sos import solve
 
+from tests.constant_sdp import constant_program
+
 PAPER = region_problem(paper())
 NO_DISTURBANCE = region_problem(paper().replace({"disturbance": {"amplitude": 0.0}}))
 OTHER_GAINS = region_problem(paper().replace({"controller": {"gains": [6.0, 11.0, 6.0]}}))
@@ -27,30 +29,6 @@ TOP = lmi.decay_bound(PAPER)
 MULTIPLIERS = [1e-3 * TOP, 0.1 * TOP, 0.6 * TOP, 0.0, 1.5 * TOP]
 SETTINGS = [dict(), dict(offset=(0.0, 0.0)), dict(margin=(1e-6, 3e-3)),
             dict(linear_budget=0.4, slab=0.05), dict(linear_budget=0.4, offset=(0.0, 0.0))]
-
-
-def _constant_program(problem, linear_budget=None, slab=None, offset=None, margin=None):
-    """The SDP as it was built once per search, every number a constant (the oracle)."""
-    A = np.array([[float(v) for v in row] for row in problem.A])
-    start = [float(v) for v in (problem.start_offset if offset is None else offset)]
-    wb, slab = float(problem.w_bar), float(problem.slab) if slab is None else slab
-    Q = cp.Variable((3, 3), PSD=True)
-    lo, hi = cp.Variable(), cp.Variable()
-    lam = cp.Parameter(nonneg=True)
-    lyap = Q @ A.T + A @ Q + lam * Q
-    b = np.array([[0.0], [0.0], [1.0]])
-    M = (cp.bmat([[lyap, b], [b.T, cp.reshape(-lam / wb**2, (1, 1), order="F")]])
-         if wb > 0 else lyap)
-    top, corner = (lmi.MARGIN, lmi.MARGIN) if margin is None else margin
-    cons = [0.5 * (M + M.T) << -np.diag([top] * 3 + [corner] * (M.shape[0] - 3)),
-            Q[1, 1] <= slab**2 * (1 - lmi.BACKOFF), hi >= lo]
-    for t in (lo, hi):
-        p = cp.reshape(cp.hstack([t, start[0], start[1]]), (3, 1), order="F")
-        cons.append(cp.bmat([[np.ones((1, 1)), p.T], [p, Q]]) >> 0)
-    if linear_budget is not None:
-        n = np.array([float(v) for v in problem.gains])
-        cons.append(cp.quad_form(n, Q) <= linear_budget**2 * (1 - lmi.BACKOFF))
-    return cp.Problem(cp.Maximize(hi - lo), cons), lam
 
 
 def _data(problem: cp.Problem) -> tuple:
@@ -66,7 +44,7 @@ def test_the_parametrised_program_hands_clarabel_the_constant_programs_data(prob
     lam = 0.0 if problem.w_bar == 0 else 0.1 * TOP
     program = lmi.program(problem, "linear_budget" in setting)
     lmi._set(program, lam, **setting)
-    constant, multiplier = _constant_program(problem, **setting)
+    constant, *_, multiplier = constant_program(problem, **setting)
     multiplier.value = lam
     assert _data(program.problem) == _data(constant)
 
