@@ -103,13 +103,12 @@ class SessionReport:
         from reproduce.build import Build
         from reproduce.figures import all_figures, remember
         from reproduce.paths import Layout, narrow_name
-        done, waited = self.folder / "exit", 0.0
+        done, deadline = self.folder / "exit", time.monotonic() + REPORT_WAIT
         while not done.is_file():
-            if waited > REPORT_WAIT:
+            if time.monotonic() > deadline:
                 pytest.fail(f"the session's report build did not finish in {REPORT_WAIT:.0f} s",
                             pytrace=False)
             time.sleep(0.2)
-            waited += 0.2
         if done.read_text() != "0":
             pytest.fail(f"the session's report build failed (exit {done.read_text()}):\n"
                         + (self.folder / "build.log").read_text()[-4000:], pytrace=False)
@@ -235,7 +234,8 @@ def pytest_xdist_auto_num_workers(config):
     less than the workers' start-up. `-n 2` asks for workers anyway, `-n 0` for none."""
     if all(Path(arg.split("::")[0]).is_file() for arg in config.args):
         return 0
-    return max(1, min(len(os.sched_getaffinity(0)), 4))
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return max(1, min(cores or 1, 4))
 
 
 def pytest_sessionstart(session):
