@@ -204,15 +204,15 @@ def test_bad_input_is_one_line_exit_2_before_computing(tmp_path, capsys, make, c
     out = tmp_path / "out"
     argv = ARGV[command](params, tmp_path)
     before = sorted(p.name for p in tmp_path.rglob("*"))
-    start = _cpu()
+    start = cpu_seconds()
     code = main(argv)
     err = capsys.readouterr().err.strip().splitlines()
     assert (code, len(err), fragment in err[0], len(err[0]) <= 400, out.exists(),
             sorted(p.name for p in tmp_path.rglob("*")) == before,
-            _cpu() - start < 20) == (2, 1, True, True, False, True, True), err
+            cpu_seconds() - start < 20) == (2, 1, True, True, False, True, True), err
 
 
-def _cpu() -> float:
+def cpu_seconds() -> float:
     """CPU seconds of this process and its finished children: refusing before computing
     is a matter of work done, which other load on the cores does not change (wall time
     does: the test workers yield the cores to the session's report build)."""

@@ -17,6 +17,8 @@ from reproduce import outdir
 from reproduce.cli import main
 from reproduce.paths import ROOT
 
+from tests.unit.test_bad_inputs import cpu_seconds
+
 
 def _file(tmp):
     (tmp / "f").write_text("keep")
@@ -94,11 +96,10 @@ def test_bad_out_is_refused_before_computing(tmp_path, capsys, monkeypatch, make
     monkeypatch.chdir(tmp_path)   # so that "." is not also the repository root
     out = make(tmp_path)
     before = sorted(p.name for p in tmp_path.rglob("*"))
-    start = os.times()
+    start = cpu_seconds()   # CPU, not wall time: see test_bad_inputs
     code = main(["all", "--out", str(out)])
     err = capsys.readouterr().err.strip().splitlines()
-    spent = [a - b for a, b in zip(os.times()[:4], start[:4])]   # CPU, not wall: see test_bad_inputs
-    assert (code, len(err), fragment in err[0], sum(spent) < 5,
+    assert (code, len(err), fragment in err[0], cpu_seconds() - start < 5,
             sorted(p.name for p in tmp_path.rglob("*"))) == (2, 1, True, True, before)
 
 
