@@ -5,6 +5,7 @@ import re
 import numpy as np
 import pytest
 import sympy as sp
+from hypothesis import given, settings, strategies as st
 
 from analysis.params import ParameterError, load, paper
 from analysis.practice import (CriticalPeriod, LqrDesign, character, charpoly, closed_loop,
@@ -12,12 +13,13 @@ from analysis.practice import (CriticalPeriod, LqrDesign, character, charpoly, c
                                lqr, model_coefficients, noise_gain, of_model, physics_coefficients,
                                remus, strict_feedback)
 from analysis.practice import baseline_sim as BS
-from analysis.practice.linear import RATIO, X1, X2, X3, positive_set
+from analysis.practice.linear import RATIO, X1, X2, X3, numeric, positive_set
 from analysis.practice.sampled import REL_TOL, spectral_radius, spectral_radius_scipy
 from analysis.simulation import core as S
 from analysis.symbolic.model import exact, vehicle
 
 P = paper()
+S_ = sp.Symbol("s")
 MODEL = model_coefficients(P)
 K21 = gain_21(MODEL, P.controller.gains, P.controller.sigma)
 
@@ -38,6 +40,27 @@ def test_poles_agree_with_numpy_eigenvalues():
     ch = character(MODEL, K21)
     eig = np.sort_complex(np.linalg.eigvals(np.array(closed_loop(MODEL, K21).evalf(), dtype=float)))
     assert np.allclose(np.sort_complex(np.array(ch.poles_float)), eig, rtol=1e-12)
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.lists(st.integers(-4, 4), min_size=1, max_size=3), st.lists(st.integers(1, 3), min_size=1,
+       max_size=3), st.fractions(-10, 10, max_denominator=10**6))
+def test_a_pole_is_the_exact_root_to_the_last_bit(roots, powers, shift):
+    """numeric(z) on polynomials with repeated, complex and large-denominator roots
+    ((s - r)^p factors and an irreducible cubic shifted by a fraction) against mpmath's
+    polyroots at 50 digits on each square-free factor: within an ulp of the true pole."""
+    import mpmath
+    poly = sp.Poly(sp.prod((S_ - r)**p for r, p in zip(roots, powers))
+                   * ((S_ - shift)**3 + 3 * (S_ - shift)**2 + 6 * (S_ - shift) + 12), S_)
+    with mpmath.workdps(50):
+        truth = [complex(z) for f, m in poly.sqf_list()[1] for z in
+                 mpmath.polyroots([mpmath.mpf(sp.Rational(c).p) / sp.Rational(c).q
+                                   for c in f.all_coeffs()], maxsteps=200, extraprec=200) * m]
+    got = sorted((numeric(z) for z in poly.all_roots()), key=lambda z: (z.real, z.imag))
+    truth = sorted(truth, key=lambda z: (round(z.real, 9), round(z.imag, 9)))
+    assert len(got) == len(truth)
+    for g, t in zip(got, truth):
+        assert abs(g - t) <= 2.3e-16 * abs(t), (g, t)
 
 
 def test_bandwidth_is_where_the_gain_falls_by_sqrt2():
