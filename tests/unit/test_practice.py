@@ -56,8 +56,9 @@ def test_a_pole_is_the_exact_root_to_the_last_bit(roots, powers, shift):
         truth = [complex(z) for f, m in poly.sqf_list()[1] for z in
                  mpmath.polyroots([mpmath.mpf(sp.Rational(c).p) / sp.Rational(c).q
                                    for c in f.all_coeffs()], maxsteps=200, extraprec=200) * m]
-    got = sorted((numeric(z) for z in poly.all_roots()), key=lambda z: (z.real, z.imag))
-    truth = sorted(truth, key=lambda z: (round(z.real, 9), round(z.imag, 9)))
+    order = lambda z: (round(z.real, 9), round(z.imag, 9))  # noqa: E731  (a conjugate pair's
+    got = sorted((numeric(z) for z in poly.all_roots()), key=order)  # real parts may differ by an ulp)
+    truth = sorted(truth, key=order)
     assert len(got) == len(truth)
     for g, t in zip(got, truth):
         assert abs(g - t) <= 2.3e-16 * abs(t), (g, t)
