@@ -174,10 +174,11 @@ class Character:
 def numeric(z: sp.Expr) -> complex:
     """The value of an exact root at 15 digits. Each CRootOf in it is evaluated by
     CRootOf.eval_approx (Newton's iteration from sympy's isolating interval, the result
-    checked to lie in it) at 30 digits, the rest by evalf: the digits of sp.N(z, 15),
-    without bisecting the interval down to 15 digits, which costs seconds for a cubic
-    with large rational coefficients (an LQR gain's). A CRootOf is a simple root of an
-    irreducible factor, so the iteration converges on a repeated pole too."""
+    checked to lie in it) at 30 digits, the rest by evalf. sp.N(z, 15) bisects the
+    interval down to 15 digits instead, which costs seconds for a cubic with large
+    rational coefficients (an LQR gain's), and its value, the midpoint of the last
+    interval, can be an ulp further from the root than this one. A CRootOf is a simple
+    root of an irreducible factor, so the iteration converges on a repeated pole too."""
     roots = {r: r.eval_approx(30) for r in z.atoms(sp.CRootOf)}
     return complex(sp.N(z.xreplace(roots), 15))
 
