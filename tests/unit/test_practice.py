@@ -54,8 +54,8 @@ def test_a_pole_is_the_exact_root_to_the_last_bit(roots, powers, shift):
                    * ((S_ - shift)**3 + 3 * (S_ - shift)**2 + 6 * (S_ - shift) + 12), S_)
     with mpmath.workdps(50):
         truth = [complex(z) for f, m in poly.sqf_list()[1] for z in
-                 mpmath.polyroots([mpmath.mpf(sp.Rational(c).p) / sp.Rational(c).q
-                                   for c in f.all_coeffs()], maxsteps=200, extraprec=200) * m]
+                 mpmath.polyroots([mpmath.mpf(c.p) / c.q for c in map(sp.Rational, f.all_coeffs())],
+                                  maxsteps=200, extraprec=200) * m]
     order = lambda z: (round(z.real, 9), round(z.imag, 9))  # noqa: E731  (a conjugate pair's
     got = sorted((numeric(z) for z in poly.all_roots()), key=order)  # real parts may differ by an ulp)
     truth = sorted(truth, key=order)
