@@ -277,39 +277,13 @@ def math_set(s, sig: int = 4, unit: str = "") -> str:
 def root_text(e, sig: int = 4) -> str:
     """An algebraic number sympy keeps as CRootOf(p, k) (times a factor) as its value and the
     polynomial it solves: '≈ −12.56 (from a root of x³ + 3·x² + 6·x + 12; exact in claims.json)'."""
+    from analysis.roots import value as exact_value   # sympy, imported on first use
     sp = _sympy()
     e = sp.sympify(e)
     roots = sorted(e.atoms(sp.CRootOf), key=str)
     polys = "; ".join(_short_expr(r.expr, sig) for r in roots)
-    value = complex(e.xreplace({r: _root_value(r) for r in roots}).evalf(30))
+    value = exact_value(e, 30)
     return f"≈ {complex_num(value, sig)} (from a root of {polys}; exact in claims.json)"
-
-
-def _root_value(r):
-    """CRootOf r to 30 digits: the one root of its polynomial (mpmath, 40 digits) inside
-    r's isolating interval, which holds exactly one root; sympy's own refinement (about a
-    second for a complex root) only when not exactly one numerical root falls inside."""
-    import mpmath
-    sp = _sympy()
-    try:
-        box = r._get_interval()
-        with mpmath.workdps(40):
-            def q(v):   # an end of the isolating interval (a rational), exactly
-                return mpmath.mpf(int(v.numerator)) / int(v.denominator)
-            coeffs = [mpmath.mpf(int(c.p)) / int(c.q) for c in map(sp.Rational, r.poly.all_coeffs())]
-            found = mpmath.polyroots(coeffs, maxsteps=400, extraprec=200)
-            if r.is_real:
-                inside = [z for z in found if abs(mpmath.im(z)) < mpmath.mpf(10) ** -30
-                          and q(box.a) <= mpmath.re(z) <= q(box.b)]
-            else:
-                inside = [z for z in found if q(box.ax) <= mpmath.re(z) <= q(box.bx)
-                          and q(box.ay) <= mpmath.im(z) <= q(box.by)]
-            if len(inside) == 1:
-                z = mpmath.mpc(inside[0])
-                return sp.Float(mpmath.nstr(z.real, 32), 30) + sp.I * sp.Float(mpmath.nstr(z.imag, 32), 30)
-    except (AttributeError, mpmath.libmp.NoConvergence, ValueError, TypeError):
-        pass
-    return r.evalf(30)
 
 
 def _is_long_rational(text: str) -> bool:

@@ -17,6 +17,7 @@ import numpy as np
 import sympy as sp
 
 from analysis.params import Params
+from analysis.roots import value
 from analysis.symbolic.lie import controller
 from analysis.symbolic.model import X1, X2, X3, System, exact
 
@@ -171,18 +172,6 @@ class Character:
     bandwidth_float: float
 
 
-def numeric(z: sp.Expr) -> complex:
-    """The value of an exact root at 15 digits. Each CRootOf in it is evaluated by
-    CRootOf.eval_approx (Newton's iteration from sympy's isolating interval, the result
-    checked to lie in it) at 30 digits, the rest by evalf. sp.N(z, 15) bisects the
-    interval down to 15 digits instead, which costs seconds for a cubic with large
-    rational coefficients (an LQR gain's), and its value, the midpoint of the last
-    interval, can be an ulp further from the root than this one. A CRootOf is a simple
-    root of an irreducible factor, so the iteration converges on a repeated pole too."""
-    roots = {r: r.eval_approx(30) for r in z.atoms(sp.CRootOf)}
-    return complex(sp.N(z.xreplace(roots), 15))
-
-
 def character(plant_co: Coefficients, k_row: sp.Matrix) -> Character:
     """Poles, damping and bandwidth of A_plant - B_plant K (exact where sympy can)."""
     acl = closed_loop(plant_co, k_row)
@@ -193,7 +182,7 @@ def character(plant_co: Coefficients, k_row: sp.Matrix) -> Character:
     # keeps its exact position; np.roots would split a triple root by ~eps^(1/3)), np.roots
     # only should the evaluation fail
     try:
-        raw = [numeric(z) for z in poles]
+        raw = [value(z, 15) for z in poles]
     except Exception:   # any sympy failure: the always-defined numeric answer
         raw = list(np.roots([float(c) for c in coeffs]))
     values = tuple(sorted(raw, key=lambda z: (z.real, z.imag)))

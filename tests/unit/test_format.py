@@ -6,6 +6,7 @@ from fractions import Fraction
 import pytest
 import sympy as sp
 
+from analysis.roots import value
 from claims import _format as fmt
 
 X = sp.Symbol("x2", real=True)
@@ -66,12 +67,19 @@ ROOTS = ["5*CRootOf(x**3 + 3*x**2 + 6*x + 12, 2)", "5*CRootOf(x**3 + 3*x**2 + 6*
 
 @pytest.mark.parametrize("text", ROOTS)
 def test_a_root_prints_the_value_sympys_refinement_gives(text, monkeypatch):
-    """The numerical root picked by the isolating interval equals sympy's certified
-    refinement (to 1e-20), and the fallback (no numerical root found) prints the same."""
-    import mpmath
+    """The root found inside the isolating interval (analysis.roots) equals sympy's
+    certified refinement (to 1e-20), and when the secant method's first answer lies outside
+    the interval (another root), the interval is refined and the same value printed."""
+    import sympy.polys.rootoftools as rootoftools
     e = sp.sympify(text)
-    fast = complex(e.xreplace({r: fmt._root_value(r) for r in e.atoms(sp.CRootOf)}).evalf(30))
+    fast = value(e, 30)
     exact = complex(sp.sympify(text).evalf(25))
     printed = fmt.root_text(text)
-    monkeypatch.setattr(mpmath, "polyroots", lambda *a, **k: [])
-    assert abs(fast - exact) <= 1e-20 * abs(exact) and fmt.root_text(text) == printed
+    secant, calls = rootoftools.findroot, []
+
+    def astray(f, x0, **kw):   # the first answer: far outside every isolating interval
+        calls.append(x0)
+        return secant(f, x0, **kw) + 1000 if len(calls) == 1 else secant(f, x0, **kw)
+    monkeypatch.setattr(rootoftools, "findroot", astray)
+    again = fmt.root_text(sp.sympify(text))
+    assert abs(fast - exact) <= 1e-20 * abs(exact) and again == printed and len(calls) > 1

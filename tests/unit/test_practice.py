@@ -13,8 +13,9 @@ from analysis.practice import (CriticalPeriod, LqrDesign, character, charpoly, c
                                lqr, model_coefficients, noise_gain, of_model, physics_coefficients,
                                remus, strict_feedback)
 from analysis.practice import baseline_sim as BS
-from analysis.practice.linear import RATIO, X1, X2, X3, numeric, positive_set
+from analysis.practice.linear import RATIO, X1, X2, X3, positive_set
 from analysis.practice.sampled import REL_TOL, spectral_radius, spectral_radius_scipy
+from analysis.roots import value
 from analysis.simulation import core as S
 from analysis.symbolic.model import exact, vehicle
 
@@ -46,7 +47,7 @@ def test_poles_agree_with_numpy_eigenvalues():
 @given(st.lists(st.integers(-4, 4), min_size=1, max_size=3), st.lists(st.integers(1, 3), min_size=1,
        max_size=3), st.fractions(-10, 10, max_denominator=10**6))
 def test_a_pole_is_the_exact_root_to_the_last_bit(roots, powers, shift):
-    """numeric(z) on polynomials with repeated, complex and large-denominator roots
+    """analysis.roots.value(z, 15) on polynomials with repeated, complex and large-denominator roots
     ((s - r)^p factors and an irreducible cubic shifted by a fraction) against mpmath's
     polyroots at 50 digits on each square-free factor: within an ulp of the true pole."""
     import mpmath
@@ -57,7 +58,7 @@ def test_a_pole_is_the_exact_root_to_the_last_bit(roots, powers, shift):
                  mpmath.polyroots([mpmath.mpf(c.p) / c.q for c in map(sp.Rational, f.all_coeffs())],
                                   maxsteps=200, extraprec=200) * m]
     order = lambda z: (round(z.real, 9), round(z.imag, 9))  # noqa: E731  (a conjugate pair's
-    got = sorted((numeric(z) for z in poly.all_roots()), key=order)  # real parts may differ by an ulp)
+    got = sorted((value(z, 15) for z in poly.all_roots()), key=order)  # real parts may differ by an ulp)
     truth = sorted(truth, key=order)
     assert len(got) == len(truth)
     for g, t in zip(got, truth):
