@@ -17,6 +17,7 @@ import pytest
 
 from reproduce import outdir
 from reproduce.paths import ROOT
+from tests.children import default_sigint
 
 BIG_WRITE = textwrap.dedent("""
     import sys
@@ -107,6 +108,7 @@ def test_a_signal_while_the_libraries_import_is_one_line(sig, code, tmp_path):
     env = {**os.environ, "REPRODUCE_CACHE_DIR": str(tmp_path)}
     child = subprocess.Popen([sys.executable, "-c", "import sys; from reproduce.cli import main; "
                               "sys.exit(main(['audit', 'paper']))"], cwd=ROOT, env=env,
+                             preexec_fn=default_sigint,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 30
     while not _mapped(child.pid, "numpy") and time.monotonic() < deadline and child.poll() is None:

@@ -18,6 +18,7 @@ from reproduce.cli import main
 from reproduce.paths import ROOT
 
 from tests.unit.test_bad_inputs import cpu_seconds
+from tests.children import default_sigint
 
 
 def _file(tmp):
@@ -241,6 +242,7 @@ def test_a_signal_ends_with_one_line_and_leaves_the_old_report(tmp_path, sig, co
     out = tmp_path / "out"
     outdir.replace(out, _writer("old"))
     child = subprocess.Popen([sys.executable, "-c", SIGNALLED, str(out)], cwd=ROOT,
+                             preexec_fn=default_sigint,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     assert child.stdout.readline().strip() == "writing"
     child.send_signal(sig)
