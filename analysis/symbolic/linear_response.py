@@ -23,25 +23,54 @@ class LinearExit:
     peak_time: float
 
 
+BLOCK = 64   # grid steps per matrix product in `_propagate`
+
+
+def _propagate(step: np.ndarray, x0: np.ndarray, n: int) -> np.ndarray:
+    """Rows x0, step x0, ..., step^(n-1) x0, shape (n, d): BLOCK rows at a time, each block
+    one product with the precomputed step^0 .. step^(BLOCK-1) applied to the block's first
+    row (a few hundred products for a 30 s grid instead of one per grid step). Against the
+    exact solution expm(A t / sigma) x0 the error is dominated by the rounding of `step`
+    itself, raised to the k-th power (about k * 1e-16 at row k), as with one product per
+    step (tests/unit/test_proof_steps.py compares both with mpmath)."""
+    d = len(x0)
+    powers = np.empty((BLOCK, d, d))
+    powers[0] = np.eye(d)
+    for j in range(1, BLOCK):
+        powers[j] = step @ powers[j - 1]
+    out = np.empty((n, d))
+    x = np.asarray(x0, float)
+    for q in range(0, n, BLOCK):
+        m = min(BLOCK, n - q)
+        out[q:q + m] = powers[:m] @ x
+        x = step @ out[q + m - 1]
+    return out
+
+
 def xi2_path(a: np.ndarray, sigma: float, e0: np.ndarray, ref_amp: float, ref_freq: float,
              times: np.ndarray) -> np.ndarray:
-    """xi2(t) = y_t'(t) + e2(t) for e_bar(0) = diag(1, sigma, sigma^2) e0; shape (len(times),)."""
+    """xi2(t) = y_t'(t) + e2(t) for e_bar(0) = diag(1, sigma, sigma^2) e0 on the uniform grid
+    `times` (from 0); shape (len(times),)."""
     scale = sigma ** np.arange(len(e0))
-    ebar0 = scale * e0
     step = expm(a * (times[1] - times[0]) / sigma)
-    out = np.empty((len(times), len(e0)))
-    out[0] = ebar0
-    for k in range(1, len(times)):
-        out[k] = step @ out[k - 1]
-    e2 = out[:, 1] / sigma
+    e2 = _propagate(step, scale * e0, len(times))[:, 1] / sigma
     return ref_amp * ref_freq * np.cos(ref_freq * times) + e2
+
+
+def _affine(a, sigma, ref_amp, ref_freq, t_max, dt):
+    """(b, phi) on the grid of step dt over [0, t_max], with xi2(t; z0) = b(t) + z0 phi(t) for the level start e1(0) = z0."""
+    a = np.asarray(a, float)
+    times = np.arange(0.0, t_max + dt / 2, dt)
+    b = xi2_path(a, sigma, np.array([0.0, -ref_amp * ref_freq, 0.0]), ref_amp, ref_freq, times)
+    phi = xi2_path(a, sigma, np.array([1.0, 0.0, 0.0]), 0.0, ref_freq, times)
+    return b, phi
 
 
 def first_exit(a, sigma, e0, ref_amp, ref_freq, c, t_max=30.0, dt=1e-3) -> LinearExit:
     """First grid time where the linear solution demands |xi2| >= c.
 
-    The propagator is expm(A dt/sigma) applied repeatedly: its rounding error
-    grows like k * 1e-16, far below the margins reported.
+    The propagator is expm(A dt/sigma) raised to the grid index (`_propagate`): its
+    rounding error is about 1e-16 per product, far below the margins reported.
     """
     times = np.arange(0.0, t_max + dt / 2, dt)
     xi2 = np.abs(xi2_path(np.asarray(a, float), sigma, np.asarray(e0, float), ref_amp, ref_freq, times))
@@ -63,10 +92,7 @@ def linear_start_set(a, sigma, ref_amp, ref_freq, c, span=2.0, points=201, tol=1
     every other start set; `linear_interval` gives the intersection in closed form on
     the grid, which the scan must reproduce."""
     from analysis.startset import start_set
-    a = np.asarray(a, float)
-    times = np.arange(0.0, t_max + dt / 2, dt)
-    b = xi2_path(a, sigma, np.array([0.0, -ref_amp * ref_freq, 0.0]), ref_amp, ref_freq, times)
-    phi = xi2_path(a, sigma, np.array([1.0, 0.0, 0.0]), 0.0, ref_freq, times)
+    b, phi = _affine(a, sigma, ref_amp, ref_freq, t_max, dt)
 
     def ok(z):
         z = np.atleast_1d(np.asarray(z, float))
@@ -81,10 +107,7 @@ def linear_start_set(a, sigma, ref_amp, ref_freq, c, span=2.0, points=201, tol=1
 def linear_interval(a, sigma, ref_amp, ref_freq, c, t_max=30.0, dt=1e-3):
     """(lo, hi) of {z0 : |b(t) + z0 phi(t)| < c on the grid} in closed form, or None if empty
     (the intersection over t of the intervals of z0 allowed at t)."""
-    a = np.asarray(a, float)
-    times = np.arange(0.0, t_max + dt / 2, dt)
-    b = xi2_path(a, sigma, np.array([0.0, -ref_amp * ref_freq, 0.0]), ref_amp, ref_freq, times)
-    phi = xi2_path(a, sigma, np.array([1.0, 0.0, 0.0]), 0.0, ref_freq, times)
+    b, phi = _affine(a, sigma, ref_amp, ref_freq, t_max, dt)
     flat = np.abs(phi) <= 1e-300
     if np.any(np.abs(b[flat]) >= c):
         return None
@@ -101,10 +124,7 @@ def depth_threshold(a, sigma, ref_amp, ref_freq, c, t_max=30.0, dt=1e-3) -> floa
     xi2(t; z0) = b(t) + z0 phi(t) is affine in z0, so the threshold is the
     smallest positive root of |b + z0 phi| = c over the grid times.
     """
-    a = np.asarray(a, float)
-    times = np.arange(0.0, t_max + dt / 2, dt)
-    b = xi2_path(a, sigma, np.array([0.0, -ref_amp * ref_freq, 0.0]), ref_amp, ref_freq, times)
-    phi = xi2_path(a, sigma, np.array([1.0, 0.0, 0.0]), 0.0, ref_freq, times)
+    b, phi = _affine(a, sigma, ref_amp, ref_freq, t_max, dt)
     with np.errstate(divide="ignore", invalid="ignore"):
         roots = np.concatenate([(c - b) / phi, (-c - b) / phi])
     roots = roots[np.isfinite(roots) & (roots > 0)]

@@ -1,5 +1,6 @@
 """The proof-step checkers: each must reject a wrong inequality."""
 import numpy as np
+import pytest
 import sympy as sp
 
 from analysis.symbolic import proof
@@ -63,3 +64,34 @@ def test_threshold_separates_the_two():
 
 def test_slower_design_tolerates_larger_offsets():
     assert depth_threshold(A, 0.5, 1.0, 0.1, 1.54) > depth_threshold(A, 0.1, 1.0, 0.1, 1.54)
+
+
+def _exact_path(a, x0, h, ks):
+    """expm(a k h) x0 at 40 digits for each k of ks (a, h exact as printed decimals)."""
+    import mpmath as mp
+    with mp.workdps(40):
+        am = mp.matrix([[mp.mpf(repr(float(v))) for v in row] for row in a])
+        return [mp.expm(am * mp.mpf(k) * mp.mpf(repr(h))) * mp.matrix(list(x0)) for k in ks]
+
+
+@pytest.mark.parametrize("gains, sigma", [((1.5, 1.5, 1.5), 0.1), ((0.3, 1.0, 1.0), 0.05),
+                                          ((1.0, 3.0, 3.0), 0.137), ((1.0, -0.5, 1.0), 0.1)],
+                         ids=["paper", "slow", "fast-ratio", "not-hurwitz"])
+def test_the_blocked_propagation_is_as_accurate_as_one_product_per_step(gains, sigma):
+    """linear_response._propagate (blocks of step powers) against the step-by-step product,
+    both measured against mpmath's exact solution on the 30 s grid of the linear claims."""
+    import mpmath as mp
+    from scipy.linalg import expm
+    from analysis.symbolic.linear_response import _propagate
+    a = np.array(companion(list(gains)).evalf(), dtype=float)
+    step, x0, n, ks = expm(a * 1e-3 / sigma), np.array([0.3, -0.01, 0.002]), 30001, (1, 63, 64, 5000, 30000)
+    loop = np.empty((n, 3))
+    loop[0] = x0
+    for k in range(1, n):
+        loop[k] = step @ loop[k - 1]
+    exact = _exact_path(a, x0, 1e-3 / sigma, ks)
+    blocked = _propagate(step, x0, n)
+
+    def error(path):
+        return max(float(mp.norm(mp.matrix(list(path[k])) - e) / mp.norm(e)) for k, e in zip(ks, exact))
+    assert error(blocked) <= 2 * error(loop) + 1e-15
