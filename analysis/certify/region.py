@@ -200,7 +200,8 @@ def certified_region(params: Params, *, sigma: float | None = None,
         # Every set {e' P e <= 1} contains its centre, the reference (e_bar = 0), so the
         # same SDP on the line through it is feasible exactly when one exists.
         other, more = lmi.search(problem, program=program, offset=(0.0, 0.0))
-        found = _certify(problem, other, len(points) + len(more), s, "reference", {}, program)
+        found = _certify(problem, other, len(points) + len(more), s, "reference",
+                         dict(offset=(0.0, 0.0)), program)
         return replace(found, level_search=best.status)
     return _with_actuator(problem, s)
 

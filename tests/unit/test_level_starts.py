@@ -134,6 +134,25 @@ def test_an_invariant_ellipsoid_without_level_starts_is_not_infeasible():
         (True, False, "reference", "infeasible")
 
 
+def test_a_certificate_through_the_reference_is_repaired_on_its_own_line(monkeypatch):
+    """When rounding breaks the ellipsoid found through the reference, the margin re-solve
+    must be the same SDP (the line through e_bar = 0), not the level-start line's, which
+    had no solution: the repair then verifies a set through the reference."""
+    from dataclasses import replace
+    from analysis.certify import region as R
+    real, broken = R._rounded_region, []
+
+    def first_breaks(problem, point, solves, sigma, start):
+        found = real(problem, point, solves, sigma, start)
+        if start == "reference" and found.verified and not broken:
+            broken.append(found)
+            return replace(found, status="inconclusive", reason="rounding broke it (test)")
+        return found
+    monkeypatch.setattr(R, "_rounded_region", first_breaks)
+    r = certified_region(FAST)
+    assert (len(broken), r.verified, r.start, r.level_search) == (1, True, "reference", "infeasible")
+
+
 def test_a_start_on_the_reference_flips_the_actuator_finding():
     # from (0.1, 0, 0) the paper's Fig. 5 run asks u(0) = 324 deg (refuted on the defaults);
     # started on the reference (e_bar(0) ~ 0) the loop's demand is a few degrees: the verdict
