@@ -260,6 +260,8 @@ def _design(args) -> None:
 
 def _warmup(args) -> None:
     due = _warm(every=True)
+    from analysis.practice.baseline_sim import warmup
+    warmup()   # the linear baselines' compiled loop (a few seconds when due)
     print("simulation kernel " + ("compiled" if due else "loaded from numba's cache"))
 
 

@@ -236,3 +236,12 @@ def _run(kind, co, x0, plant, ref, lim, rate, rate_limited, msamp, draws, noisy,
         monitors[i, 0], monitors[i, 1], monitors[i, 2], monitors[i, 3] = mx2, tail, mu, mua
         monitors[i, 4] = np.sqrt(sq / max(tail_n, 1))
         alive[i] = live
+
+
+def warmup() -> None:
+    """Compile the baseline loop and its noise draws, or load them from numba's cache (a
+    few seconds to compile, once per install and source change)."""
+    from analysis.params import paper
+    from analysis.simulation.core import batch
+    b = batch(paper(), t_final=0.02, noise_std=[0.01, 0.002, 0.003], sample_period=0.01)
+    simulate(b, linear_law(np.zeros(3), b.model))
