@@ -242,6 +242,8 @@ def pytest_sessionstart(session):
     """Compile the simulation kernel before the first test, saying so when it is due,
     so no test's time hides a one-off numba compilation (under pytest-xdist the
     controller compiles before it starts the workers, which then load it)."""
+    from analysis.practice.baseline_sim import warmup as warm_baselines
     from analysis.simulation.core import warmup
     reporter = session.config.pluginmanager.get_plugin("terminalreporter")
     warmup(notify=(lambda m: reporter.write_line(m)) if reporter else None)
+    warm_baselines()   # the linear baselines' loop too (a few seconds when due)
