@@ -19,9 +19,11 @@ from analysis.params import Params
 # Monte-Carlo parts (chosen): starts near the reference (inside the depth region of
 # attraction found for sigma = 0.1) over the full horizon, and wide starts (exits, starts
 # outside B_r for (55)) over 30 s, by which the slowest closed-loop mode (~1/s) has decayed
-# to e^-30. RK4 steps: each part's accuracy estimate (`accuracy`, Richardson, most violent
-# completed starts) stays below measures.STATE_TOL = 1e-6 at these steps: near 2.0e-7 at
-# 0.005 s (4.3e-6 at 0.01 s), wide ~4e-7 at 0.001 s (1.0e-6 at 0.00125 s, 1.6e-5 at 0.0025 s).
+# to e^-30. RK4 steps: each part's accuracy estimate (`accuracy`, Richardson, every completed
+# start of its first batch) must stay below measures.STATE_TOL = 1e-6, else `montecarlo_steps`
+# halves the step. At the defaults: near 2.0e-7 at 0.005 s (1000 runs); wide 3.7e-6 at
+# 0.001 s (one of its 237 completed runs above 1e-6, the 99th percentile 1e-7), so it runs at
+# 0.0005 s (2.3e-7).
 NEAR_BOX = ((-0.15, 0.15), (-0.3, 0.3), (-0.5, 0.5))
 WIDE_BOX = ((-0.6, 0.6), (-1.5, 1.5), (-15.0, 15.0))
 MC_PARTS = (  # (name, box, share of the trajectories, dt [s], horizon [s] or None = params)
@@ -83,6 +85,7 @@ def montecarlo_batches(params: Params, size: int = 10_000, chunk: int = 1_000,
                                 monitor_every=int(round(MC_SAVE_DT / dt)))
 
 
+EARLY_EXIT = 2.0   # [s] `accuracy` drops the starts that leave the domain by then before its full runs
 MAX_HALVINGS = 4  # at most 16x the scaled step's work before the estimate is reported as is
 
 
@@ -92,7 +95,8 @@ def montecarlo_steps(params: Params, size: int = 10_000, chunk: int = 1_000,
     `accuracy` estimate on the part's first batch exceeds tol, so the step follows the
     closed loop's own time scale where sigma alone does not predict it (the transients of
     the same starting box sharpen faster than 1/sigma). Returns {part: {"dt", "estimate",
-    "runs_used", "halvings"}}; at the defaults the scaled step passes at once."""
+    "runs_used", "halvings"}} (estimate None: no run of the part's first batch stays in the
+    domain, so no step is judged)."""
     out = {}
     for name, _, _, part_dt, _ in MC_PARTS:
         dt = scaled_step(part_dt, params.controller.sigma)
@@ -101,7 +105,7 @@ def montecarlo_steps(params: Params, size: int = 10_000, chunk: int = 1_000,
             first = next(b for part, b in montecarlo_batches(params, size, chunk, seed, steps)
                          if part == name)
             est, used = accuracy(first)
-            if est <= tol or halvings == MAX_HALVINGS:
+            if est is None or est <= tol or halvings == MAX_HALVINGS:
                 break
             dt /= 2
         out[name] = {"dt": dt, "estimate": est, "runs_used": used, "halvings": halvings}
@@ -124,21 +128,38 @@ def roa_map(params: Params, sigma: float, depth_errors, pitches, t_final: float 
     return tr.completed.reshape(e.shape), tr.t_exit.reshape(e.shape)
 
 
-def accuracy(b: S.Batch, count: int = 50, t_final: float = 20.0) -> tuple[float, int]:
-    """Richardson estimate of max ||e_bar error|| of RK4 at b.dt on [0, t_final] over the
-    `count` starts of b with the largest ||e_bar(0)|| (the most violent transients) that
-    stay in the domain in both runs: 2^p/(2^p - 1) max |e_bar(dt) - e_bar(dt/2)|. t_final = 20 s
-    covers the transient (slowest closed-loop mode ~1/s); afterwards errors only shrink.
+def accuracy(b: S.Batch, t_final: float = 20.0) -> tuple[float | None, int]:
+    """Richardson estimate of max ||e_bar error|| of RK4 at b.dt on [0, t_final] over every
+    start of b that stays in the domain in both runs: 2^p/(2^p - 1) max |e_bar(dt) -
+    e_bar(dt/2)|. t_final = 20 s covers the transient (slowest closed-loop mode ~1/s);
+    afterwards errors only shrink.
 
-    Runs that leave the domain are left out: near |cos x2| = 0 the loop's rates grow
-    without bound and no fixed step is accurate there. Returns (estimate, runs used)."""
-    idx = np.argsort(-np.linalg.norm(C.initial_ebar(b), axis=1))[:4 * count]
+    Every start, not a selection: the largest ||e_bar(0)|| are not the largest errors (in
+    the wide box at the defaults the 400 largest all leave the domain, and the worst error
+    is at a start in the smallest fifth). Runs that leave the domain are left out: near
+    |cos x2| = 0 the loop's rates grow without bound and no fixed step is accurate there,
+    and the claims judge completed runs only. Returns (estimate, runs used); the estimate
+    is None when no start of b stays in the domain in both runs (nothing to estimate on)."""
     every = int(round(MC_SAVE_DT / b.dt))
-    none = dict(envelopes=np.zeros((len(idx), 0, 4)), lyapunov=np.zeros((len(idx), 0, S.N_LY)),
-                monitor_every=None)
-    coarse = S.simulate(b.take(idx, t_final=t_final, save_every=every, **none))
-    fine = S.simulate(b.take(idx, t_final=t_final, dt=b.dt / 2, save_every=2 * every, **none))
-    keep = np.nonzero(coarse.completed & fine.completed)[0][:count]
-    diff = np.abs(coarse.ebar()[keep] - fine.ebar()[keep])
+
+    def run(idx, t_end, **step):
+        none = dict(envelopes=np.zeros((len(idx), 0, 4)), lyapunov=np.zeros((len(idx), 0, S.N_LY)),
+                    monitor_every=None)
+        return S.simulate(b.take(idx, t_final=t_end, **step, **none))
+    # the starts that leave the domain within the first EARLY_EXIT s, dropped first: the same
+    # steps as the coarse run's beginning, so exactly the coarse run's early exits (most of
+    # the wide box's), and the full-length runs fill fewer kernel chunks
+    head = min(EARLY_EXIT, t_final)
+    early = run(np.arange(b.size), head, save_every=int(round(head / b.dt)))
+    stay = np.nonzero(early.completed)[0]
+    coarse = run(stay, t_final, save_every=every) if len(stay) else None
+    stay = stay[coarse.completed] if len(stay) else stay
+    if not len(stay):
+        return None, 0
+    fine = run(stay, t_final, dt=b.dt / 2, save_every=2 * every)
+    keep = np.nonzero(fine.completed)[0]
+    if not len(keep):
+        return None, 0
+    diff = np.abs(coarse.ebar()[coarse.completed][keep] - fine.ebar()[keep])
     gain = 2.0 ** S.ORDERS[b.method] / (2.0 ** S.ORDERS[b.method] - 1)  # Richardson, order p
-    return float(gain * diff.max()) if len(keep) else 0.0, int(len(keep))
+    return float(gain * diff.max()), int(len(keep))

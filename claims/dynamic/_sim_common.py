@@ -58,7 +58,13 @@ def printed_reading_comparable(ctx) -> bool:
 
 def accuracy_line(ctx, mc) -> str:
     """One line: why the Monte Carlo's fixed steps are not accurate enough here."""
-    worst_part = max(mc.accuracy, key=lambda n: mc.accuracy[n]["estimate"])
+    if mc.unchecked:
+        part = mc.unchecked[0]
+        return (f"not decided: no run of the first batch of Monte-Carlo part '{part}' (dt = "
+                f"{mc.accuracy[part]['dt']:g} s) stays in the domain, so its step is unchecked, "
+                "but other runs of that part completed and are judged")
+    worst_part = max((n for n, a in mc.accuracy.items() if a["estimate"] is not None),
+                     key=lambda n: mc.accuracy[n]["estimate"])
     a = mc.accuracy[worst_part]
     return (f"not decided: the Monte-Carlo steps are fixed (dt = {a['dt']:g} s in part "
             f"'{worst_part}') while the fastest closed-loop pole is {design(ctx).fastest_pole:.3g}/s "
@@ -98,7 +104,17 @@ class MonteCarlo:
 
     @property
     def accurate(self) -> bool:
-        return all(a["estimate"] <= C.STATE_TOL for a in self.accuracy.values())
+        """Every part's estimate within the tolerance; a part without one (no run of its
+        first batch stayed in the domain) only if none of its runs completed either, so
+        no judged trajectory rests on an unchecked step."""
+        return not self.unchecked and all(a["estimate"] is None or a["estimate"] <= C.STATE_TOL
+                                          for a in self.accuracy.values())
+
+    @property
+    def unchecked(self) -> list[str]:
+        """The parts without an estimate whose runs completed somewhere in the Monte Carlo."""
+        return [name for name, a in self.accuracy.items() if a["estimate"] is None
+                and (self.summary.completed & (self.part == name)).any()]
 
 
 def montecarlo(ctx) -> MonteCarlo:

@@ -9,6 +9,7 @@ import pytest
 from analysis.simulation import disturbances as D
 from analysis.simulation import measures as C
 from analysis.simulation import core as S
+from analysis.simulation import scenarios as SC
 from analysis.symbolic.constants import vehicle_constants
 from analysis.params import ParameterError, paper
 
@@ -221,3 +222,42 @@ def test_bad_batch_is_rejected(change):
 def test_bad_lookup_table_is_rejected(grid_e, values):
     with pytest.raises(ParameterError):
         S.LookupTable(grid_e, np.array([-1.0, 1.0]), values)
+
+
+def _starts(violent: int, mild: int) -> np.ndarray:
+    """Wide-box starts (steep pitch, fast pitch rate: most leave the domain, their
+    ||e_bar(0)|| the largest) and a few near the reference (all complete)."""
+    rng = np.random.default_rng(0)
+    sign = lambda n: rng.choice([-1.0, 1.0], n)  # noqa: E731
+    return np.vstack([np.column_stack([rng.uniform(-0.6, 0.6, violent), sign(violent) * rng.uniform(1.2, 1.5, violent),
+                                       sign(violent) * rng.uniform(10.0, 15.0, violent)]),
+                      np.column_stack([rng.uniform(-0.05, 0.05, mild), rng.uniform(-0.1, 0.1, mild),
+                                       rng.uniform(-0.2, 0.2, mild)])])
+
+
+def test_the_accuracy_estimate_covers_every_completed_start():
+    """scenarios.accuracy against the same Richardson difference taken here over every start
+    of the batch that completes at both steps (no selection, no early-exit filter): the
+    same runs and the same estimate. A selection by the largest ||e_bar(0)|| would leave
+    out the starts near the reference, which complete."""
+    b = S.batch(P, x0=_starts(150, 40), t_final=30.0, dt=0.001, save_every=30000)
+    est, used = SC.accuracy(b)
+    none = dict(envelopes=np.zeros((b.size, 0, 4)), lyapunov=np.zeros((b.size, 0, S.N_LY)),
+                monitor_every=None)
+    coarse = S.simulate(b.take(np.arange(b.size), t_final=20.0, save_every=100, **none))
+    fine = S.simulate(b.take(np.arange(b.size), t_final=20.0, dt=0.0005, save_every=200, **none))
+    both = coarse.completed & fine.completed
+    expected = 16 / 15 * np.abs(coarse.ebar()[both] - fine.ebar()[both]).max()
+    assert (used, est, bool(both[150:].all())) == (int(both.sum()), pytest.approx(expected, rel=1e-12), True)
+
+
+def test_a_part_without_an_estimate_is_accurate_only_if_none_of_its_runs_completed():
+    from types import SimpleNamespace
+    from claims.dynamic._sim_common import MonteCarlo
+    acc = {"near": {"estimate": 2e-7, "dt": 0.005}, "wide": {"estimate": None, "dt": 0.001}}
+    part = np.array(["near", "near", "wide", "wide"])
+
+    def mc(completed):
+        return MonteCarlo(SimpleNamespace(completed=np.array(completed)), part, acc)
+    assert (mc([True, True, False, False]).accurate, mc([True, True, True, False]).accurate,
+            mc([True, True, True, False]).unchecked) == (True, False, ["wide"])
