@@ -4,11 +4,15 @@ refusal beyond the thresholds (docs/safety.md) that `--force` overrides.
 
 The Monte Carlo dominates and is linear in trajectory-steps (mc_size x t_final / dt per
 part of analysis.simulation.scenarios.MC_PARTS, dt scaled down with sigma as the runs
-scale it); memory peaks at one chunk of 1000 trajectories sampled every MC_SAVE_DT.
-Calibrated on a 2-core machine, where the whole default build takes ~30 s and the RK4
-kernel alone runs 1.5e7 trajectory-steps/s; the rates below are a little slower, so the
-estimate errs long. A sweep costs its points times one point's audit, spread over the
-workers, each worker holding its own peak.
+scale it, plus each part's accuracy estimate: its first chunk over ACCURACY_SECONDS at dt
+and dt/2); memory peaks at one chunk of 1000 trajectories sampled every MC_SAVE_DT. A step
+the accuracy estimate halves (scenarios.montecarlo_steps) doubles its part and is not
+predicted: at the defaults the wide part halves once. Calibrated on a 2-core machine when
+the whole default build took ~30 s and the RK4 kernel alone ran 1.5e7 trajectory-steps/s;
+the build has grown since (about 100 s there now) while FIXED_SECONDS has not, so on the
+defaults the estimate is short by about half; the thresholds (a minute, an hour) are what
+it is for. A sweep costs its points times one point's audit, spread over the workers, each
+worker holding its own peak.
 """
 from __future__ import annotations
 
@@ -22,6 +26,7 @@ STEPS_PER_SECOND = 1e7      # trajectory-steps/s incl. envelopes and summaries
 FIXED_SECONDS = 20.0        # everything but the Monte Carlo on the defaults (symbolic, ROA, sweep)
 CLAIM_SECONDS = 5.0         # one claim without the Monte Carlo (symbolic, an LMI, a few runs)
 CHUNK = 1_000               # claims._sim_common.montecarlo's chunk
+ACCURACY_SECONDS = 20.0     # scenarios.accuracy's horizon (steps dt and dt/2: 3 / dt per second)
 BYTES_PER_SAMPLE = 96       # x (3), u, theta, valid per sample, twice for temporaries
 BASE_BYTES = 1 << 30        # interpreter, sympy, numba, matplotlib
 WORKER_BYTES = 1 << 29      # one dask worker process without its Monte Carlo
@@ -49,7 +54,9 @@ def _monte_carlo(params: Params) -> tuple[float, int]:
     steps, samples = 0.0, 0
     for _, _, share, dt, horizon in MC_PARTS:
         t_final = sim.t_final if horizon is None else horizon
-        steps += share * sim.mc_size * t_final / scaled_step(dt, params.controller.sigma)
+        step = scaled_step(dt, params.controller.sigma)
+        runs = share * sim.mc_size
+        steps += runs * t_final / step + min(runs, CHUNK) * ACCURACY_SECONDS * 3 / step
         samples = max(samples, int(t_final / MC_SAVE_DT) + 1)
     return steps, samples
 
