@@ -231,10 +231,13 @@ def pitch(ctx):
     if mc is not None:
         s = mc.summary
         crossed = int((s.reason == S.REASONS.index("pitch_singular")).sum())
-        where = f"{crossed} of {len(s.reason)} Monte-Carlo runs stop there"
+        guard = int((s.reason == S.REASONS.index("control_bound")).sum())
+        where = f"{crossed} of {len(s.reason)} Monte-Carlo runs stop there" + (
+            f", {guard} more at the command guard |u| > u_max first (simulation.u_max; which "
+            "stop comes first depends on the integrator step)" if guard else "")
     else:
         stopped = ~ok
-        crossed = None
+        crossed = guard = None
         where = f"{int(stopped.sum())} of {ok.size} starts of the region-of-attraction grid stop there"
     if max_pitch_deg > 0 and not design(ctx).applies:   # no conditional verdict on such a loop
         raise Inapplicable(f"{applies_note(ctx)}from zero depth error, initial pitch up to "
@@ -244,7 +247,8 @@ def pitch(ctx):
     return Verdict(
         Status.CONDITIONAL if max_pitch_deg > 0 else Status.REFUTED,
         recomputed={"max_initial_pitch_tracked_deg": max_pitch_deg,
-                    "trajectories_reaching_cos_x2_0": crossed},
+                    "trajectories_reaching_cos_x2_0": crossed,
+                    "trajectories_stopped_by_the_command_guard": guard},
         finding=(f"{applies_note(ctx)}large pitch is fine inside |x2| < 90 deg (from zero depth "
                  f"error, initial pitch up to {max_pitch_deg:.0f} deg is tracked) but no trajectory "
                  f"can pass +-90 deg: {where}" if max_pitch_deg > 0 else
