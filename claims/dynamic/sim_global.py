@@ -247,7 +247,7 @@ def pitch(ctx):
     return Verdict(
         Status.CONDITIONAL if max_pitch_deg > 0 else Status.REFUTED,
         recomputed={"max_initial_pitch_tracked_deg": max_pitch_deg,
-                    "trajectories_reaching_cos_x2_0": crossed,
+                    "trajectories_stopped_at_cos_min": crossed,
                     "trajectories_stopped_by_the_command_guard": guard},
         finding=(f"{applies_note(ctx)}large pitch is fine inside |x2| < 90 deg (from zero depth "
                  f"error, initial pitch up to {max_pitch_deg:.0f} deg is tracked) but no trajectory "
