@@ -159,9 +159,11 @@ def global_solvable(ctx):
                                         "detail": h.detail} for h in design(ctx).failing()])
     lin = linear_starts(ctx)
     around = st.interval_around(0.0)
+    guard = reasons.get("control_bound", 0) if s is not None else 0
     mc_part = (f"; {reasons.get('pitch_singular', 0)} of {len(s.reason)} Monte-Carlo "
-               f"trajectories hit |cos x2| < {ctx.params.simulation.cos_min}" if s is not None else
-               " (no Monte Carlo: its bounds are undefined here)")
+               f"trajectories hit |cos x2| < {ctx.params.simulation.cos_min}"
+               + (f" and {guard} the command guard |u| > u_max first" if guard else "")
+               if s is not None else " (no Monte Carlo: its bounds are undefined here)")
     where = (f"{start_set(st)} (sigma = {num(ctx.params.controller.sigma)}; scan resolution "
              f"{num(st.resolution, 3)} m, edges within {num(st.edge_error, 2)} m"
              + ("; 0 is not in it" if not st.contains(0.0) else "") + ")")
