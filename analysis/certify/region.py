@@ -125,16 +125,23 @@ ON_REFERENCE = (Fraction(0), Fraction(0))
 OFFSETS = {"level": None, "reference": ON_REFERENCE}
 
 
+def _line(start: str) -> tuple[float, float] | None:
+    """The SDP's `offset` for the segment `start` maximises (lmi.solve_sdp): None for the
+    level starts' line, else (e_bar2, e_bar3) of the line."""
+    return None if OFFSETS[start] is None else tuple(float(v) for v in OFFSETS[start])
+
+
 def _certify(problem: RegionProblem, point: lmi.SdpPoint, solves: int, sigma: float,
              start: str, constraints: dict, program: lmi.Program) -> CertifiedRegion:
     """Round and re-verify `point`; if the rounding breaks it, re-solve at its multiplier
-    with margins scaled to the LMI (lmi.relative_margins) and try again."""
+    with margins scaled to the LMI (lmi.relative_margins), on the line of `start`, and try
+    again."""
     region = _rounded_region(problem, point, solves, sigma, start)
     if region.verified or point.Q is None:
         return region
     for margin in lmi.relative_margins(problem, point):
         again = lmi.solve_sdp(problem, point.multiplier, margin=margin, program=program,
-                              **constraints)
+                              **{**constraints, "offset": _line(start)})
         solves += 1
         if again.Q is None:
             break
@@ -199,9 +206,8 @@ def certified_region(params: Params, *, sigma: float | None = None,
         # no ellipsoid meets the level-start line: is there an invariant ellipsoid at all?
         # Every set {e' P e <= 1} contains its centre, the reference (e_bar = 0), so the
         # same SDP on the line through it is feasible exactly when one exists.
-        other, more = lmi.search(problem, program=program, offset=(0.0, 0.0))
-        found = _certify(problem, other, len(points) + len(more), s, "reference",
-                         dict(offset=(0.0, 0.0)), program)
+        other, more = lmi.search(problem, program=program, offset=_line("reference"))
+        found = _certify(problem, other, len(points) + len(more), s, "reference", {}, program)
         return replace(found, level_search=best.status)
     return _with_actuator(problem, s)
 
@@ -237,10 +243,9 @@ def _actuator_search(problem: RegionProblem, sigma: float, start: str,
         slab = min(slab, float(problem.slab))
         for share in ACTUATOR_SHARES:
             budget = share * sigma**3 * c * k * math.cos(pitch) * limit
-            constraints = dict(linear_budget=budget, slab=slab,
-                               offset=None if OFFSETS[start] is None else (0.0, 0.0))
-            point, points = lmi.search(problem, program=program, **constraints,
-                                       **ACTUATOR_SEARCH)
+            constraints = dict(linear_budget=budget, slab=slab)
+            point, points = lmi.search(problem, program=program, offset=_line(start),
+                                       **constraints, **ACTUATOR_SEARCH)
             solves += len(points)
             region = _certify(problem, point, solves, sigma, start, constraints, program)
             last = region
