@@ -152,14 +152,15 @@ def accuracy(b: S.Batch, t_final: float = 20.0) -> tuple[float | None, int]:
     head = min(EARLY_EXIT, t_final)
     early = run(np.arange(b.size), head, save_every=int(round(head / b.dt)))
     stay = np.nonzero(early.completed)[0]
-    coarse = run(stay, t_final, save_every=every) if len(stay) else None
-    stay = stay[coarse.completed] if len(stay) else stay
     if not len(stay):
         return None, 0
-    fine = run(stay, t_final, dt=b.dt / 2, save_every=2 * every)
-    keep = np.nonzero(fine.completed)[0]
-    if not len(keep):
+    coarse = run(stay, t_final, save_every=every)
+    if not coarse.completed.any():
+        return None, 0
+    fine = run(stay[coarse.completed], t_final, dt=b.dt / 2, save_every=2 * every)
+    keep = fine.completed
+    if not keep.any():
         return None, 0
     diff = np.abs(coarse.ebar()[coarse.completed][keep] - fine.ebar()[keep])
     gain = 2.0 ** S.ORDERS[b.method] / (2.0 ** S.ORDERS[b.method] - 1)  # Richardson, order p
-    return float(gain * diff.max()), int(len(keep))
+    return float(gain * diff.max()), int(keep.sum())

@@ -58,7 +58,8 @@ def xi2_path(a: np.ndarray, sigma: float, e0: np.ndarray, ref_amp: float, ref_fr
 
 
 def _affine(a, sigma, ref_amp, ref_freq, t_max, dt):
-    """(b, phi) on the grid of step dt over [0, t_max], with xi2(t; z0) = b(t) + z0 phi(t) for the level start e1(0) = z0."""
+    """(b, phi) on the grid of step dt over [0, t_max]: xi2(t; z0) = b(t) + z0 phi(t) for
+    the level start e1(0) = z0."""
     a = np.asarray(a, float)
     times = np.arange(0.0, t_max + dt / 2, dt)
     b = xi2_path(a, sigma, np.array([0.0, -ref_amp * ref_freq, 0.0]), ref_amp, ref_freq, times)
