@@ -169,6 +169,13 @@ def _max(a, b):
 
 
 @njit(cache=True)
+def _plant(x2, x3, u, theta, c, a, b, k):
+    """(61)'s right-hand side (x1', x2', x3') at pitch x2, rate x3, applied angle u."""
+    s = np.sin(x2)
+    return -c * s, x3, x3 / a + s / b + k * u + theta
+
+
+@njit(cache=True)
 def _run(kind, co, x0, plant, ref, lim, rate, rate_limited, msamp, draws, noisy, theta, t0, h,
          nsteps, t_tail, save_every, monitors, e1s, alive):
     """One trajectory at a time: the law at every stage (msamp 0) or held over each sample,
@@ -212,20 +219,16 @@ def _run(kind, co, x0, plant, ref, lim, rate, rate_limited, msamp, draws, noisy,
             tm = t + 0.5 * h
             # k1 at the step start with the applied angle; the other stages with the held
             # one (sampled) or the law at the stage (continuous)
-            s = np.sin(x2)
-            a1, b1, c1 = -cp * s, x3, x3 / ap + s / bp + kp * ua + th0
+            a1, b1, c1 = _plant(x2, x3, ua, th0, cp, ap, bp, kp)
             y1, y2, y3 = x1 + 0.5 * h * a1, x2 + 0.5 * h * b1, x3 + 0.5 * h * c1
-            u2 = ua if msamp else _clip(_law(kind, tm, y1 + n1, y2 + n2, y3 + n3, amp, w, co[i]), lo, hi)
-            s = np.sin(y2)
-            a2, b2, c2 = -cp * s, y3, y3 / ap + s / bp + kp * u2 + th1
+            u = ua if msamp else _clip(_law(kind, tm, y1 + n1, y2 + n2, y3 + n3, amp, w, co[i]), lo, hi)
+            a2, b2, c2 = _plant(y2, y3, u, th1, cp, ap, bp, kp)
             y1, y2, y3 = x1 + 0.5 * h * a2, x2 + 0.5 * h * b2, x3 + 0.5 * h * c2
-            u3 = ua if msamp else _clip(_law(kind, tm, y1 + n1, y2 + n2, y3 + n3, amp, w, co[i]), lo, hi)
-            s = np.sin(y2)
-            a3, b3, c3 = -cp * s, y3, y3 / ap + s / bp + kp * u3 + th1
+            u = ua if msamp else _clip(_law(kind, tm, y1 + n1, y2 + n2, y3 + n3, amp, w, co[i]), lo, hi)
+            a3, b3, c3 = _plant(y2, y3, u, th1, cp, ap, bp, kp)
             y1, y2, y3 = x1 + h * a3, x2 + h * b3, x3 + h * c3
-            u4 = ua if msamp else _clip(_law(kind, t + h, y1 + n1, y2 + n2, y3 + n3, amp, w, co[i]), lo, hi)
-            s = np.sin(y2)
-            a4, b4, c4 = -cp * s, y3, y3 / ap + s / bp + kp * u4 + th2
+            u = ua if msamp else _clip(_law(kind, t + h, y1 + n1, y2 + n2, y3 + n3, amp, w, co[i]), lo, hi)
+            a4, b4, c4 = _plant(y2, y3, u, th2, cp, ap, bp, kp)
             z1 = x1 + h / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
             z2 = x2 + h / 6.0 * (b1 + 2 * b2 + 2 * b3 + b4)
             z3 = x3 + h / 6.0 * (c1 + 2 * c2 + 2 * c3 + c4)
