@@ -380,6 +380,7 @@ NEVER_PRINTED = {
     "a star turned into a dot after a name": r"[A-Za-z]·(?=[\s,;)]|$)",
     "a flag turned into minus signs": r"−−[a-z]",
     "a dash for a missing value": r"(?:RMS|peak|tail) [−\-] (?:deg|m\b)",
+    "a unit after a missing value": r"\bn/a (?:s|m|deg|rad|°)\b",
     "an empty set as [0, 0] m or 0..0 m": r"\[0, 0\] ?(?:m|s|deg|°)\b|(?<![\d.])0\.\.0 ",
     "Python None/NaN/inf": r"\bNone\b|\bnan\b|\bNaN\b|(?<![\w∞])inf\b",
     "a Python list of strings": r"\['[^']*'",

@@ -139,7 +139,7 @@ def baseline_table(ctx):
                      + (f" (tail {num(r['tail_error_m'], 2)} m)" if r["tracks_task"] else "")
                      + f", peak {num(r['peak_command_deg'], 3)} deg, RMS {num(r['rms_command_deg'], 3, unit='deg')}"
                      + f", level starts {union(r['level_region_m'], unit='m')}, "
-                     f"Ts* {num(r['critical_ts_s'], 3)} s, "
+                     f"Ts* {num(r['critical_ts_s'], 3, unit='s')}, "
                      + (f"k > {num(r['gain_ratio_lower'], 3)}" if r["gain_ratio_lower"] is not None
                         else "unstable for every k") for n, r in rows.items())
     return Verdict(

@@ -115,3 +115,13 @@ def test_the_remus_record_reports_the_coupled_heave_pitch_mode():
     heave = run(get("practice-61-remus"), CTX).evidence["heave_kept"]
     assert (heave["stable"], heave["growth_rate_1_s"] > 0,
             all(re < 0 for re, _ in heave["poles_without_munk_moment"])) == (False, True, True)
+
+
+def test_the_baseline_table_of_a_loop_without_a_critical_period_prints_no_unit_after_n_a():
+    """(21) and the small-angle law of a non-Hurwitz design have no critical sample period:
+    the table says n/a for it, with no unit after it (NEVER_PRINTED)."""
+    import re
+    from claims._format import NEVER_PRINTED
+    finding = run(get("practice-baseline-table"), UNSTABLE, contain=True).finding
+    assert ("Ts* n/a," in finding,
+            [name for name, pattern in NEVER_PRINTED.items() if re.search(pattern, finding)]) == (True, [])

@@ -79,6 +79,7 @@ def test_code_flags_and_starred_names_are_not_rewritten(text, expected):
     ("a Python float repr in a list, set or tuple", "on [t₁, t₁ + 8.0] s"),
     ("a hyphen after an equation number turned into a minus", "the (60)−physics plant fails"),
     ("an empty Python list for nothing", "  - disagree at σ: []"),
+    ("a unit after a missing value", "level starts ∅, Ts* n/a s, k > 3.9"),
 ])
 def test_the_pattern_catches_the_glitch_it_was_added_for(name, glitch):
     assert re.search(PATTERNS[name], glitch)
