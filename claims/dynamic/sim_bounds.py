@@ -72,11 +72,12 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
     within = Status.HOLDS if every.all() else Status.CONDITIONAL
     status = (Status.INCONCLUSIVE if not accurate else within if not fails else
               Status.CORRECTED if suite_ok else Status.REFUTED)
-    parts = [f"{lab}: worst {what} {per[lab]['worst']:.3g}"
-             if printed_comparable or lab != "printed" else f"{lab}: {NOT_COMPARABLE}"
-             for lab in s.labels]
+    judged = [lab for lab in s.labels if printed_comparable or lab != "printed"]
+    parts = [f"{lab}: worst {what} {per[lab]['worst']:.3g}" for lab in judged]
     finding = (f"{'; '.join(parts)} over the {int(every.sum())} of {len(s.reason)} Monte-Carlo "
                f"trajectories that stay in the domain")
+    if len(judged) < len(s.labels):
+        finding += f" (printed reading not judged: {NOT_COMPARABLE})"
     if status is Status.INCONCLUSIVE:
         finding = (inaccurate or "integrator accuracy estimate above tolerance") + ": " + finding
     if status is Status.CORRECTED:

@@ -48,6 +48,16 @@ def test_47_verdict_follows_the_constants(kwargs, expected):
     assert judge(s, s.ratio_47, 1.0, "ratio", "sim-47-pointwise")[0] is expected
 
 
+def test_a_printed_reading_not_comparable_is_named_apart_from_the_count(paper_summary):
+    # the count of trajectories belongs to the readings judged, not to the one left out
+    s = paper_summary
+    status, finding, _ = judge(s, s.ratio_47, 1.0, "ratio", "x", printed_comparable=False)
+    judged, _, left_out = finding.partition(" (printed reading not judged: ")
+    assert judged.startswith("suite: worst ratio") and "trajectories that stay" in judged
+    assert "printed" not in judged and left_out.startswith("parameters differ")
+    assert status is Status.HOLDS
+
+
 def test_41_holds_when_the_printed_P_is_replaced_by_the_exact_one():
     s = _summary(printed_p=None)
     rel = s.excess_41 / s.scale_41
