@@ -34,10 +34,6 @@ def _num(value, unit: str = "", digits: int = 4) -> str:
     return f"{value:.{digits}g}{' ' + unit if unit else ''}"
 
 
-def _interval(pair, unit: str) -> str:
-    return "n/a" if not pair else f"[{pair[0]:.3g}, {pair[1]:.3g}]" + (f" {unit}" if unit else "")
-
-
 @dataclass(frozen=True)
 class DesignSummary:
     """One parameter set's guarantee. `applies`: Theorem 4's hypotheses hold."""
@@ -81,14 +77,19 @@ def _certified(rec, versus=None) -> dict:
             "finding": ev.get("finding")}
 
 
-def _simulated(by_id) -> dict:
+def _simulated(by_id, cos_min: float) -> dict:
     """The level starts that track: simulated (sim-global-solvable, with --simulate) or the
-    linear loop's (no-small-pitch), each a union of intervals with its scan resolution."""
+    linear loop's (no-small-pitch), each a union of intervals with its scan resolution and
+    the property its starts have (`property`, words after "level starts that")."""
     sim = by_id.get("sim-global-solvable")
     if sim is not None and isinstance(sim.recomputed, dict) and "level_starts_tracked_m" in sim.recomputed:
         ev = sim.evidence.get("level_starts_tracked") or {}
+        t = ev.get("t_final_s")
         return {"level_starts_m": sim.recomputed["level_starts_tracked_m"], "kind": "simulated",
-                "resolution_m": (ev.get("scan") or {}).get("resolution"),
+                "property": (f"track: max |e1| <= {num(ev.get('track_tol_m'), unit='m')} over "
+                             f"t >= {num(t / 2 if t else None, unit='s')} of {num(t, unit='s')}, "
+                             f"no stop at |cos x2| < {cos_min:g}"),
+                "resolution_m": (ev.get("scan") or {}).get("resolution"), **_scan_ends(ev),
                 "edge_error_m": ev.get("edge_error"), "accurate": _accurate(ev),
                 "source": "sim-global-solvable: the kernel under the parameters' d_q, "
                           f"edges within {num(ev.get('edge_error'), 2)} m (method in its evidence)"}
@@ -96,10 +97,19 @@ def _simulated(by_id) -> dict:
     if lin is not None and isinstance(lin.recomputed, dict) and "level_starts_linear_m" in lin.recomputed:
         ev = lin.evidence.get("level_starts") or {}
         return {"level_starts_m": lin.recomputed["level_starts_linear_m"], "kind": "linear",
-                "resolution_m": (ev.get("scan") or {}).get("resolution"),
+                "property": "the linear loop (34b) keeps off |x2| = 90 deg",
+                "resolution_m": (ev.get("scan") or {}).get("resolution"), **_scan_ends(ev),
                 "source": "no-small-pitch: exact linear (34b), theta = 0, scan and bisection; "
                           "--simulate for the simulated set"}
     return {}
+
+
+def _scan_ends(ev: dict) -> dict:
+    """The scanned range's ends that the set reaches (its true extent may go beyond them)."""
+    scan = ev.get("scan") or {}
+    return {"reaches_scan_ends_m": [scan[end] for end, key in (("lo", "reaches_scan_lo"),
+                                                               ("hi", "reaches_scan_hi"))
+                                    if ev.get(key) and end in scan]}
 
 
 def _accurate(ev: dict) -> bool:
@@ -132,8 +142,12 @@ def _starts_words(simulated: dict) -> str:
     """The level starts of `simulated` as a set, with what computed it and its resolution."""
     text = union(simulated["level_starts_m"], unit="m")
     res = simulated.get("resolution_m")
+    ends = simulated.get("reaches_scan_ends_m") or []
+    beyond = (f"; it reaches the end{'s' if len(ends) > 1 else ''} of the scan at "
+              f"{' and '.join(num(e, 3, unit='m') for e in ends)} and may extend beyond"
+              if ends else "")
     return (f"{text} ({simulated['kind']}"
-            + (f", scan resolution {num(res, 3)} m" if res else "") + ")")
+            + (f", scan resolution {num(res, 3)} m" if res else "") + beyond + ")")
 
 
 def _verdict(d: Design, certified: dict, simulated: dict) -> str:
@@ -161,7 +175,7 @@ def design_summary(records, params: Params, demand: dict | None = None) -> Desig
     d = theorem4_design(params)   # remembered per parameter set (the report prints it twice)
     by_id = _records_by_id(records)
     certified = _certified(by_id.get("region-certified"), by_id.get("region-certified-vs-simulated"))
-    simulated = _simulated(by_id)
+    simulated = _simulated(by_id, params.simulation.cos_min)
     practical = _practical(by_id, demand, params.simulation.actuator_limit_deg)
     hyps = tuple({"name": h.name, "hypothesis": h.label, "holds": h.holds, "margin": h.margin,
                   "detail": h.detail} for h in d.hypotheses())
@@ -196,9 +210,11 @@ def _lines(params, d: Design, k, b, certified, simulated, practical, verdict, by
     for h in d.hypotheses():
         out.append(f"  [{'ok' if h.holds else 'FAIL'}] {h.label}: margin {_num(h.margin)}; {h.detail}")
     if k["sigma_max_best_delta"] is not None and d.p_positive_definite:
+        window = k["delta_interval_N2_positive"]   # N2 > 0 strictly between its roots
         out.append(f"       N2 > 0 for sigma < {_num(k['sigma_max_at_delta'], 's')} at this delta, "
-                   f"< {_num(k['sigma_max_best_delta'], 's')} with the best delta; for delta in "
-                   f"{_interval(k['delta_interval_N2_positive'], '')} at this sigma")
+                   f"< {_num(k['sigma_max_best_delta'], 's')} with the best delta; "
+                   + (f"for delta in ({window[0]:.3g}, {window[1]:.3g}) at this sigma" if window
+                      else "no delta gives N2 > 0 at this sigma"))
     rd = by_id.get("reldeg-3")
     out.append(f"  [local] (3) relative degree {d.relative_degree} and (5) the diffeomorphism hold "
                f"only on |x2| < {_num(k['pitch_domain_deg'], 'deg', 3)} (u_d = 0 beyond; "
@@ -279,7 +295,8 @@ def _region_lines(certified, simulated, hurwitz: bool = True) -> list[str]:
         out.append("  linear (34b): no level start (A_pvc is not Hurwitz: the linear loop diverges "
                    "from every start off the reference)")
     elif simulated:
-        out.append(f"  {simulated['kind']}: e1(0) in {_starts_words(simulated)}; {simulated['source']}")
+        out.append(f"  {simulated['kind']}: level starts that {simulated['property']}: e1(0) in "
+                   f"{_starts_words(simulated)}; {simulated['source']}")
         if simulated.get("accurate") is False:
             out.append("  WARNING: an edge of the simulated set did not pass its accuracy check "
                        "(see sim-global-solvable's evidence)")

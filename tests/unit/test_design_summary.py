@@ -92,6 +92,33 @@ def test_the_plain_summary_warns_when_the_peak_demand_exceeds_the_limit(peak, wa
     assert (f"peak |u| = {peak:g} deg" in text, "WARNING: the peak demand exceeds" in text) == (True, warned)
 
 
+def _linear_record(intervals, reaches_lo, reaches_hi):
+    scan = {"lo": -2.0, "hi": 2.0, "points": 201, "resolution": 0.02}
+    return Record(id="no-small-pitch", equations=("58",), statement="s", printed=None,
+                  recomputed={"level_starts_linear_m": intervals}, status=Status.HOLDS,
+                  kind=Kind.FINDING, evidence={"level_starts": {
+                      "scan": scan, "reaches_scan_lo": reaches_lo, "reaches_scan_hi": reaches_hi}})
+
+
+@pytest.mark.parametrize("intervals, lo, hi, beyond", [
+    ([[-2.0, 2.0]], True, True, "reaches the ends of the scan at −2 m and 2 m and may extend beyond"),
+    ([[0.3, 2.0]], False, True, "reaches the end of the scan at 2 m and may extend beyond"),
+    ([[-0.19, 0.23]], False, False, None)], ids=["whole-scan", "one-end", "inside"])
+def test_a_set_reaching_the_scan_end_says_it_may_extend_beyond(intervals, lo, hi, beyond):
+    text = design_summary([_linear_record(intervals, lo, hi)], paper()).to_text()
+    line = next(t for t in text.splitlines() if t.lstrip().startswith("linear:"))
+    assert "the linear loop (34b) keeps off |x2| = 90 deg" in line
+    assert (beyond in line) if beyond else ("may extend beyond" not in line)
+
+
+@pytest.mark.parametrize("overrides, window", [
+    ({}, "for delta in (0.25, "),                                       # open: N2 = 0 at the roots
+    ({"controller": {"sigma": 0.5}}, "no delta gives N2 > 0 at this sigma")])
+def test_the_delta_window_is_open_or_says_there_is_none(overrides, window):
+    text = design_summary([], paper().replace(overrides)).to_text()
+    assert window in text and "n/a at this sigma" not in text
+
+
 def test_summary_says_when_the_certified_region_is_absent():
     assert "certified region: not computed in this build" in design_summary([], paper()).to_text()
 
