@@ -150,6 +150,12 @@ def _starts_words(simulated: dict) -> str:
             + (f", scan resolution {num(res, 3)} m" if res else "") + beyond + ")")
 
 
+def _verdict_starts(simulated: dict) -> str:
+    """The set in the verdict, named by what its starts do (tracking is more than staying)."""
+    what = "that track" if simulated["kind"] == "simulated" else "that the linear loop keeps there"
+    return f"level starts {what}: {_starts_words(simulated)}"
+
+
 def _verdict(d: Design, certified: dict, simulated: dict) -> str:
     if not d.applies:
         return "the guarantee does NOT apply: " + "; ".join(
@@ -159,10 +165,10 @@ def _verdict(d: Design, certified: dict, simulated: dict) -> str:
     if certified.get("available") and cert:
         where = f"certified for level-start depth errors in {union(cert, unit='m')}"
     elif certified.get("available") and ell.get("exists"):
-        where = (f"an invariant ellipsoid is certified but contains no level start ({EMPTY}); level "
-                 f"starts that stay there: " + (_starts_words(simulated) if simulated else "not computed"))
+        where = (f"an invariant ellipsoid is certified but contains no level start ({EMPTY}); "
+                 + (_verdict_starts(simulated) if simulated else "level starts that stay there: not computed"))
     elif simulated:
-        where = "level starts that stay there: " + _starts_words(simulated)
+        where = _verdict_starts(simulated)
     else:
         where = "region not computed"
     return (f"the guarantee applies while |x2| < {math.degrees(d.pitch_domain):.0f} deg (not globally): "

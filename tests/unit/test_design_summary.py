@@ -111,6 +111,18 @@ def test_a_set_reaching_the_scan_end_says_it_may_extend_beyond(intervals, lo, hi
     assert (beyond in line) if beyond else ("may extend beyond" not in line)
 
 
+def test_a_simulated_set_is_called_tracking_in_the_verdict_not_staying():
+    # tracking (in the domain and a small tail error) is more than staying in the domain
+    ev = {"scan": {"lo": -2.0, "hi": 2.0, "resolution": 0.02}, "t_final_s": 30.0, "track_tol_m": 0.05}
+    sim = Record(id="sim-global-solvable", equations=("23",), statement="s", printed=None,
+                 recomputed={"level_starts_tracked_m": [[0.05, 0.17]]}, status=Status.REFUTED,
+                 kind=Kind.PAPER, evidence={"level_starts_tracked": ev})
+    rec = _region_record(depth_interval_m=None, level_starts_certified_m=[], ellipsoid=_ellipsoid())
+    s = design_summary([rec, sim], paper())
+    assert "level starts that track: [0.05, 0.17] m" in s.verdict and "stay there" not in s.verdict
+    assert "max |e1| <= 0.05 m over t >= 15 s of 30 s" in s.to_text()
+
+
 @pytest.mark.parametrize("overrides, window", [
     ({}, "for delta in (0.25, "),                                       # open: N2 = 0 at the roots
     ({"controller": {"sigma": 0.5}}, "no delta gives N2 > 0 at this sigma")])
