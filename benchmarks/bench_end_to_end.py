@@ -6,6 +6,8 @@ Rows (each a command run as a user runs it, in a subprocess, wall and CPU second
   reproduce all, cached    serial uncached vs parallel, every entry cached, into a new folder
                            (what an edit that reaches no claim costs)
   reproduce all, unchanged serial uncached vs the same command again (the folder up to date)
+  resource estimate        reproduce.budget's estimate of the default build vs the serial
+                           uncached build's wall time (how far the 1-hour refusal can be off)
   reproduce audit          empty cache vs the same file again
   audit, next design       a new design in a fresh process vs in `audit --watch` (one process
                            that audited another design before)
@@ -97,6 +99,12 @@ p = replace(p, simulation=replace(p.simulation, mc_size=100))
 evaluate_point(p, DEFAULT_CLAIMS)
 """
 
+ESTIMATE = """
+from analysis.params import paper
+from reproduce.budget import estimate
+print(estimate(paper()).seconds)
+"""
+
 WATCH = """
 import sys, time
 from reproduce.summary import audit
@@ -129,6 +137,11 @@ def main(argv) -> None:
         old_all = timed(reproduce("all", "--out", out, "--fresh"), serial)
         cold = timed(reproduce("all", "--out", out), new)
         row("reproduce all, cold", old_all, cold, "serial, uncached", "parallel, cold")
+        timed(python(ESTIMATE), env)
+        est = float(_last_stdout[-1])
+        print(f"{'resource estimate':24s} {'reproduce.budget':>22s} {est:7.1f} s      "
+              f"           | {'serial, uncached':>18s} {old_all[0]:7.1f} s wall             "
+              f"| {old_all[0] / est:5.2f}x (above 1: the estimate is short)", flush=True)
         warm = timed(reproduce("all", "--out", str(tmp / "out" / "other")), new)
         row("reproduce all, cached", old_all, warm, "serial, uncached", "cached, new folder")
         same = timed(reproduce("all", "--out", out), new)

@@ -2,17 +2,20 @@
 simulates (`all`, `pytest --params`, `claim`, `audit --simulate`, `sweep`), and the
 refusal beyond the thresholds (docs/safety.md) that `--force` overrides.
 
-The Monte Carlo dominates and is linear in trajectory-steps (mc_size x t_final / dt per
+The Monte Carlo (the part that grows with mc_size) is linear in trajectory-steps (mc_size x t_final / dt per
 part of analysis.simulation.scenarios.MC_PARTS, dt scaled down with sigma as the runs
 scale it, plus each part's accuracy estimate: its first chunk over ACCURACY_SECONDS at dt
 and dt/2); memory peaks at one chunk of 1000 trajectories sampled every MC_SAVE_DT. A step
 the accuracy estimate halves (scenarios.montecarlo_steps) doubles its part and is not
-predicted: at the defaults the wide part halves once. Calibrated on a 2-core machine when
-the whole default build took ~30 s and the RK4 kernel alone ran 1.5e7 trajectory-steps/s;
-the build has grown since (about 100 s there now) while FIXED_SECONDS has not, so on the
-defaults the estimate is short by about half; the thresholds (a minute, an hour) are what
-it is for. A sweep costs its points times one point's audit, spread over the workers, each
-worker holding its own peak.
+predicted: at the defaults the wide part halves once. Calibrated on the 2-core development
+machine (2026-12-17, serial and uncached: `REPRODUCE_JOBS=1 reproduce all --fresh`): the
+default build took 173 s, with mc_size = 100 145 s, so everything but the Monte Carlo is
+about FIXED_SECONDS = 140 s and the Monte Carlo's 2.9e8 modelled trajectory-steps about
+28 s, i.e. STEPS_PER_SECOND = 1e7 (the halved wide step included). The same cores ran the
+whole build in 116 s on a quieter day: the estimate is an order of magnitude for the
+thresholds (a minute, an hour), and `benchmarks/bench_end_to_end.py` prints it against
+the serial build it measures. A sweep costs its points times one point's audit, spread
+over the workers, each worker holding its own peak.
 """
 from __future__ import annotations
 
@@ -23,7 +26,7 @@ from analysis.params import Params
 from analysis.simulation.scenarios import MC_PARTS, MC_SAVE_DT, scaled_step
 
 STEPS_PER_SECOND = 1e7      # trajectory-steps/s incl. envelopes and summaries
-FIXED_SECONDS = 20.0        # everything but the Monte Carlo on the defaults (symbolic, ROA, sweep)
+FIXED_SECONDS = 140.0       # everything but the Monte Carlo on the defaults (symbolic, ROA, sweep)
 CLAIM_SECONDS = 5.0         # one claim without the Monte Carlo (symbolic, an LMI, a few runs)
 CHUNK = 1_000               # claims._sim_common.montecarlo's chunk
 ACCURACY_SECONDS = 20.0     # scenarios.accuracy's horizon (steps dt and dt/2: 3 / dt per second)
