@@ -132,11 +132,12 @@ def _monte_carlo(params: Params, controller: str, k_row, settings: dict) -> dict
     tol = settings["track_tol"]
     if controller == "lqr":
         run = BS.simulate(b, BS.linear_law(np.array(k_row.evalf(), dtype=float), b.model))
-        ok, tail, rms, peak = run.tracks(tol), run.tail_max_abs_e1, run.rms_u, run.max_abs_u_applied
+        ok, tail, peak = run.tracks(tol), run.tail_max_abs_e1, run.max_abs_u_applied
+        rms = np.where(run.diverged, np.nan, run.rms_u)   # a diverged run has no steady RMS
     else:
         tr = S.simulate(b)
         ok, tail = PS.tracked(tr, tol), tr.monitor("tail_max_abs_e1")
-        rms, peak = tr.monitor("rms_u"), tr.monitor("max_abs_u_applied")
+        rms, peak = PS.steady_rms(tr), tr.monitor("max_abs_u_applied")
     tail = np.where(ok, tail, np.inf)
     return {"mc_runs": int(b.size), "mc_tracked_fraction": float(np.mean(ok)),
             "mc_tail_error_m": float(np.max(tail)) if ok.all() else math.inf,

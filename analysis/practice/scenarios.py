@@ -128,7 +128,9 @@ def sigma_tradeoff(params: Params, sigmas, depths, limit: float, tolerance: floa
 @dataclass(frozen=True)
 class Sweep:
     """One scenario per value: values, tracked (bool), tail error [m] (nan if not completed),
-    peak command [rad], RMS applied angle over the tail [rad], the kernel's exit reasons."""
+    peak command [rad], RMS applied angle over the tail [rad] (nan if not completed: a run
+    that leaves the domain has no steady RMS, and the kernel's monitor reads 0 for one that
+    stops before the tail starts), the kernel's exit reasons."""
     values: np.ndarray
     tracked: np.ndarray
     tail: np.ndarray
@@ -140,7 +142,12 @@ class Sweep:
 def _sweep(values, tr: S.Trajectories, tolerance: float) -> Sweep:
     tail = np.where(tr.completed, tr.monitor("tail_max_abs_e1"), np.nan)
     return Sweep(np.asarray(values, float), tracked(tr, tolerance), tail, tr.monitor("max_abs_u"),
-                 tr.monitor("rms_u"), tr.reason)
+                 steady_rms(tr), tr.reason)
+
+
+def steady_rms(tr: S.Trajectories) -> np.ndarray:
+    """(B,) RMS applied angle over the tail of each run that completed, nan otherwise."""
+    return np.where(tr.completed, tr.monitor("rms_u"), np.nan)
 
 
 def gain_sweep(params: Params, ratios, tolerance: float) -> Sweep:
@@ -162,7 +169,7 @@ def noise_sweep(params: Params, scales, base_std, period: float, seeds: int,
                 tolerance: float) -> Sweep:
     """The task with sensor noise scale * base_std, sampled (ZOH, noise drawn per sample) at
     `period`, `seeds` noise seeds per scale; per scale: tracked by every seed, the worst tail
-    (nan if a seed did not complete), the largest peak and the mean RMS over the seeds."""
+    and the mean RMS over the seeds (each nan if a seed did not complete), the largest peak."""
     scales = np.asarray(scales, float)
     std = scales[:, None] * np.asarray(base_std, float)[None, :]
     runs = [S.simulate(task(params, noise_std=std, sample_period=period, noise_seed=seed))
@@ -170,7 +177,7 @@ def noise_sweep(params: Params, scales, base_std, period: float, seeds: int,
     tails = np.stack([np.where(r.completed, r.monitor("tail_max_abs_e1"), np.nan) for r in runs])
     return Sweep(scales, np.all([tracked(r, tolerance) for r in runs], axis=0), tails.max(axis=0),
                  np.max([r.monitor("max_abs_u") for r in runs], axis=0),
-                 np.mean([r.monitor("rms_u") for r in runs], axis=0),
+                 np.mean([steady_rms(r) for r in runs], axis=0),
                  np.max([r.reason for r in runs], axis=0))
 
 

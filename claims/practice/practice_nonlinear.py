@@ -333,15 +333,30 @@ def noise(ctx):
     return Verdict(
         Status.HOLDS if ok else Status.REFUTED, recomputed=rows,
         finding=(f"at {s.values[nominal]:g} x noise_std = {list(p.noise_std)} (depth m, pitch rad, rate rad/s) "
-                 f"sampled every {p.sensor_period:g} s, the command's RMS is {rms[nominal]:.3g} deg and its peak "
-                 f"{num(np.degrees(s.peak[nominal]), 3)} deg (limit +-{limit:g}); RMS grows "
-                 f"{num(rms[0], 3)} -> {num(rms[-1], 3)} deg over scales {s.values[0]:g}..{s.values[-1]:g}, worst tail "
-                 f"error {num(np.nanmax(s.tail) if np.isfinite(s.tail).any() else None, 3)} m"),
+                 f"sampled every {p.sensor_period:g} s, the command's RMS is {_rms_words(rms[nominal])} and its "
+                 f"peak {num(np.degrees(s.peak[nominal]), 3)} deg (limit +-{limit:g}); {_rms_span(s.values, rms)}; "
+                 f"worst tail error {num(np.nanmax(s.tail) if np.isfinite(s.tail).any() else None, 3)} m"
+                 + (" where every seed completes" if not np.isfinite(s.tail).all() else "")),
         evidence={"rows": rows, "seeds_per_level": NOISE_SEEDS,
                   "noise": "white Gaussian on (x1, x2, x3), drawn once per sample (band-limited to the "
                            "sample rate), ZOH controller at the same period",
                   "instantaneous_gain_and_peak": "practice-noise-gain", "rerun": "reproduce claim practice-noise"},
         figures=("practice_noise",))
+
+
+def _rms_words(rms_deg: float) -> str:
+    return f"{num(rms_deg, 3)} deg" if np.isfinite(rms_deg) else "undefined (a seed leaves the domain)"
+
+
+def _rms_span(scales, rms_deg) -> str:
+    """The RMS over the noise scales where every seed completes, and the scales where one
+    does not (no steady RMS there: never a 0)."""
+    ok = np.isfinite(rms_deg)
+    left = [f"{v:g}" for v in scales[~ok]]
+    span = (f"RMS {num(rms_deg[ok][0], 3)} deg at {scales[ok][0]:g} x to {num(rms_deg[ok][-1], 3)} deg at "
+            f"{scales[ok][-1]:g} x" if ok.sum() > 1 else
+            f"RMS {num(rms_deg[ok][0], 3)} deg at {scales[ok][0]:g} x only" if ok.any() else "no steady RMS at any scale")
+    return span + (f"; at {', '.join(left)} x a seed leaves the domain (no steady RMS)" if left else "")
 
 
 def period_runs(ctx):

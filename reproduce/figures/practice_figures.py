@@ -128,7 +128,8 @@ def gain_ratio(ctx, panels) -> Figure:
 @figure("practice_noise", caption="Sensor noise: RMS and peak stern-plane command and tail error of the "
         "Fig. 5 task against the noise level (multiples of practice.noise_std, drawn once per sample at "
         "practice.sensor_period, ZOH controller, 3 seeds: worst tail, largest peak, mean RMS).",
-        alt='Two log-log panels against the sensor-noise level (multiples of the nominal noise): (a) the RMS applied stern-plane angle and the peak command in degrees, both growing in proportion to the noise and far above 20 degrees at the nominal level; (b) the tail depth error in metres.',
+        alt="Two log-log panels against the sensor-noise level: (a) the RMS applied stern-plane angle and the "
+            "peak command in degrees against the actuator limit; (b) the tail depth error in metres.",
         claims=('practice-noise', 'practice-noise-gain'))
 def noise(ctx, panels) -> Figure:
     s = PN.noise_runs(ctx)
@@ -150,7 +151,22 @@ def noise(ctx, panels) -> Figure:
     log_ticks(ax2, "y", np.append(s.tail, ctx.params.practice.track_tol))
     ax2.set_title("(b) tail error")
     ax2.legend(fontsize=7)
+    fig.alt_text = _noise_alt(s, ctx.params.simulation.actuator_limit_deg, ctx.params.practice.track_tol)
     return fig
+
+
+def _noise_alt(s, limit: float, tol: float) -> str:
+    """What the noise figure shows, from its data (a design's runs may leave the domain)."""
+    rms, peak = np.degrees(s.rms), np.degrees(s.peak)
+    nominal = int(np.argmin(np.abs(s.values - 1.0)))
+    shown = np.isfinite(rms)
+    where = (f"; no RMS point where a seed leaves the domain ({', '.join(f'{v:g}' for v in s.values[~shown])} ×)"
+             if (~shown).any() else "")
+    return (f"Two log-log panels against the sensor-noise level ({s.values[0]:g} to {s.values[-1]:g} × the "
+            f"nominal noise): (a) the RMS applied stern-plane angle and the peak command in degrees against "
+            f"the ±{limit:g} deg limit (at the nominal level RMS "
+            + (f"{rms[nominal]:.3g}" if shown[nominal] else "undefined") + f", peak {peak[nominal]:.3g} deg)"
+            + where + f"; (b) the tail depth error in metres against track_tol = {tol:g} m.")
 
 
 @figure("practice_ts", caption="Sampled-data implementation. Left: critical zero-order-hold period of the "

@@ -253,3 +253,18 @@ def test_remus_heave_pitch_is_unstable_through_the_munk_moment():
     h = remus_heave_pitch()
     assert (h.stable, h.growth_rate > 0, h.residual < 1e-12,
             max(z.real for z in h.without_munk_poles) < 0) == (False, True, True, True)
+
+
+def test_a_run_that_leaves_the_domain_has_no_steady_rms_not_zero():
+    # a fast reference from x0 = 0 leaves the domain within 0.2 s, before the tail starts,
+    # where the kernel's monitor reads 0; the sweep and the design search must not report it
+    from analysis.design.judge import _monte_carlo  # noqa: PLC0415 - the search's own reading
+    from analysis.practice.scenarios import noise_sweep
+    fast = P.replace({"reference": {"frequency": 1.0}})
+    s = noise_sweep(fast, [0.25, 4.0], [0.01, 0.0017, 0.0035], 0.02, 1, 0.05)
+    assert np.isfinite(s.rms[0]) and s.rms[0] > 0 and np.isnan(s.rms[1])
+    assert not np.isfinite(s.tail[1])
+    settings = {"gain_ratio": [1.0], "depth_errors": [0.0, 0.0], "count": 1, "t_final": 20.0,
+                "track_tol": 0.05}
+    row = _monte_carlo(fast, "feedback", None, settings)
+    assert row["mc_tracked_fraction"] == 0.0 and row["mc_rms_u_deg"] == np.inf
