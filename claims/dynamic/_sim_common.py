@@ -153,7 +153,7 @@ def on_reference(params) -> list[float]:
 
 def sweep(ctx):
     """Start on the reference (e_bar(0) = 0, inside every sigma's region of attraction),
-    d_q of the paper, over SWEEP_SIGMAS x SWEEP_DELTAS: dict of lists.
+    the parameters' d_q, over SWEEP_SIGMAS x SWEEP_DELTAS: dict of lists.
 
     dt scales with sigma (the closed-loop poles scale as 1/sigma), so every run has
     the accuracy of the default step at sigma = 0.1."""

@@ -7,7 +7,9 @@ panels stacked in one column for phone width (<name>.narrow.svg, `Figure.draw(ct
 narrow=True)`). A figure shown at phone width (the narrow one, or a single panel) has its
 text raised to a readable size and wrapped (`_style.fit_phone`). Figures read the same analysis
 (and ctx.memo caches) as the claims. `alt` says what the figure shows for a reader who
-cannot see it; `claims` names the claims it illustrates (besides those whose verdict
+cannot see it, on the paper's parameters (a drawing may generate its own from the data it
+plots, `fig.alt_text`; under other parameters one that does not gets `other_parameters_alt`,
+since the registered text describes the paper's run); `claims` names the claims it illustrates (besides those whose verdict
 names the figure). Figures are drawn in the house style (`_style.STYLE`: a
 colour-blind-safe palette, readable type).
 """
@@ -60,6 +62,8 @@ def figure(name: str, caption: str, *, alt: str = "", claims: tuple[str, ...] = 
                 plain_log_ticks(fig)
                 if narrow or getattr(fig, "panels", 1) <= 1:   # shown as it is on a phone
                     fit_phone(fig)
+            if not getattr(fig, "alt_text", None) and not ctx.is_default:
+                fig.alt_text = other_parameters_alt(caption)
             _DRAWN_ALT.pop(name, None)
             if getattr(fig, "alt_text", None):
                 _DRAWN_ALT[name] = fig.alt_text
@@ -67,6 +71,14 @@ def figure(name: str, caption: str, *, alt: str = "", claims: tuple[str, ...] = 
         _FIGURES[name] = Figure(name, caption, styled, alt, tuple(claims))
         return draw
     return register
+
+
+def other_parameters_alt(caption: str) -> str:
+    """The alt text of a figure drawn for parameters other than the paper's whose drawing
+    generates none: the registered text describes the paper's run (its shapes and numbers),
+    so what is plotted, from the caption, and where to read the values."""
+    return (f"Drawn for the parameters in force, not the paper's: {caption} The values are in "
+            "the records this figure illustrates (claims.json).")
 
 
 _DESCRIPTION = re.compile(rb"<dc:description>(.*?)</dc:description>", re.S)

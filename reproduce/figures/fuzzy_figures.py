@@ -69,7 +69,7 @@ def surface(ctx, panels):
 
 @figure("fuzzy_tracking", caption="Tracking error under (21) alone and under (56) with the default "
         "scaling (sign +1 as printed) and with the sweep's best scaling, from a state outside B_r; "
-        "paper's disturbance d_q = 0.5 sin t.",
+        "the parameters' disturbance d_q (the paper's 0.5 sin t by default).",
         alt="Two line plots against time from a state outside the ball B_r: (a) the tracking "
             "error, (b) the norm of the error vector on a log scale with the radius r dashed. "
             "(21) alone and (56) with the default scaling nearly coincide and oscillate for about "

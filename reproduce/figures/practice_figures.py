@@ -41,7 +41,7 @@ def _tracks_or_fails(ax, values, tracked, tail, tolerance):
 
 
 @figure("practice_region_maps", caption="Starts from which (21) tracks (blue) or fails (grey) over 30 s: "
-        "depth error x pitch offset, pitch rate 0, the paper's disturbance and sigma. Left: unsaturated; "
+        "depth error x pitch offset, pitch rate 0, the parameters' disturbance and sigma (the paper's by default). Left: unsaturated; "
         "middle: stern plane clipped to +-simulation.actuator_limit_deg; right: also rate-limited at "
         "practice.rate_limit_deg_s. 'Tracks': in the domain and tail |e1| <= practice.track_tol.",
         alt='Three maps of initial depth error (metres, vertical) against initial pitch offset (degrees, horizontal): blue cells are starts the loop tracks, grey cells fail. The unsaturated map (a) has a band of tracked starts around zero depth error; with the stern plane saturated (b) almost no cell is tracked, and with the rate limit as well (c) none.',
@@ -197,7 +197,7 @@ def sampling(ctx, panels) -> Figure:
 
 
 @figure("practice_baseline", caption="Baseline comparison on one task (Fig. 5's start and level starts, the "
-        "paper's disturbance, +-actuator limit, sensor noise, 50 Hz ZOH): (21), the same gains on the "
+        "parameters' disturbance, +-actuator limit, sensor noise, ZOH at practice.sensor_period): (21), the same gains on the "
         "small-angle model (linear) and an LQR on the linearisation. Bars missing: the run did not track "
         "(tail) or did not complete (RMS).",
         alt="Grouped bars comparing three controllers, the paper's (21), the same gains on the small-angle model, and an LQR, on one task: tail error, peak and RMS command, level-start region width, critical sampling period and tolerated input-gain ratio. Only the LQR has bars for every measure; the missing bars of (21) and the linear law mark runs that did not track or complete.",

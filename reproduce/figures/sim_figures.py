@@ -112,7 +112,7 @@ def fig5_panels(ctx, panels) -> Figure:
 
 
 @figure("sim_roa", caption="Region of attraction: starts x0 = (e1(0), x2(0), 0) from which (21) "
-        "tracks for 30 s (blue) or reaches |cos x2| -> 0 (orange), one panel per sigma; d_q = 0.5 sin t. "
+        "tracks for 30 s (blue) or reaches |cos x2| -> 0 (orange), one panel per sigma; the parameters' d_q (the paper's 0.5 sin t by default). "
         "Not a question the paper asks; it shows how far from “global” the tracking is.",
         alt="Three maps of initial depth error (metres, vertical) against initial pitch (degrees, "
             "horizontal), one per sigma. The starts that track form a tilted band "
@@ -140,7 +140,7 @@ def region(ctx, panels) -> Figure:
     return fig
 
 
-@figure("sim_attenuation", caption="Attenuation by N2: worst |e1| over t in [50, 100] s (measured) "
+@figure("sim_attenuation", caption="Attenuation by N2: worst |e1| over the second half of simulation.t_final (t in [50, 100] s by default; measured) "
         "and the disturbance term of (47) against sigma, for delta = 2 and for the delta maximising N2.",
         alt="Log-log plot against sigma from 0.025 to 0.2. The measured worst tail error falls "
             "steeply (about as sigma cubed) from millimetres to micrometres; the bound's "
