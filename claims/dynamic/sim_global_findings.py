@@ -117,7 +117,6 @@ def fig5_tracking(ctx):
               for i, d in enumerate(FIG5_DEPTHS)}
     tails = [v["tail_max_abs_e1"] for v in family.values() if "tail_max_abs_e1" in v]
     spread = max(tails) / min(tails) - 1 if tails and min(tails) > 0 else 0.0
-    exits = [d for d, v in family.items() if "exit" in v]
     chosen = suite_choices(ctx, "simulation.initial_state")
     evidence = {"initial_state_choice": "the paper gives none; params.simulation.initial_state "
                                         "= (0.1 m, 0, 0): a small level depth offset, inside the "
@@ -167,15 +166,25 @@ def fig5_tracking(ctx):
         finding=(f"from x0 = {point(x0)} the error settles to {tail:.2g} m (t >= {0.5 * tr.batch.t_final:g} s), "
                  "inside (47)'s "
                  + (f"ultimate bound {ultimate:.2g} m" if ultimate > 0 else
-                    f"bound {bound_tail:.2g} m at t = 50 s (no disturbance: the ultimate bound is 0)")
-                 + f"; level starts e1(0) in {{{', '.join(family)}}} m: "
-                 f"tails within {num(100 * spread, 2)}% of each other where the run stays in the domain, "
-                 f"domain exits from {choice([float(d) for d in exits], unit='m')}"
+                    f"bound {bound_tail:.2g} m at t = {0.5 * tr.batch.t_final:g} s (no disturbance: the "
+                    "ultimate bound is 0)")
+                 + f"; level starts e1(0) in {{{', '.join(family)}}} m: {_family_words(family, spread)}"
                  + ("; x0 is the suite's choice (the paper gives none)" if chosen else "")) if ok else
                 (f"the Figure 5 run does not track: {tr.exit(0)}" if tail is None else
                  f"the Figure 5 run's tail |e1| = {tail:.3g} m exceeds (47)'s bound {bound_tail:.3g} m "
                  f"at t = {0.5 * tr.batch.t_final:g} s"),
         evidence=evidence, figures=figures)
+
+
+def _family_words(family: dict, spread: float) -> str:
+    """How the level starts of the Fig. 5 family end: their tails compared where at least two
+    stay in the domain (a spread needs two), and the starts that leave it."""
+    stay = [d for d, v in family.items() if "tail_max_abs_e1" in v]
+    exits = [float(d) for d, v in family.items() if "exit" in v]
+    head = (f"tails within {num(100 * spread, 2)}% of each other where the run stays in the domain"
+            if len(stay) > 1 else f"only e1(0) = {stay[0]} m stays in the domain" if stay else
+            "none stays in the domain")
+    return head + (f", domain exits from {choice(exits, unit='m')}" if exits and len(stay) > 1 else "")
 
 
 @claim(id="finding-tightness", equations=["41", "46", "47", "49", "51", "55"], kind="finding",

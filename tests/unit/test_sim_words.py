@@ -1,0 +1,27 @@
+"""The words of simulated findings on designs where runs leave the domain: a comparison
+needs two runs, an RMS needs a run that completes (cheap: the wording functions alone)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from claims.dynamic.sim_global_findings import _family_words
+from claims.practice.practice_nonlinear import _rms_span
+
+STAY, EXIT = {"tail_max_abs_e1": 0.001}, {"exit": "pitch_singular", "t_exit": 0.2}
+
+
+@pytest.mark.parametrize("family, words", [
+    ({"0": STAY, "0.1": STAY, "0.2": EXIT}, "tails within 5% of each other where the run stays in "
+                                           "the domain, domain exits from 0.2 m"),
+    ({"0": EXIT, "0.1": STAY, "0.2": EXIT}, "only e1(0) = 0.1 m stays in the domain"),
+    ({"0": EXIT, "0.1": EXIT}, "none stays in the domain")], ids=["two-stay", "one-stays", "none"])
+def test_a_spread_of_tails_is_named_only_between_two_runs(family, words):
+    assert _family_words(family, 0.05) == words
+
+
+def test_scales_without_a_steady_rms_are_named_never_zero():
+    text = _rms_span(np.array([0.25, 1.0, 4.0]), np.array([11.4, 45.4, np.nan]))
+    assert text == "RMS 11.4 deg at 0.25 x to 45.4 deg at 1 x; at 4 x a seed leaves the domain (no steady RMS)"
+    assert _rms_span(np.array([1.0, 4.0]), np.array([np.nan, np.nan])) == (
+        "no steady RMS at any scale; at 1, 4 x a seed leaves the domain (no steady RMS)")
