@@ -125,8 +125,7 @@ def saturation_region(ctx):
                  f"{100 * free.fraction:.1f}% (level starts {fmt.start_set(free.level())}), "
                  f"saturated {100 * sat.fraction:.1f}% (level starts {fmt.start_set(sat.level())}), "
                  f"saturated and rate-limited {100 * m['saturated and rate-limited'].fraction:.1f}%"
-                 + (f"; the {robust['tracked_cells']} saturated cells keep {robust['still_tracked']} under "
-                    f"theta = {robust['disturbance']}" if robust.get("tracked_cells") else "")),
+                 + (f"; {_phase_words(robust)}" if robust.get("tracked_cells") else "")),
         evidence={"maps": summary, "grid": {"depth_m": [float(DEPTHS[0]), float(DEPTHS[-1]), len(DEPTHS)],
                                             "pitch_deg": [-60.0, 60.0, len(PITCHES)]},
                   "counterexample": None if pick is None else
@@ -141,6 +140,12 @@ def saturation_region(ctx):
                                    f"edges bisected to {P.LEVEL_TOL:g} m, RK4 at {P.DT:g} s and half"},
                   "horizon_s": P.T_REGION, "rerun": "reproduce claim practice-saturation-region", **vacuous},
         figures=("practice_region_maps",))
+
+
+def _phase_words(robust: dict) -> str:
+    n, k = robust["tracked_cells"], robust["still_tracked"]
+    return (f"of the saturated map's {n} tracked cell{'s' if n != 1 else ''}, {k} still "
+            f"track{'s' if k == 1 else ''} under theta = {robust['disturbance']}")
 
 
 def _phase_check(ctx, sat):

@@ -25,3 +25,11 @@ def test_scales_without_a_steady_rms_are_named_never_zero():
     assert text == "RMS 11.4 deg at 0.25 x to 45.4 deg at 1 x; at 4 x a seed leaves the domain (no steady RMS)"
     assert _rms_span(np.array([1.0, 4.0]), np.array([np.nan, np.nan])) == (
         "no steady RMS at any scale; at 1, 4 x a seed leaves the domain (no steady RMS)")
+
+
+@pytest.mark.parametrize("n, k, words", [
+    (1, 1, "of the saturated map's 1 tracked cell, 1 still tracks under theta = 0.5 sin(1 t)"),
+    (3, 0, "of the saturated map's 3 tracked cells, 0 still track under theta = 0.5 sin(1 t)")])
+def test_the_phase_check_counts_read_as_counts(n, k, words):
+    from claims.practice.practice_nonlinear import _phase_words
+    assert _phase_words({"tracked_cells": n, "still_tracked": k, "disturbance": "0.5 sin(1 t)"}) == words
