@@ -10,7 +10,7 @@ from analysis.symbolic.lyapunov import companion
 from analysis.symbolic.model import X1, X2, X3, vehicle
 from claims import Status, Verdict, claim
 from claims import _format as fmt
-from claims._audit import require, whose
+from claims._audit import DISTURBANCE, comparable, printed_comparison, require, whose
 from claims.practice._practice_common import lqr_design, model, stable_loop
 from claims.practice.practice_linear import margin_21
 from claims.proof.eq22_constants import constants
@@ -149,21 +149,33 @@ def fuzzy_term(ctx, printed=FUZZY_PRINTED):
     p = ctx.params
     f = fuzzy_as_uncertainty(p.disturbance.amplitude, p.disturbance.uncertainty_bound,
                              p.model.input_gain, p.fuzzy.u_range, k.N2)
-    covered = abs(printed["N1"] - f.N1) <= 1e-9 * max(1.0, f.N1)
+    # the paper's reader: the printed N1 = 0.125 (without the fuzzy term) against the N1 that
+    # covers (56); a design's engineer: the design's own N1 without the fuzzy term against it
+    against_print = comparable(ctx, DISTURBANCE)
+    without = printed["N1"] if against_print else f.N1_without
+    covered = abs(without - f.N1) <= 1e-9 * max(1.0, f.N1)
     edot = f.r / p.controller.sigma
+    u0 = abs(p.model.depth_coef)
+    other = f"the printed {printed['N1']:g}" if against_print else f"{f.N1_without:.4g} for the disturbance alone"
     return Verdict(
         Status.HOLDS if covered else Status.CORRECTED,
         recomputed={"N1": f.N1, "r": f.r, "theta_u_bound": f.theta_u_bound},
         finding=(f"(56) adds u_fuzzy along g = k q*, i.e. a matched theta_u = k u_fuzzy the proof omits; "
                  f"with |u_fuzzy| <= {p.fuzzy.u_range:g} the theorem covers it with sup|theta_u| = "
-                 f"{f.theta_u_bound:.4g}: N1 = {f.N1:.4g} (not {printed['N1']:g}) and r = {f.r:.4g} "
-                 f"(not {f.r_without:.4g}); that ball allows |e2| up to r/sigma = {edot:.3g} m/s > u0"
-                 if not covered else f"N1 = {f.N1:.4g} as printed: the fuzzy term is already covered"),
+                 f"{f.theta_u_bound:.4g}: N1 = {f.N1:.4g} (not {other}) and r = {f.r:.4g} "
+                 f"(not {f.r_without:.4g}); that ball allows |e2| up to r/sigma = {edot:.3g} m/s "
+                 + (f"> u0 = {u0:g} m/s" if edot > u0 else f"<= u0 = {u0:g} m/s")
+                 if not covered else f"N1 = {f.N1:.4g} as "
+                 + ("printed" if against_print else "without the fuzzy term") + ": the fuzzy term is already covered"),
         evidence={"reading": "for the vehicle g = k q* exactly (both along x3), so (56) is (21) with "
                              "theta_u := k u_fuzzy; the Mamdani centroid is bounded by fuzzy.u_range",
                   "N2_unchanged": k.N2, "N1_without_fuzzy": f.N1_without, "r_without_fuzzy": f.r_without,
-                  "vacuous": f"|e2| <= r/sigma = {edot:.3g} m/s exceeds the depth rate bound u0 = "
-                             f"{abs(p.model.depth_coef):g}: the enlarged ball is not inside the controller's domain",
+                  # the corrected guarantee promises nothing where its ball leaves the domain
+                  **({"vacuous": f"|e2| <= r/sigma = {edot:.3g} m/s exceeds the depth rate bound u0 = "
+                                 f"{u0:g}: the enlarged ball is not inside the controller's domain"}
+                     if edot > u0 else {}),
+                  "printed_comparison": printed_comparison(ctx, DISTURBANCE, covered if against_print else None,
+                                                           "the printed N1 against the N1 that covers (56)"),
                   "rerun": "reproduce claim practice-56-theorem"})
 
 

@@ -52,6 +52,20 @@ def test_fuzzy_ball_as_printed_only_if_n1_includes_the_fuzzy_term():
     assert PT.fuzzy_term(CTX, printed={"N1": n1}).status is Status.HOLDS
 
 
+def test_under_another_disturbance_the_printed_n1_does_not_decide_the_fuzzy_ball():
+    ctx = Context(paper().replace({"disturbance": {"amplitude": 1.0}}))
+    n1 = PT.fuzzy_term(ctx).recomputed["N1"]
+    r = PT.fuzzy_term(ctx, printed={"N1": n1})   # a printed value equal to the answer: context only
+    assert r.status is Status.CORRECTED and r.evidence["printed_comparison"]["applies"] is False
+
+
+def test_a_small_fuzzy_term_keeps_its_ball_inside_the_domain_and_says_so():
+    ctx = Context(paper().replace({"disturbance": {"amplitude": 0.1}, "fuzzy": {"u_range": 0.001}}))
+    r = PT.fuzzy_term(ctx)
+    assert "<= u0 = 1.54 m/s" in r.finding and "vacuous" not in r.evidence
+    assert "vacuous" in PT.fuzzy_term(CTX).evidence   # the paper's: |e2| up to 85.7 m/s
+
+
 def test_47_without_its_disturbance_term_is_refuted():
     assert (PN.uncertain_47(CTX).status, PN.uncertain_47(CTX, disturbance_gain=0.0).status) == (
         Status.CONDITIONAL, Status.REFUTED)
