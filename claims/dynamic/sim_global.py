@@ -168,8 +168,12 @@ def global_solvable(ctx):
              f"{num(st.resolution, 3)} m, edges within {num(st.edge_error, 2)} m"
              + ("; 0 is not in it" if not st.contains(0.0) else "") + ")")
     status = Status.INCONCLUSIVE if refuted is None else Status.REFUTED if refuted else Status.HOLDS
-    finding = (f"{applies_note(ctx)}from a level start the loop tracks only for initial depth "
-               f"errors in {where}; x0 = "
+    tracks = (f"from a level start the loop tracks only for initial depth errors in {where}"
+              if not st.empty else
+              f"from no level start of the scan [{num(st.lo)}, {num(st.hi)}] m does the loop track "
+              f"({start_set(st)}; sigma = {num(ctx.params.controller.sigma)}, scan resolution "
+              f"{num(st.resolution, 3)} m)")
+    finding = (f"{applies_note(ctx)}{tracks}; x0 = "
                f"({num(e1, against=edge)}, 0, 0) {_outcome(ex, tail, tol)}{mc_part}"
                if refuted else
                f"the level starts' set is not accurate ({_accuracy(st)}): {where}" if refuted is None
@@ -240,7 +244,7 @@ def pitch(ctx):
     else:
         stopped = ~ok
         crossed = guard = None
-        where = f"{int(stopped.sum())} of {ok.size} starts of the region-of-attraction grid stop there"
+        where = f"{int(stopped.sum())} of {ok.size} starts of the region-of-attraction grid stop there within 30 s"
     if max_pitch_deg > 0 and not design(ctx).applies:   # no conditional verdict on such a loop
         raise Inapplicable(f"{applies_note(ctx)}from zero depth error, initial pitch up to "
                            f"{num(max_pitch_deg, 3)} deg stays in the domain for 30 s; {where}",
@@ -254,9 +258,10 @@ def pitch(ctx):
         finding=(f"{applies_note(ctx)}large pitch is fine inside |x2| < 90 deg (from zero depth "
                  f"error, initial pitch up to {max_pitch_deg:.0f} deg is tracked) but no trajectory "
                  f"can pass +-90 deg: {where}" if max_pitch_deg > 0 else
-                 f"{applies_note(ctx)}no initial pitch is tracked even from zero depth error: {where}"),
-        evidence={"condition": "|x2(t)| < pi/2 for all t (u_d = -23.889 cos x2 of (64b) vanishes at "
-                               "+-pi/2)", "map": "sim_roa figure (depth error x pitch)",
+                 f"{applies_note(ctx)}no initial pitch is tracked even from zero depth error, and no "
+                 f"trajectory can pass +-90 deg: {where}"),
+        evidence={"condition": "|x2(t)| < pi/2 for all t (u_d = L_g L_f^2 h of (64b), a multiple of "
+                               "cos x2, vanishes at +-pi/2)", "map": "sim_roa figure (depth error x pitch)",
                   "hypothesis": "tests/property/test_sim_global.py::"
                                 "test_level_depth_starts_at_any_pitch_inside_the_domain_are_tracked",
                   "rerun": "reproduce claim sim-pitch-unrestricted"},
