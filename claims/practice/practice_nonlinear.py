@@ -358,10 +358,12 @@ def _rms_span(scales, rms_deg) -> str:
     does not (no steady RMS there: never a 0)."""
     ok = np.isfinite(rms_deg)
     left = [f"{v:g}" for v in scales[~ok]]
-    span = (f"RMS {num(rms_deg[ok][0], 3)} deg at {scales[ok][0]:g} x to {num(rms_deg[ok][-1], 3)} deg at "
-            f"{scales[ok][-1]:g} x" if ok.sum() > 1 else
-            f"RMS {num(rms_deg[ok][0], 3)} deg at {scales[ok][0]:g} x only" if ok.any() else "no steady RMS at any scale")
-    return span + (f"; at {', '.join(left)} x a seed leaves the domain (no steady RMS)" if left else "")
+    span = (f"RMS {num(rms_deg[ok][0], 3)} deg at noise scale {scales[ok][0]:g} to {num(rms_deg[ok][-1], 3)} "
+            f"deg at {scales[ok][-1]:g}" if ok.sum() > 1 else
+            f"RMS {num(rms_deg[ok][0], 3)} deg at noise scale {scales[ok][0]:g} only" if ok.any() else
+            "no steady RMS at any noise scale")
+    return span + (f"; at noise scale{'s' if len(left) > 1 else ''} {', '.join(left)} a seed leaves the "
+                   "domain (no steady RMS)" if left else "")
 
 
 def period_runs(ctx):

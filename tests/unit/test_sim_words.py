@@ -22,9 +22,10 @@ def test_a_spread_of_tails_is_named_only_between_two_runs(family, words):
 
 def test_scales_without_a_steady_rms_are_named_never_zero():
     text = _rms_span(np.array([0.25, 1.0, 4.0]), np.array([11.4, 45.4, np.nan]))
-    assert text == "RMS 11.4 deg at 0.25 x to 45.4 deg at 1 x; at 4 x a seed leaves the domain (no steady RMS)"
+    assert text == ("RMS 11.4 deg at noise scale 0.25 to 45.4 deg at 1; at noise scale 4 a seed leaves "
+                    "the domain (no steady RMS)")
     assert _rms_span(np.array([1.0, 4.0]), np.array([np.nan, np.nan])) == (
-        "no steady RMS at any scale; at 1, 4 x a seed leaves the domain (no steady RMS)")
+        "no steady RMS at any noise scale; at noise scales 1, 4 a seed leaves the domain (no steady RMS)")
 
 
 @pytest.mark.parametrize("n, k, words", [
