@@ -125,7 +125,7 @@ def saturation_region(ctx):
                  f"{100 * free.fraction:.1f}% (level starts {fmt.start_set(free.level())}), "
                  f"saturated {100 * sat.fraction:.1f}% (level starts {fmt.start_set(sat.level())}), "
                  f"saturated and rate-limited {100 * m['saturated and rate-limited'].fraction:.1f}%"
-                 + (f"; {_phase_words(robust)}" if robust.get("tracked_cells") else "")),
+                 + (f"; {_phase_words(robust)}" if robust.get("disturbance") else "")),
         evidence={"maps": summary, "grid": {"depth_m": [float(DEPTHS[0]), float(DEPTHS[-1]), len(DEPTHS)],
                                             "pitch_deg": [-60.0, 60.0, len(PITCHES)]},
                   "counterexample": None if pick is None else
@@ -153,6 +153,9 @@ def _phase_check(ctx, sat):
     idx = np.argwhere(sat.tracked)
     if not len(idx):
         return {"tracked_cells": 0}
+    if ctx.params.disturbance.bound == 0:   # the scaled counterexample is the map's own runs
+        return {"tracked_cells": int(len(idx)), "still_tracked": None, "disturbance": None,
+                "note": "no disturbance: no other phase to try"}
     x0 = np.column_stack([DEPTHS[idx[:, 0]], PITCHES[idx[:, 1]], np.zeros(len(idx))])
     amp, freq, phase = PHASE_COUNTEREXAMPLE
     amp = amp / 0.5 * ctx.params.disturbance.bound

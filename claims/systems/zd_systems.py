@@ -199,8 +199,27 @@ def m22_verdict(spec, pre=None) -> Verdict:
                                 "V": "sigma delta e_bar' P_pd e_bar + mu eta' P0 eta, e_bar_i = "
                                      "sigma^(i-1) L_f^(i-1) h (y_t = 0)"},
                   "largest_eigenvalue_printed": float(w[-1]),
-                  "rerun": (f"reproduce claim zd-{spec.origin.rsplit('/', 1)[-1][:-5]}-41-m22"
-                            if spec.origin.endswith(".toml") else spec.origin)})
+                  "rerun": _rerun(spec, "41-m22")})
+
+
+SHIPPED = "analysis/systems/"   # the origin of a shipped system's file (files.shipped_system)
+
+
+def _claim_of(spec, what: str) -> str | None:
+    """The id of a shipped system's claim `what` (zd-<file stem>-<what>), as the registry
+    names them (another system's id would send the reader to the wrong record); None for
+    a user's file, which has no registered claims."""
+    if not spec.origin.startswith(SHIPPED):
+        return None
+    return f"zd-{spec.origin[len(SHIPPED):].removesuffix('.toml')}-{what}"
+
+
+def _rerun(spec, what: str) -> str:
+    """A shipped system's claim; a user's file through `reproduce system`; else the origin
+    (a System built in code)."""
+    claim_id = _claim_of(spec, what)
+    return (f"reproduce claim {claim_id}" if claim_id else
+            f"reproduce system {spec.origin}" if spec.origin.endswith(".toml") else spec.origin)
 
 
 @_guarded
@@ -224,9 +243,9 @@ def tracking_verdict(spec, pre=None, amplitude=1.0, frequency=0.1) -> Verdict:
             evidence={"counterexample": rec, "why": "q22(eta, e_bar) = q(xi, eta) in (17) drops the "
                       "reference: at e_bar = 0, xi = (y_t, ..., y_t^(r-1)), not 0, so eta = 0 is not an "
                       "equilibrium when q depends on xi at eta = 0",
-                      "V0": "the certified V0 of zd-*-v0-23abc; any V0 fails near eta = 0 since "
-                            "grad V0(0) = 0 while q(c(t), 0) != 0 at some t",
-                      "rerun": "reproduce claim zd-textbook-23b-tracking"})
+                      "V0": f"the certified V0 of {_claim_of(spec, 'v0-23abc') or '(23a)-(23c)'}; any V0 "
+                            "fails near eta = 0 since grad V0(0) = 0 while q(c(t), 0) != 0 at some t",
+                      "rerun": _rerun(spec, "23b-tracking")})
     return Verdict(_held(spec), recomputed=rec,
                    finding=f"(23b) holds at every sampled eta, t under y_t = {amplitude} sin({frequency} t)",
                    evidence={"method": "eta = +-r e_k, r in {1e-3, 1e-2, 1e-1}, 64 times per period"})

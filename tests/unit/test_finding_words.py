@@ -1,5 +1,6 @@
-"""The words of simulated findings on designs where runs leave the domain: a comparison
-needs two runs, an RMS needs a run that completes (cheap: the wording functions alone)."""
+"""The words of findings on designs where runs leave the domain (a comparison needs two
+runs, an RMS a run that completes, a count its own grammar) and of system records (each
+names its own system's claims); cheap: the wording functions alone."""
 from __future__ import annotations
 
 import numpy as np
@@ -34,3 +35,13 @@ def test_scales_without_a_steady_rms_are_named_never_zero():
 def test_the_phase_check_counts_read_as_counts(n, k, words):
     from claims.practice.practice_nonlinear import _phase_words
     assert _phase_words({"tracked_cells": n, "still_tracked": k, "disturbance": "0.5 sin(1 t)"}) == words
+
+
+def test_a_system_record_names_its_own_claims():
+    from types import SimpleNamespace
+    from claims.systems.zd_systems import _claim_of, _rerun
+    heave = SimpleNamespace(origin="analysis/systems/heave_pitch.toml")
+    mine = SimpleNamespace(origin="mine/heave_pitch.toml")
+    assert (_claim_of(heave, "v0-23abc"), _rerun(heave, "23b-tracking")) == (
+        "zd-heave_pitch-v0-23abc", "reproduce claim zd-heave_pitch-23b-tracking")
+    assert (_claim_of(mine, "v0-23abc"), _rerun(mine, "41-m22")) == (None, "reproduce system mine/heave_pitch.toml")
