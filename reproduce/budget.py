@@ -2,10 +2,10 @@
 simulates (`all`, `pytest --params`, `claim`, `audit --simulate`, `sweep`), and the
 refusal beyond the thresholds (docs/safety.md) that `--force` overrides.
 
-The Monte Carlo (the part that grows with mc_size) is linear in trajectory-steps (mc_size x t_final / dt per
-part of analysis.simulation.scenarios.MC_PARTS, dt scaled down with sigma as the runs
-scale it, plus each part's accuracy estimate: its first chunk over ACCURACY_SECONDS at dt
-and dt/2); memory peaks at one chunk of 1000 trajectories sampled every MC_SAVE_DT. A step
+The Monte Carlo (the part that grows with mc_size) is linear in trajectory-steps
+(mc_size x t_final / dt per part of analysis.simulation.scenarios.MC_PARTS, dt scaled
+down with sigma as the runs scale it, plus each part's accuracy estimate: its first chunk
+over ACCURACY_SECONDS at dt and dt/2); memory peaks at one chunk of 1000 trajectories sampled every MC_SAVE_DT. A step
 the accuracy estimate halves (scenarios.montecarlo_steps) doubles its part and is not
 predicted: at the defaults the wide part halves once. Calibrated on the 2-core development
 machine (2026-12-17, serial and uncached: `REPRODUCE_JOBS=1 reproduce all --fresh`): the

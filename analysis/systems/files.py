@@ -364,12 +364,21 @@ def shipped() -> tuple[str, ...]:
     return tuple(sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml")))
 
 
+SHIPPED_ORIGIN = "analysis/systems/{}.toml"   # a shipped system's SystemSpec.origin
+
+
 def shipped_system(name: str) -> SystemSpec:
     """A shipped system by name (file stem), e.g. 'textbook'."""
     if name not in shipped():
         raise SystemFileError(f"no shipped system {name!r}; known: {', '.join(shipped())}")
     text = resources.files("analysis.systems").joinpath(f"{name}.toml").read_text()
-    return from_toml(text, f"analysis/systems/{name}.toml")
+    return from_toml(text, SHIPPED_ORIGIN.format(name))
+
+
+def shipped_name(origin: str) -> str | None:
+    """The name of the shipped system whose SystemSpec.origin this is, else None (a user's
+    file, a System built in code)."""
+    return next((n for n in shipped() if origin == SHIPPED_ORIGIN.format(n)), None)
 
 
 def from_system(system: System, gains, sigma, theta_bound, domain=()) -> SystemSpec:

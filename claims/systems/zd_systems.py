@@ -16,7 +16,7 @@ import sympy as sp
 
 from analysis.symbolic.lie import error_dynamics_residual
 from analysis.systems.sos import ldl_psd
-from analysis.systems.files import shipped_system
+from analysis.systems.files import shipped_name, shipped_system
 from analysis.systems.check import (SLACK, bound_47, bound_49, closed_loop, gap_41, quadratic_forms_41,
                                simulate, tracking_23b_search)
 from analysis.systems.constants import _r, general_constants, linearisation_unstable
@@ -202,16 +202,12 @@ def m22_verdict(spec, pre=None) -> Verdict:
                   "rerun": _rerun(spec, "41-m22")})
 
 
-SHIPPED = "analysis/systems/"   # the origin of a shipped system's file (files.shipped_system)
-
-
 def _claim_of(spec, what: str) -> str | None:
-    """The id of a shipped system's claim `what` (zd-<file stem>-<what>), as the registry
-    names them (another system's id would send the reader to the wrong record); None for
-    a user's file, which has no registered claims."""
-    if not spec.origin.startswith(SHIPPED):
-        return None
-    return f"zd-{spec.origin[len(SHIPPED):].removesuffix('.toml')}-{what}"
+    """The id of a shipped system's claim `what` (zd-<name>-<what>), as _register names
+    them (another system's id would send the reader to the wrong record); None for a
+    user's file, which has no registered claims."""
+    name = shipped_name(spec.origin)
+    return None if name is None else f"zd-{name}-{what}"
 
 
 def _rerun(spec, what: str) -> str:

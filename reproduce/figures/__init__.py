@@ -9,8 +9,8 @@ text raised to a readable size and wrapped (`_style.fit_phone`). Figures read th
 (and ctx.memo caches) as the claims. `alt` says what the figure shows for a reader who
 cannot see it, on the paper's parameters (a drawing may generate its own from the data it
 plots, `fig.alt_text`; under other parameters one that does not gets `other_parameters_alt`,
-since the registered text describes the paper's run); `claims` names the claims it illustrates (besides those whose verdict
-names the figure). Figures are drawn in the house style (`_style.STYLE`: a
+since the registered text describes the paper's run); `claims` names the claims it
+illustrates (besides those whose verdict names the figure). Figures are drawn in the house style (`_style.STYLE`: a
 colour-blind-safe palette, readable type).
 """
 from __future__ import annotations
