@@ -44,9 +44,9 @@ def drawings(fig, ctx) -> tuple[bytes, bytes | None]:
             raise
         from matplotlib.figure import Figure
         out = Figure(figsize=(8, 2))
-        out.text(0.02, 0.5, f"{fig.name}: not drawn for these parameters\n"
-                            f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}",
-                 va="center", fontsize=9)
+        why = f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}"
+        out.text(0.02, 0.5, f"{fig.name}: not drawn for these parameters\n{why}", va="center", fontsize=9)
+        out.alt_text = f"Not drawn for these parameters ({why})."   # not the registered text of a drawing
         return figure_bytes(out), None
 
 

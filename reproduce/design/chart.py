@@ -34,6 +34,9 @@ def pareto_figure(rows: list[dict], front: list[int], title: str = "", panels=No
                    "certified level-start width, limit binding [m]"))
         on_front = set(front)
         for ax, (xc, yc, xl, yl) in zip(axes, panels):
+            if not any(_finite(r.get(xc)) and _finite(r.get(yc)) for r in rows):   # an empty panel says why
+                ax.text(0.5, 0.5, "no candidate has finite values on both axes", ha="center",
+                        va="center", transform=ax.transAxes, fontsize=8, color=GREY)
             for i, r in enumerate(rows):
                 x, y = r.get(xc), r.get(yc)
                 if not (_finite(x) and _finite(y)):

@@ -6,10 +6,11 @@ report/figures/<name>.svg and, when it has more than one panel, draws it again w
 panels stacked in one column for phone width (<name>.narrow.svg, `Figure.draw(ctx,
 narrow=True)`). A figure shown at phone width (the narrow one, or a single panel) has its
 text raised to a readable size and wrapped (`_style.fit_phone`). Figures read the same analysis
-(and ctx.memo caches) as the claims. `alt` says what the figure shows for a reader who
-cannot see it, on the paper's parameters (a drawing may generate its own from the data it
-plots, `fig.alt_text`; under other parameters one that does not gets `other_parameters_alt`,
-since the registered text describes the paper's run); `claims` names the claims it
+(and ctx.memo caches) as the claims. A figure's alt text, for a reader who cannot see it,
+is true for whatever parameters it was drawn for: the registered `alt` says how the figure
+is built (its panels, axes and marks, never a result), and the drawing adds what it plots,
+read from its artists (`_describe.describe`: each series' range, each map's shares); a
+drawing may instead write its own from the data, `fig.alt_text`. `claims` names the claims it
 illustrates (besides those whose verdict names the figure). Figures are drawn in the house style (`_style.STYLE`: a
 colour-blind-safe palette, readable type).
 """
@@ -25,6 +26,7 @@ from typing import Callable
 
 import matplotlib
 
+from reproduce.figures._describe import describe
 from reproduce.figures._style import STYLE, Panels, fit_phone, plain_log_ticks
 
 
@@ -39,7 +41,8 @@ class Figure:
     @property
     def alt_text(self) -> str:
         """What the figure shows: the text its drawing generated from the plotted data (set
-        as `fig.alt_text` by the draw function), else the registered text, else the caption."""
+        as `fig.alt_text`, or the registered text and what it plots), else the registered
+        text (an image drawn before this process), else the caption."""
         return _DRAWN_ALT.get(self.name) or self.alt or self.caption
 
     @property
@@ -60,10 +63,10 @@ def figure(name: str, caption: str, *, alt: str = "", claims: tuple[str, ...] = 
             with matplotlib.rc_context(STYLE):
                 fig = draw(ctx, Panels(narrow))
                 plain_log_ticks(fig)
+                if not getattr(fig, "alt_text", None):   # read before fit_phone wraps the titles
+                    fig.alt_text = f"{alt or caption} {describe(fig)}".strip()
                 if narrow or getattr(fig, "panels", 1) <= 1:   # shown as it is on a phone
                     fit_phone(fig)
-            if not getattr(fig, "alt_text", None) and not ctx.is_default:
-                fig.alt_text = other_parameters_alt(caption)
             _DRAWN_ALT.pop(name, None)
             if getattr(fig, "alt_text", None):
                 _DRAWN_ALT[name] = fig.alt_text
@@ -71,14 +74,6 @@ def figure(name: str, caption: str, *, alt: str = "", claims: tuple[str, ...] = 
         _FIGURES[name] = Figure(name, caption, styled, alt, tuple(claims))
         return draw
     return register
-
-
-def other_parameters_alt(caption: str) -> str:
-    """The alt text of a figure drawn for parameters other than the paper's whose drawing
-    generates none: the registered text describes the paper's run (its shapes and numbers),
-    so what is plotted, from the caption, and where to read the values."""
-    return (f"Drawn for the parameters in force, not the paper's: {caption} The values are in "
-            "the records this figure illustrates (claims.json).")
 
 
 _DESCRIPTION = re.compile(rb"<dc:description>(.*?)</dc:description>", re.S)

@@ -17,11 +17,13 @@ from reproduce.figures import figure
         "sector condition, re-verified exactly) against the robustness margin. Rows as the "
         "stored search reported them (claims/design/default_search.json); claim "
         "design-default-spec re-verifies the best of each.",
-        alt="Two scatter plots of the candidates the default search evaluated. Left: worst tail "
-            "tracking error in metres against RMS stern-plane angle in degrees. Right: certified "
-            "level-start width in metres against the robustness margin. (21) designs are circles, "
-            "LQR designs squares, the Pareto set filled, feasible designs hollow, infeasible ones small "
-            "grey outlines of their controller's marker; a design with no finite value for an axis (no run tracked) is not drawn there.",
+        alt="Two scatter plots of the candidates the default search evaluated: (a) worst "
+            "tail tracking error in metres against RMS stern-plane angle in degrees, (b) "
+            "certified level-start width in metres against the robustness margin. (21) "
+            "designs are circles, LQR designs squares, the Pareto set filled, feasible "
+            "designs hollow, infeasible ones small grey outlines of their controller's "
+            "marker; a design with no finite value for an axis (a run that did not track) "
+            "is not drawn there.",
         claims=("design-default-spec",))
 def design_pareto(ctx, panels) -> Figure:
     rows = comparison(ctx)["data"]["rows"]

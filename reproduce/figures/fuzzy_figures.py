@@ -20,8 +20,8 @@ from reproduce.figures._style import BLACK, GREY, RATIO_CMAP, letter
 @figure("fuzzy_fig2", caption="Figure 2 rebuilt: the seven triangular terms NB..PB of e, de/dt "
         "and u_fuzzy on the suite's universes (the paper's Figure 2 and its universes are lost; "
         "FuzzyParams defaults).",
-        alt="Three panels of seven overlapping triangular membership functions, evenly spaced "
-            "from NB to PB, for the error e in metres, its rate in metres per second, and the "
+        alt="Three panels of the seven overlapping triangular membership functions NB to "
+            "PB, for the error e in metres, its rate in metres per second and the "
             "normalised fuzzy output.",
         claims=("fuzzy-table1-macvicar-whelan", "fuzzy-56-convergence"))
 def fig2(ctx, panels):
@@ -46,9 +46,8 @@ def fig2(ctx, panels):
 @figure("fuzzy_surface", caption="Control surface u_fuzzy(e, de/dt) of the Mamdani controller "
         "(Table 1 with its lost cell read as NB, min/clip/max, exact centroid); inputs saturate at "
         "the universe's edges.",
-        alt="Filled contour map of the fuzzy output over the error (metres, horizontal) and its "
-            "rate (metres per second, vertical): positive where both are negative, negative where "
-            "both are positive, with the zero contour running along the anti-diagonal.",
+        alt="Filled contour map of the fuzzy output over the error (metres, horizontal) and "
+            "its rate (metres per second, vertical), with its zero contour in black.",
         claims=("fuzzy-table1-macvicar-whelan", "fuzzy-56-convergence"))
 def surface(ctx, panels):
     fp = fuzzy_params(ctx.params)
@@ -70,11 +69,10 @@ def surface(ctx, panels):
 @figure("fuzzy_tracking", caption="Tracking error under (21) alone and under (56) with the default "
         "scaling (sign +1 as printed) and with the sweep's best scaling, from a state outside B_r; "
         "the parameters' disturbance d_q (the paper's 0.5 sin t by default).",
-        alt="Two line plots against time from a state outside the ball B_r: (a) the tracking "
-            "error, (b) the norm of the error vector on a log scale with the radius r dashed. "
-            "(21) alone and (56) with the default scaling nearly coincide and oscillate for about "
-            "6 s; the sweep's best scaling (u_fuzzy subtracted) damps the oscillation within "
-            "about a second and reaches the disturbance floor near 1e-4 by 2 s.",
+        alt="Two line plots against time from a state outside the ball B_r: (a) the "
+            "tracking error, (b) the norm of the error vector on a log scale with the "
+            "radius r dashed; one curve each for (21) alone, (56) with the default scaling "
+            "and (56) with the sweep's best scaling.",
         claims=("fuzzy-56-convergence", "fuzzy-56-ball"))
 def tracking(ctx, panels):
     res = sweep(ctx)
@@ -109,10 +107,9 @@ def tracking(ctx, panels):
         "e_range and edot_range; columns: u_range), with u_fuzzy added as printed (a) and "
         "subtracted (b). Colour is centred on 1 (no change): orange faster, purple slower; "
         "grey = some trajectory left the controller's domain; outlined = improves in the claim's sense.",
-        alt="Two heat maps of the decay-rate ratio over 15 input scalings by 6 output scalings, "
-            "with the diverging colour centred on 1. With the printed sign few cells improve and "
-            "large output scalings slow the decay or leave the domain; with the sign reversed "
-            "many cells improve, several by more than twice.",
+        alt="Two heat maps of the decay-rate ratio of (56) to (21) over a grid of input "
+            "scalings by output scalings, (a) with the printed sign, (b) with the sign "
+            "reversed; the diverging colour is centred on a ratio of one (no change).",
         claims=("fuzzy-56-convergence", "fuzzy-56-ball"))
 def sweep_figure(ctx, panels):
     res = sweep(ctx)

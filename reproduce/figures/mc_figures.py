@@ -25,12 +25,10 @@ PANELS = (  # (bound, what is observed, summary field or None for (41), limit)
         "of dV/dt over the right-hand side of (41); the dashed line is where the bound is met with "
         "equality (ratio 1, excess 0). Two readings of the constants: the suite's (exact P of (16)) "
         "and the printed (P of (63), N2 = 1.75).",
-        alt="Four histograms of per-trajectory ratios, counts on a log scale. For (47) and (49) "
-            "every trajectory lies well left of the bound (ratios below about 0.5) for both "
-            "readings. For (46) the suite's reading reaches 1 only at t = 0, while the printed "
-            "reading passes 1. For (41) the suite's excess stays at or below 0 and the "
-            "printed reading has many trajectories with positive excess, up to 1: the printed P "
-            "violates (41).",
+        alt="Four histograms of per-trajectory ratios over the Monte Carlo, counts on a log "
+            "scale, for the bounds (47), (49), (46) and (41), each for the suite's "
+            "constants and the printed ones, with a line where a trajectory meets its "
+            "bound.",
         claims=("sim-47-pointwise", "sim-49-integral", "sim-46-lyapunov", "sim-41-derivative",
                 "finding-tightness"))
 def ratio_histograms(ctx, panels) -> Figure:
@@ -59,10 +57,9 @@ def ratio_histograms(ctx, panels) -> Figure:
         "observed/bound ratio over the Monte-Carlo trajectories that stay in the domain, for each "
         "bound (1 = the bound is met; (46) is 1 at t = 0 by construction), from the claim "
         "finding-tightness (not a claim of the paper).",
-        alt="Horizontal bar chart on a log scale of the worst observed-to-bound ratio, one bar "
-            "each for (47), (49), (46), (55) and the tail of (51), with the value printed beside "
-            "each bar; on the paper's parameters all are at or below the line at 1, (46) only at "
-            "t = 0 and the rest well below it.",
+        alt="Horizontal bar chart on a log scale of the worst observed-to-bound ratio, one "
+            "bar each for (47), (49), (46), (55) and the tail of (51), with the value "
+            "printed beside each bar and a line where a bound is met with equality.",
         claims=("finding-tightness",))
 def tightness(ctx, panels) -> Figure:
     record = run(get("finding-tightness"), ctx)

@@ -44,7 +44,10 @@ def _tracks_or_fails(ax, values, tracked, tail, tolerance):
         "depth error x pitch offset, pitch rate 0, the parameters' disturbance and sigma (the paper's by default). Left: unsaturated; "
         "middle: stern plane clipped to +-simulation.actuator_limit_deg; right: also rate-limited at "
         "practice.rate_limit_deg_s. 'Tracks': in the domain and tail |e1| <= practice.track_tol.",
-        alt='Three maps of initial depth error (metres, vertical) against initial pitch offset (degrees, horizontal): blue cells are starts the loop tracks, grey cells fail. The unsaturated map (a) has a band of tracked starts around zero depth error; with the stern plane saturated (b) almost no cell is tracked, and with the rate limit as well (c) none.',
+        alt="Three maps of initial depth error (metres, vertical) against initial pitch "
+            "offset (degrees, horizontal), blue cells the starts the loop tracks and grey "
+            "cells those it fails: (a) unsaturated, (b) with the stern plane saturated, (c) "
+            "saturated and rate-limited.",
         claims=('practice-saturation-region', 'practice-saturation-fig5'))
 def region_maps(ctx, panels) -> Figure:
     maps = PN.maps(ctx)
@@ -64,7 +67,12 @@ def region_maps(ctx, panels) -> Figure:
         "tail error of the Fig. 5 task (missing: not tracked), the peak command the unsaturated task asks "
         "for, and the range of level-start depth errors tracked saturated. Shaded: sigma where "
         "Theorem 4's N2 <= 0 (delta = proof.delta).",
-        alt='Three panels against sigma (seconds, horizontal): (a) the tail depth error of the saturated Figure 5 task in metres, log scale, present only where it tracks; (b) the peak stern-plane command the unsaturated task asks for in degrees, falling as sigma grows; (c) the range of level-start depth errors the saturated loop tracks, in metres. A shaded band marks the sigma where N2 <= 0.',
+        alt="Three panels against sigma (seconds, horizontal): (a) the tail depth error of "
+            "the saturated Figure 5 task in metres, log scale, present only where it "
+            "tracks; (b) the peak stern-plane command the unsaturated task asks for in "
+            "degrees, with the actuator limit; (c) the range of level-start depth errors "
+            "the saturated loop tracks, in metres, a vertical segment per sigma. A shaded "
+            "band marks the sigma where N2 is not positive, if any.",
         claims=('practice-sigma-tradeoff',))
 def sigma_tradeoff(ctx, panels) -> Figure:
     rows = PN.tradeoff(ctx)
@@ -99,7 +107,10 @@ def sigma_tradeoff(ctx, panels) -> Figure:
         "the plant's input gain is k times the model's (controller unchanged); crosses: not tracked. "
         "Dashed: the exact Routh-Hurwitz threshold of the linearised loop; dotted: the ratio (60)'s "
         "physical values imply.",
-        alt='Tail depth error in metres (log scale, vertical) against the input-gain ratio k = true/model (horizontal): dots where the loop tracks, crosses where it fails. A dashed vertical line at the exact linear stability threshold separates the failing ratios on the left from the tracking ones on the right; a dotted line marks the ratio implied by the physical values of (60), on the failing side.',
+        alt="Tail depth error in metres (log scale, vertical) against the input-gain ratio "
+            "k = true/model (horizontal): dots where the loop tracks, crosses where it "
+            "fails, a dashed vertical line at the exact linear stability threshold and a "
+            "dotted one at the ratio implied by the physical values of (60).",
         claims=('practice-gain-ratio', 'practice-gain-nonlinear', 'practice-60-physics-plant'))
 def gain_ratio(ctx, panels) -> Figure:
     sweep, _ = PN.gain_runs(ctx)
@@ -173,7 +184,10 @@ def _noise_alt(s, limit: float, tol: float) -> str:
         "linearised loop against sigma (exact discretisation, bisection). Right: the nonlinear Fig. 5 task "
         "under ZOH at each practice.sample_periods (tracks: blue; fails: cross), with the linear critical "
         "period at the parameters' sigma dashed.",
-        alt='Two panels on the zero-order-hold period: (a) the critical period of the linearised loop in seconds against sigma, a nearly straight line close to the diagonal; (b) the tail depth error of the Figure 5 task under each sample period (dots where it tracks, crosses where it fails), with the linear critical period dashed; the nonlinear loop already fails below it.',
+        alt="Two panels on the zero-order-hold period: (a) the critical period of the "
+            "linearised loop in seconds against sigma, with the diagonal Ts = sigma; (b) "
+            "the tail depth error of the Figure 5 task under each sample period (dots where "
+            "it tracks, crosses where it fails), with the linear critical period dashed.",
         claims=('practice-critical-ts', 'practice-sampled-nonlinear'))
 def sampling(ctx, panels) -> Figure:
     curve = PL.ts_curve(ctx)
@@ -200,7 +214,11 @@ def sampling(ctx, panels) -> Figure:
         "parameters' disturbance, +-actuator limit, sensor noise, ZOH at practice.sensor_period): (21), the same gains on the "
         "small-angle model (linear) and an LQR on the linearisation. Bars missing: the run did not track "
         "(tail) or did not complete (RMS).",
-        alt="Grouped bars comparing three controllers, the paper's (21), the same gains on the small-angle model, and an LQR, on one task: tail error, peak and RMS command, level-start region width, critical sampling period and tolerated input-gain ratio. Only the LQR has bars for every measure; the missing bars of (21) and the linear law mark runs that did not track or complete.",
+        alt="Grouped bars comparing three controllers, the paper's (21), the same gains on "
+            "the small-angle model (linear) and an LQR, on one task: tail error, peak and "
+            "RMS command, level-start region width, critical sampling period and tolerated "
+            "input-gain ratio; a bar that cannot be drawn is marked fails (did not track), "
+            "n/a (did not complete) or none (an empty region).",
         claims=('practice-baseline-table', 'practice-intro-linear', 'practice-lqr-design'))
 def baseline(ctx, panels) -> Figure:
     rows = PB.table(ctx)

@@ -24,11 +24,12 @@ EXITS, TRACKED = "#8c8c8c", "#f2f2f2"
         "region-certified, every |theta| <= the disturbance bound) mapped to the state (curve), "
         "its level-start interval (thick segment at x2 = 0) and the simulated level-start limits "
         "(diamonds), for each sigma of the map.",
-        alt="Three maps, one per sigma, of initial depth error (metres, vertical) against initial "
-            "pitch (degrees, horizontal): light cells are starts the loop tracks in simulation, grey "
-            "cells leave the domain. On each, a red closed curve (the certified ellipsoid's section) "
-            "lies inside the light region, a thick blue segment at zero pitch marks the certified "
-            "level-start interval, and green diamonds the wider simulated limits.",
+        alt="Three maps, one per sigma, of initial depth error (metres, vertical) against "
+            "initial pitch (degrees, horizontal): light cells are starts the loop tracks in "
+            "simulation, grey cells leave the domain; on each, a red closed curve is the "
+            "certified ellipsoid's section, a thick blue segment at zero pitch the "
+            "certified level-start interval, and green diamonds the simulated limits at "
+            "zero pitch.",
         claims=("region-certified", "sim-global-solvable"))
 def certified_map(ctx, panels) -> Figure:
     maps = roa(ctx)

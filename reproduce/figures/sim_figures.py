@@ -21,11 +21,9 @@ FLOOR = 1e-16  # plotted floor for log axes (V reaches the integrator's noise fl
         "too); sigma and the disturbance are the parameters' (paper: sigma = 0.1, d_q = 0.5 sin t). "
         "(a) the run, with the tail t >= 5 s enlarged; (b) level starts with other initial depth "
         "errors over the first 5 s; a cross marks a run stopped where |cos x2| -> 0.",
-        alt="Two line plots of the depth tracking error in metres against time. Left: from the "
-            "chosen initial state the error falls from 0.1 m to below a millimetre within a few "
-            "seconds and then oscillates with the disturbance. Right: level starts with initial "
-            "depth errors from 0 to 0.25 m; all but the largest converge, the 0.25 m start stops "
-            "where the pitch reaches 90 degrees.",
+        alt="Two line plots of the depth tracking error in metres against time: (a) from "
+            "the chosen initial state, (b) the first seconds from level starts with several "
+            "initial depth errors; a run that leaves the domain ends where it stops.",
         claims=("sim-fig5-tracking", "sim-47-pointwise", "global-thm4-vehicle"))
 def tracking(ctx, panels) -> Figure:
     tr, _ = fig5(ctx)
@@ -60,11 +58,9 @@ def tracking(ctx, panels) -> Figure:
         "angle (log time axis; dashed: the actuator limit simulation.actuator_limit_deg, not from "
         "the paper), (c) V(t) of (37) against the bound (46), for the exact P of (16) and the "
         "printed P of (63).",
-        alt="Three line plots of the Figure 5 run against time. (a) The pitch angle swings by up "
-            "to about 20 degrees in the first second, then follows the reference within a few "
-            "degrees. (b) The stern-plane angle starts above 250 degrees and settles inside the "
-            "plus or minus 20 degree limit only after about two seconds. (c) V(t) on a log scale "
-            "stays below the bound (46) for the exact P; with the printed P it is not a valid bound.",
+        alt="Three line plots of the Figure 5 run against time: (a) the pitch angle, (b) "
+            "the commanded stern-plane angle with the actuator limit dashed, (c) V(t) on a "
+            "log scale against the bound (46) for the exact P and for the printed P.",
         claims=("sim-46-lyapunov", "finding-actuator-limit", "sim-fig5-tracking"))
 def fig5_panels(ctx, panels) -> Figure:
     tr, rd = fig5(ctx)
@@ -114,10 +110,9 @@ def fig5_panels(ctx, panels) -> Figure:
 @figure("sim_roa", caption="Region of attraction: starts x0 = (e1(0), x2(0), 0) from which (21) "
         "tracks for 30 s (blue) or reaches |cos x2| -> 0 (orange), one panel per sigma; the parameters' d_q (the paper's 0.5 sin t by default). "
         "Not a question the paper asks; it shows how far from “global” the tracking is.",
-        alt="Three maps of initial depth error (metres, vertical) against initial pitch (degrees, "
-            "horizontal), one per sigma. The starts that track form a tilted band "
-            "around zero depth error that narrows as sigma falls; everywhere else the pitch reaches 90 degrees and "
-            "the controller is undefined.",
+        alt="Three maps of initial depth error (metres, vertical) against initial pitch "
+            "(degrees, horizontal), one per sigma: cells whose start tracks, and cells "
+            "where cos x2 reaches zero and the controller is undefined.",
         claims=("sim-global-solvable", "sim-attractor-50-51", "sim-pitch-unrestricted",
                 "global-thm4-vehicle", "no-small-pitch"))
 def region(ctx, panels) -> Figure:
@@ -142,10 +137,9 @@ def region(ctx, panels) -> Figure:
 
 @figure("sim_attenuation", caption="Attenuation by N2: worst |e1| over the second half of simulation.t_final (t in [50, 100] s by default; measured) "
         "and the disturbance term of (47) against sigma, for delta = 2 and for the delta maximising N2.",
-        alt="Log-log plot against sigma from 0.025 to 0.2. The measured worst tail error falls "
-            "steeply (about as sigma cubed) from millimetres to micrometres; the bound's "
-            "disturbance term stays near 1.5 m for delta = 2 and falls only when delta maximises N2, "
-            "always orders of magnitude above the measurement.",
+        alt="Log-log plot against sigma of the measured worst tail error and of the "
+            "disturbance term of the bound (47), for delta = 2 and for the delta maximising "
+            "N2.",
         claims=("sim-attenuation-N2", "attenuation-47-algebra"))
 def attenuation(ctx, panels) -> Figure:
     sw = sweep(ctx)

@@ -18,9 +18,8 @@ X0_DEPTH = 0.01   # initial output error; the other states start at 0 (chosen, i
         "|e1(t)| (solid) and the bound (47) with the certified constants (dashed); "
         "theta_i = bound_i sin t. The disturbance term of (47) dominates; for heave-pitch "
         "sigma = 0.1 makes L_k ~ sigma^(1-r) large and N2 tiny, so the bound is vacuous.",
-        alt="Two log-scale plots of the output error against time, for the textbook system and "
-            "the heave-pitch vehicle: the error stays orders of magnitude below the dashed bound "
-            "(47), which is about 1 for the textbook system and hundreds for heave-pitch.",
+        alt="Two log-scale plots of the output error against time with the bound (47) "
+            "dashed, for the textbook system and the heave-pitch vehicle.",
         claims=("zd-textbook-47-49", "zd-heave_pitch-47-49"))
 def draw(ctx, panels) -> Figure:
     fig, axes = panels.figure(len(SYSTEMS), size=(9, 3.6))
