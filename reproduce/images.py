@@ -38,6 +38,8 @@ def drawings(fig, ctx) -> tuple[bytes, bytes | None]:
     try:
         wide = fig.draw(ctx)
         narrow = fig.draw(ctx, narrow=True) if getattr(wide, "panels", 1) > 1 else None
+        if narrow is not None:   # one alt text for both: the stacked panels label their axes otherwise
+            narrow.alt_text = wide.alt_text
         return figure_bytes(wide), None if narrow is None else figure_bytes(narrow)
     except Exception as exc:
         if ctx.is_default:

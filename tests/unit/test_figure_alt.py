@@ -84,3 +84,20 @@ def test_a_figure_not_drawn_for_a_design_says_so_in_its_alt_text():
     svg, narrow = images.drawings(fig, gains)
     remember(fig.name, svg, narrow)
     assert fig.alt_text.startswith("Not drawn for these parameters (") and "Hurwitz" in fig.alt_text
+
+
+def test_the_narrow_rendering_carries_the_wide_alt_text():
+    import re as _re
+    from types import SimpleNamespace
+    from reproduce import images
+
+    def draw(ctx, narrow=False):   # the stacked rendering labels other axes, as label_outer does
+        fig, (a, b) = _panels(2)
+        fig.panels = 2
+        a.plot([0.0, 1.0], [0.0, 1.0])
+        b.set_ylabel("" if not narrow else "shown only stacked")
+        fig.alt_text = describe(fig)
+        return fig
+    svg, narrow = images.drawings(SimpleNamespace(name="two", draw=draw), Context(paper()))
+    alt = [_re.search(rb"<dc:description>(.*?)</dc:description>", s, _re.S) for s in (svg, narrow)]
+    assert alt[0] is not None and alt[0].group(1) == alt[1].group(1)
