@@ -133,7 +133,7 @@ def _monte_carlo(params: Params, controller: str, k_row, settings: dict) -> dict
     if controller == "lqr":
         run = BS.simulate(b, BS.linear_law(np.array(k_row.evalf(), dtype=float), b.model))
         ok, tail, peak = run.tracks(tol), run.tail_max_abs_e1, run.max_abs_u_applied
-        rms = np.where(run.diverged, np.nan, run.rms_u)   # a diverged run has no steady RMS
+        rms = run.steady_rms
     else:
         tr = S.simulate(b)
         ok, tail = PS.tracked(tr, tol), tr.monitor("tail_max_abs_e1")

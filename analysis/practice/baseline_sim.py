@@ -54,6 +54,12 @@ class BaselineRun:
         """Completed without divergence, pitch inside (-90, 90) deg, tail |e1| <= tolerance."""
         return (~self.diverged) & (self.max_abs_x2 < np.pi / 2) & (self.tail_max_abs_e1 <= tolerance)
 
+    @property
+    def steady_rms(self) -> np.ndarray:
+        """(B,) the RMS applied angle over the tail of each run that did not diverge, nan
+        otherwise (a run stopped early has no steady RMS; scenarios.steady_rms for (21))."""
+        return np.where(self.diverged, np.nan, self.rms_u)
+
 
 LINEAR, LAW_21 = 0, 1   # Law.kind
 

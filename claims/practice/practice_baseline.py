@@ -92,17 +92,16 @@ def table(ctx):
             if name == "(21)":
                 tr = S.simulate(b)
                 ok, tail = P.tracked(tr, tol), tr.monitor("tail_max_abs_e1")
-                peak, rms, alive = tr.monitor("max_abs_u"), tr.monitor("rms_u"), tr.completed
+                peak, rms = tr.monitor("max_abs_u"), P.steady_rms(tr)
             else:
                 run = BS.simulate(b, BS.linear_law(np.array(k_row.evalf(), dtype=float), b.model),
                                   noise=noise)
-                ok, tail, peak, rms = run.tracks(tol), run.tail_max_abs_e1, run.max_abs_u, run.rms_u
-                alive = ~run.diverged
+                ok, tail, peak, rms = run.tracks(tol), run.tail_max_abs_e1, run.max_abs_u, run.steady_rms
             cp = critical(ctx, k_row, name)
             rows[name] = {"tracks_task": bool(ok[0]),
                           "tail_error_m": float(tail[0]) if ok[0] else None,
                           "peak_command_deg": float(np.degrees(min(peak[0], 1e6))),
-                          "rms_command_deg": float(np.degrees(rms[0])) if alive[0] else None,
+                          "rms_command_deg": float(np.degrees(rms[0])) if np.isfinite(rms[0]) else None,
                           "level_region_m": [list(iv) for iv in _level_set(ctx, name, k_row).intervals],
                           "critical_ts_s": cp.ts if cp.verified else None,
                           "gain_ratio_lower": _lower(gain_margin(model(ctx), k_row))}
