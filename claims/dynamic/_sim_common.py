@@ -179,7 +179,8 @@ def sweep(ctx):
                 out["delta_rule"].append(str(rule))
                 out["delta"].append(float(k.delta[0]))
                 out["N2"].append(float(k.N2[0]))
-                out["measured_tail_e1"].append(float(tr.monitor("tail_max_abs_e1")[0]))
+                out["measured_tail_e1"].append(   # a run that left the domain has no tail
+                    float(tr.monitor("tail_max_abs_e1")[0]) if tr.completed[0] else None)
                 out["bound_disturbance_term"].append(float(term[0]))
                 out["completed"].append(bool(tr.completed[0]))
                 out["dt"].append(dt)

@@ -10,7 +10,7 @@ from analysis.simulation import core as S
 from analysis.simulation.scenarios import MC_PARTS
 from analysis.simulation.measures import STATE_TOL
 from claims import Inapplicable, Status, Verdict, claim
-from claims._audit import design, require
+from claims._audit import design, disturbance_text, require
 from claims._format import num, start_set, union
 from claims.dynamic._sim_common import (ROA_DEPTHS, ROA_PITCHES, SWEEP_SIGMAS, accuracy_line,
                                         applies_note, level_starts, linear_starts, montecarlo,
@@ -273,7 +273,8 @@ def judge_attenuation(sw: dict) -> dict:
     the bound's disturbance term both fall as sigma falls, with the measurement within
     the bound and every run in the domain? ("ok"); and how the fixed-delta bound moves."""
     sig, rule = np.array(sw["sigma"]), np.array(sw["delta_rule"])
-    meas, bound = np.array(sw["measured_tail_e1"]), np.array(sw["bound_disturbance_term"])
+    meas = np.array([np.nan if v is None else v for v in sw["measured_tail_e1"]], float)   # None: left
+    bound = np.array(sw["bound_disturbance_term"])
     best, fixed = rule == "maximise_N2", rule != "maximise_N2"
     order = np.argsort(-sig[best])
     m_best, b_best = meas[best][order], bound[best][order]
@@ -304,7 +305,7 @@ def attenuation(ctx, sw=None):
                                hypotheses=[{"name": "disturbance", "hypothesis": "sup|theta| > 0",
                                             "margin": 0.0, "detail": "sup|theta_d + theta_u| = 0"}])
     sw = sweep(ctx) if sw is None else sw
-    f = judge_attenuation(sw)
+    f, t_final = judge_attenuation(sw), ctx.params.simulation.t_final
     lo, hi = f["fixed_delta_bound_range"]
     return Verdict(
         Status.CONDITIONAL if f["ok"] else Status.REFUTED,
@@ -321,8 +322,9 @@ def attenuation(ctx, sw=None):
                  f"{f['all_completed']}"),
         evidence={"condition": "N2 raised by lowering sigma with delta re-chosen (maximise_N2), "
                                "initial state inside the (shrinking) region of attraction",
-                  "measured": "max |e1| over t in [50, 100] s, paper's d_q, x0 on the reference "
-                              "(e_bar(0) = 0)",
+                  "measured": f"max |e1| over t in [{num(t_final / 2)}, {num(t_final)}] s (the second "
+                              f"half of simulation.t_final), the parameters' {disturbance_text(ctx.params)}, "
+                              "x0 on the reference (e_bar(0) = 0); none for a run that leaves the domain",
                   "hypothesis": "tests/property/test_sim_global.py::"
                                 "test_smaller_sigma_attenuates_the_disturbance (random sigma pairs)",
                   "rerun": "reproduce claim sim-attenuation-N2"},

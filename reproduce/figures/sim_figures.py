@@ -150,7 +150,8 @@ def attenuation(ctx, panels) -> Figure:
         m = rule == r
         ax.loglog(sig[m], np.array(sw["bound_disturbance_term"])[m], style, label=f"(47) term, delta: {r}")
     m = rule == "2.0"
-    ax.loglog(sig[m], np.array(sw["measured_tail_e1"])[m], "^-", color=BLACK, label="measured worst |e1|")
+    measured = np.array([np.nan if v is None else v for v in sw["measured_tail_e1"]], float)   # None: left
+    ax.loglog(sig[m], measured[m], "^-", color=BLACK, label="measured worst |e1|")
     log_ticks(ax, "x", sig)   # the default minor labels (3×10⁻², 4×10⁻², ...) collide
     ax.set_xlabel("σ (log scale)")
     ax.set_ylabel("tail |e1| and (47) term [m] (log scale)")

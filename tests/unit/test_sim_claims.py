@@ -114,3 +114,12 @@ def test_47_is_only_conditional_when_some_trajectory_leaves_the_domain():
     s = SC.run_and_summarise(S.batch(P, x0=x0, t_final=5.0, dt=0.005, save_every=20), rd)
     assert (bool(s.completed.all()), judge(s, s.ratio_47, 1.0, "ratio", "sim-47-pointwise")[0]) == (
         False, Status.CONDITIONAL)
+
+
+def test_attenuation_has_no_measured_tail_for_a_run_that_left_and_says_whose_inputs(sweep_data):
+    left = {**sweep_data, "measured_tail_e1": [None, *sweep_data["measured_tail_e1"][1:]],
+            "completed": [False, *sweep_data["completed"][1:]]}
+    other = Context(P.replace({"simulation": {"t_final": 40.0}, "disturbance": {"amplitude": 0.2}}))
+    record = attenuation(other, sw=left)
+    assert (record.status, judge_attenuation(left)["all_completed"]) == (Status.REFUTED, False)
+    assert "[20, 40] s" in record.evidence["measured"] and "0.2 sin" in record.evidence["measured"]
