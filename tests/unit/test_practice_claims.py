@@ -139,3 +139,9 @@ def test_the_baseline_table_of_a_loop_without_a_critical_period_prints_no_unit_a
     finding = run(get("practice-baseline-table"), UNSTABLE, contain=True).finding
     assert ("Ts* n/a," in finding,
             [name for name, pattern in NEVER_PRINTED.items() if re.search(pattern, finding)]) == (True, [])
+
+
+def test_the_physics_plant_has_a_tail_error_only_when_its_run_completes():
+    record = run(get("practice-gain-nonlinear"), shared_context(None))
+    plant = record.evidence["physics_plant"]
+    assert (plant["exit"] == "completed") == (plant["tail_max_abs_e1"] is not None), plant
