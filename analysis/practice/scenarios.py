@@ -98,14 +98,16 @@ def task(params: Params, **options) -> S.Batch:
 @dataclass(frozen=True)
 class SigmaRow:
     """One sigma of the trade-off: the saturated task's tail error (inf when it does not
-    track), the unsaturated task's peak command [rad], the saturated level starts' set [m],
-    and whether Theorem 4's N2 > 0 holds there."""
+    track), the unsaturated task's peak command [rad] (over the part before its run leaves
+    the domain, where u is undefined, when `unsaturated_completed` is False), the saturated
+    level starts' set [m], and whether Theorem 4's N2 > 0 holds there."""
     sigma: float
     tail_saturated: float
     tracks_saturated: bool
     peak_command: float
     level_starts: StartSet
     n2_positive: bool
+    unsaturated_completed: bool = True
 
 
 def sigma_tradeoff(params: Params, sigmas, depths, limit: float, tolerance: float,
@@ -121,7 +123,8 @@ def sigma_tradeoff(params: Params, sigmas, depths, limit: float, tolerance: floa
         starts = level_set(params, tolerance, actuator_limit=limit, sigma=s,
                            span=float(np.max(np.abs(depths))))
         rows.append(SigmaRow(float(s), float(sat.monitor("tail_max_abs_e1")[0]) if ok else float("inf"),
-                             ok, float(free.monitor("max_abs_u")[0]), starts, bool(n > 0)))
+                             ok, float(free.monitor("max_abs_u")[0]), starts, bool(n > 0),
+                             bool(free.completed[0])))
     return rows
 
 

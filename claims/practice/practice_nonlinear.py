@@ -192,6 +192,7 @@ def sigma_tradeoff(ctx):
     end = n2_end(ctx)
     table = [{"sigma": r.sigma, "tail_saturated_m": None if not r.tracks_saturated else r.tail_saturated,
               "peak_command_deg": float(np.degrees(r.peak_command)),
+              "unsaturated_run_completed": r.unsaturated_completed,
               "level_starts_saturated_m": [list(iv) for iv in r.level_starts.intervals],
               "N2_positive": r.n2_positive} for r in rows]
     if not usable:
@@ -205,14 +206,17 @@ def sigma_tradeoff(ctx):
         Status.CONDITIONAL, recomputed=table,
         finding=(f"saturated, the task is tracked only for sigma in {[r.sigma for r in usable]} with N2 > 0 "
                  f"(N2 > 0 ends at sigma = {num(end)}); best sigma = {best.sigma:g}: tail "
-                 f"{best.tail_saturated:.2g} m, peak command {np.degrees(best.peak_command):.3g} deg, level starts "
+                 f"{best.tail_saturated:.2g} m, peak command {np.degrees(best.peak_command):.3g} deg"
+                 f"{'' if best.unsaturated_completed else ' (before its unsaturated run leaves the domain)'}, level starts "
                  f"{fmt.start_set(best.level_starts)}; {whose(ctx, ('controller.sigma',))} sigma = "
                  f"{ctx.params.controller.sigma:g} does not track saturated"
                  if not any(r.sigma == ctx.params.controller.sigma for r in usable) else
                  f"saturated, sigma in {[r.sigma for r in usable]} track with N2 > 0; best {best.sigma:g}"),
         evidence={"table": table, "N2_positive_ends_at_sigma": end,
                   "N2_limit": "see sigma-example (N2 > 0 needs sigma below its exact limit)",
-                  "peak_command": "of the unsaturated task: what (21) asks for",
+                  "peak_command": "of the unsaturated task: what (21) asks for; where "
+                                  "unsaturated_run_completed is false that run leaves the domain, "
+                                  "where u is undefined, and the peak is over the part before",
                   "rerun": "reproduce claim practice-sigma-tradeoff"},
         figures=("practice_sigma_tradeoff",))
 

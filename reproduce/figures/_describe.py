@@ -117,7 +117,7 @@ def _patches(ax):
         if isinstance(patch, Polygon):
             xy = patch.get_xy()
             yield f"{name}: over {_extent(xy[:, 0])}, peak {num(np.nanmax(xy[:, 1]), _SIG)}"
-        elif isinstance(patch, Rectangle) and patch.get_transform() == ax.get_xaxis_transform():
+        elif isinstance(patch, Rectangle) and patch.get_data_transform() == ax.get_xaxis_transform():
             ends = sorted((patch.get_x(), patch.get_x() + patch.get_width()))
             yield f"{name}: a band from {_span(*ends)}"
 

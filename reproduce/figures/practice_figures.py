@@ -65,13 +65,15 @@ def region_maps(ctx, panels) -> Figure:
 
 @figure("practice_sigma_tradeoff", caption="The sigma trade-off of (21) with the stern plane saturated: "
         "tail error of the Fig. 5 task (missing: not tracked), the peak command the unsaturated task asks "
-        "for, and the range of level-start depth errors tracked saturated. Shaded: sigma where "
+        "for (cross: that run leaves the domain, where u is undefined; the peak is over the part "
+        "before), and the range of level-start depth errors tracked saturated. Shaded: sigma where "
         "Theorem 4's N2 <= 0 (delta = proof.delta).",
         alt="Three panels against sigma (seconds, horizontal): (a) the tail depth error of "
             "the saturated Figure 5 task in metres, log scale, present only where it "
             "tracks; (b) the peak stern-plane command the unsaturated task asks for in "
-            "degrees, with the actuator limit; (c) the range of level-start depth errors "
-            "the saturated loop tracks, in metres, a vertical segment per sigma. A shaded "
+            "degrees, with the actuator limit and a cross where that run leaves the domain; "
+            "(c) the range of level-start depth errors the saturated loop tracks, in "
+            "metres, a vertical segment per sigma. A shaded "
             "band marks the sigma where N2 is not positive, if any.",
         claims=('practice-sigma-tradeoff',))
 def sigma_tradeoff(ctx, panels) -> Figure:
@@ -82,7 +84,12 @@ def sigma_tradeoff(ctx, panels) -> Figure:
     axes[0].semilogy(s, tail, "o-", color=OKABE_ITO["blue"])
     axes[0].set_ylabel("tail max |e1| [m]")
     axes[0].set_title("(a) tail error (saturated)")
-    axes[1].semilogy(s, np.degrees([r.peak_command for r in rows]), "s-", color=OKABE_ITO["vermillion"])
+    peak = np.degrees([r.peak_command for r in rows])
+    axes[1].semilogy(s, peak, "s-", color=OKABE_ITO["vermillion"])
+    left = np.array([not r.unsaturated_completed for r in rows])
+    if left.any():   # a run that leaves the domain: its peak is over the part before it
+        axes[1].plot(s[left], peak[left], "x", color=OKABE_ITO["black"], ms=8,
+                     label="run leaves the domain (peak before)")
     axes[1].axhline(ctx.params.simulation.actuator_limit_deg, ls="--", color=OKABE_ITO["black"], lw=0.8,
                     label="actuator limit")
     axes[1].set_ylabel("peak command [deg]")

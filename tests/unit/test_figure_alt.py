@@ -50,6 +50,7 @@ def test_describe_reads_series_in_view_reference_lines_bars_and_maps():
     a.plot(t, t ** 2, label="square")
     a.plot(t, np.full_like(t, np.nan), label="gone")
     a.axhline(20.0)
+    a.axvspan(4.0, 5.0, label="band")
     a.set_xlim(0.0, 5.0)
     a.set_title("(a)", loc="left")
     a.set_title("growth", loc="right")
@@ -65,7 +66,7 @@ def test_describe_reads_series_in_view_reference_lines_bars_and_maps():
     d.set_title("empty", loc="right")
     text = describe(fig)
     assert text == ("(a) growth, y [m] against t [s]: square: 0 to 25 over 0 to 5; gone: no finite "
-                    "values; a horizontal line at 20. (b): bars one fails, two 3. "
+                    "values; a horizontal line at 20; band: a band from 4 to 5. (b): bars one fails, two 3. "
                     "a map of 4 cells: fails 25%, tracks 75%. empty: nothing plotted.")
     assert bars  # the bar container is what _describe reads
 

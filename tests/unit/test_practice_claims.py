@@ -145,3 +145,13 @@ def test_the_physics_plant_has_a_tail_error_only_when_its_run_completes():
     record = run(get("practice-gain-nonlinear"), shared_context(None))
     plant = record.evidence["physics_plant"]
     assert (plant["exit"] == "completed") == (plant["tail_max_abs_e1"] is not None), plant
+
+
+@pytest.mark.parametrize("sigma", [0.025, 0.1])
+def test_the_trade_off_says_which_unsaturated_runs_leave_the_domain_as_the_oracle_does(sigma):
+    from analysis.practice.scenarios import T_TASK
+    from tests.oracle.brute import Loop, simulate
+    row = next(r for r in run(get("practice-sigma-tradeoff"), shared_context(None)).recomputed
+               if r["sigma"] == sigma)
+    loop = Loop.of({"controller": {"sigma": sigma}})
+    assert row["unsaturated_run_completed"] == simulate(loop, loop.x0, T_TASK, peak=False).completed
