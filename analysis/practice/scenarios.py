@@ -228,7 +228,7 @@ DT_TABLE = PRACTICE_TABLE_STEP  # [s] RK4 step of the table: |s| dt <= 0.13 for 
 
 
 def table_batch(params: Params, x0, limit: float, noise_std, period: float) -> S.Batch:
-    """The baseline table's scenario: starts x0 (B, 3), the paper's d_q, +-limit, sensor noise
+    """The baseline table's scenario: starts x0 (B, 3), the parameters' d_q, +-limit, sensor noise
     sampled with a ZOH controller at `period`; one batch for every controller."""
     return S.batch(params, x0=x0, t_final=T_TABLE, dt=DT_TABLE, t_tail=T_TABLE / 2,
                    save_every=int(round(T_TABLE / DT_TABLE)), actuator_limit=limit,

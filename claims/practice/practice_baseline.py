@@ -92,15 +92,17 @@ def table(ctx):
             if name == "(21)":
                 tr = S.simulate(b)
                 ok, tail = P.tracked(tr, tol), tr.monitor("tail_max_abs_e1")
-                peak, rms = tr.monitor("max_abs_u"), P.steady_rms(tr)
+                peak, rms, done = tr.monitor("max_abs_u"), P.steady_rms(tr), tr.completed
             else:
                 run = BS.simulate(b, BS.linear_law(np.array(k_row.evalf(), dtype=float), b.model),
                                   noise=noise)
                 ok, tail, peak, rms = run.tracks(tol), run.tail_max_abs_e1, run.max_abs_u, run.steady_rms
+                done = ~run.diverged
             cp = critical(ctx, k_row, name)
             rows[name] = {"tracks_task": bool(ok[0]),
                           "tail_error_m": float(tail[0]) if ok[0] else None,
                           "peak_command_deg": float(np.degrees(min(peak[0], 1e6))),
+                          "run_completed": bool(done[0]),
                           "rms_command_deg": float(np.degrees(rms[0])) if np.isfinite(rms[0]) else None,
                           "level_region_m": [list(iv) for iv in _level_set(ctx, name, k_row).intervals],
                           "critical_ts_s": cp.ts if cp.verified else None,
@@ -136,7 +138,8 @@ def baseline_table(ctx):
             worse.append(f"{name} tolerates a longer sample period")
     line = "; ".join(f"{n}: {'tracks' if r['tracks_task'] else 'fails'}"
                      + (f" (tail {num(r['tail_error_m'], 2)} m)" if r["tracks_task"] else "")
-                     + f", peak {num(r['peak_command_deg'], 3)} deg, RMS {num(r['rms_command_deg'], 3, unit='deg')}"
+                     + f", peak {num(r['peak_command_deg'], 3)} deg{'' if r['run_completed'] else ' before the run stops'}"
+                     + f", RMS {num(r['rms_command_deg'], 3, unit='deg')}"
                      + f", level starts {union(r['level_region_m'], unit='m')}, "
                      f"Ts* {num(r['critical_ts_s'], 3, unit='s')}, "
                      + (f"k > {num(r['gain_ratio_lower'], 3)}" if r["gain_ratio_lower"] is not None
@@ -147,7 +150,9 @@ def baseline_table(ctx):
         evidence={"table": rows, "where_21_is_worse": worse,
                   "linear_controller_gain_equals_linearised_21": same,
                   "columns": {"tail_error_m": "max |e1| over t >= 20 s from Fig. 5's start (none: not tracked)",
-                              "peak/rms_command_deg": "command peak; applied-angle RMS over the tail",
+                              "peak/rms_command_deg": "command peak (over the part before the run stops "
+                                                      "where run_completed is false); applied-angle RMS "
+                                                      "over the tail",
                               "level_region_m": f"the set of level starts tracked (tolerance "
                                                 f"{ctx.params.practice.track_tol:g} m, pitch inside +-90 deg): "
                                                 f"scan of {LEVEL_POINTS} starts on [-{LEVEL_SPAN:g}, "

@@ -155,3 +155,12 @@ def test_the_trade_off_says_which_unsaturated_runs_leave_the_domain_as_the_oracl
                if r["sigma"] == sigma)
     loop = Loop.of({"controller": {"sigma": sigma}})
     assert row["unsaturated_run_completed"] == simulate(loop, loop.x0, T_TASK, peak=False).completed
+
+
+def test_the_baseline_table_says_which_peaks_end_where_a_run_stops():
+    record = run(get("practice-baseline-table"), shared_context(None))
+    rows = record.recomputed
+    assert all(r["run_completed"] == (r["rms_command_deg"] is not None) for r in rows.values()), rows
+    stopped = [n for n, r in rows.items() if not r["run_completed"]]
+    assert [n for n in rows if f"{n}: " in record.evidence["finding"] and n in stopped] == stopped
+    assert record.evidence["finding"].count("before the run stops") == len(stopped)
