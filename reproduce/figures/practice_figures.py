@@ -94,7 +94,7 @@ def sigma_tradeoff(ctx, panels) -> Figure:
                     label="actuator limit")
     axes[1].set_ylabel("peak command [deg]")
     axes[1].set_title("(b) what (21) asks for (unsaturated)")
-    axes[1].legend(fontsize=7)
+    axes[1].legend(fontsize=7, loc="upper right")   # the curve falls to the lower right
     for r in rows:   # each row's set of level starts, interval by interval (it may be empty)
         for lo, hi in r.level_starts.intervals:
             axes[2].vlines(r.sigma, lo, hi, color=OKABE_ITO["green"], lw=6, alpha=0.6)
