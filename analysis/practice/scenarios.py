@@ -107,7 +107,7 @@ class SigmaRow:
     peak_command: float
     level_starts: StartSet
     n2_positive: bool
-    unsaturated_completed: bool = True
+    unsaturated_completed: bool
 
 
 def sigma_tradeoff(params: Params, sigmas, depths, limit: float, tolerance: float,
@@ -143,14 +143,14 @@ class Sweep:
 
 
 def _sweep(values, tr: S.Trajectories, tolerance: float) -> Sweep:
-    tail = np.where(tr.completed, tr.monitor("tail_max_abs_e1"), np.nan)
+    tail = tr.completed_monitor("tail_max_abs_e1")
     return Sweep(np.asarray(values, float), tracked(tr, tolerance), tail, tr.monitor("max_abs_u"),
                  steady_rms(tr), tr.reason)
 
 
 def steady_rms(tr: S.Trajectories) -> np.ndarray:
     """(B,) RMS applied angle over the tail of each run that completed, nan otherwise."""
-    return np.where(tr.completed, tr.monitor("rms_u"), np.nan)
+    return tr.completed_monitor("rms_u")
 
 
 def gain_sweep(params: Params, ratios, tolerance: float) -> Sweep:
@@ -177,7 +177,7 @@ def noise_sweep(params: Params, scales, base_std, period: float, seeds: int,
     std = scales[:, None] * np.asarray(base_std, float)[None, :]
     runs = [S.simulate(task(params, noise_std=std, sample_period=period, noise_seed=seed))
             for seed in range(seeds)]
-    tails = np.stack([np.where(r.completed, r.monitor("tail_max_abs_e1"), np.nan) for r in runs])
+    tails = np.stack([r.completed_monitor("tail_max_abs_e1") for r in runs])
     return Sweep(scales, np.all([tracked(r, tolerance) for r in runs], axis=0), tails.max(axis=0),
                  np.max([r.monitor("max_abs_u") for r in runs], axis=0),
                  np.mean([steady_rms(r) for r in runs], axis=0),

@@ -45,7 +45,7 @@ each None = off, and off leaves every output bit for bit as without it):
 `Trajectories.u_applied` is the applied angle beside the command `u`; monitors
 `max_abs_u_applied`, `rms_u` (RMS of the applied angle over the step ends t >= t_tail; 0 for
 a run that stops before t_tail and partial for one that stops after: read it on completed
-runs, `analysis.practice.scenarios.steady_rms`)
+runs, `Trajectories.completed_monitor`)
 and `max_abs_rate` (max |delta_n - delta_{n-1}| / dt over step ends: a zero-order-hold
 jump without a rate limit counts as jump / dt). The controller's singular set is where
 the *measured* |cos x2| < cos_min; the true x2 is checked as before.

@@ -75,6 +75,11 @@ class Trajectories:
         """A running monitor by name (see MONITORS), shape (B,)."""
         return self.monitors[:, MONITORS.index(name)]
 
+    def completed_monitor(self, name: str) -> np.ndarray:
+        """monitor(name) where the run completed, nan elsewhere: a run that stops early has no
+        tail, and the kernel's tail monitors (tail_*, rms_u) read 0 or a partial value there."""
+        return np.where(self.completed, self.monitor(name), np.nan)
+
     def _reference(self):
         amp, w = self.batch.ref[:, :1], self.batch.ref[:, 1:]
         s, c = amp * np.sin(w * self.times), amp * np.cos(w * self.times)

@@ -273,7 +273,7 @@ def judge_attenuation(sw: dict) -> dict:
     the bound's disturbance term both fall as sigma falls, with the measurement within
     the bound and every run in the domain? ("ok"); and how the fixed-delta bound moves."""
     sig, rule = np.array(sw["sigma"]), np.array(sw["delta_rule"])
-    meas = np.array([np.nan if v is None else v for v in sw["measured_tail_e1"]], float)   # None: left
+    meas = np.array(sw["measured_tail_e1"], float)   # None (a run that left) reads as nan
     bound = np.array(sw["bound_disturbance_term"])
     best, fixed = rule == "maximise_N2", rule != "maximise_N2"
     order = np.argsort(-sig[best])

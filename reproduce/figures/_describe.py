@@ -80,6 +80,12 @@ def _panel(ax, legend: dict[str, str]) -> str:
     return f"{head}: {'; '.join(shown)}." if head else f"{'; '.join(shown)}."
 
 
+def _named(artist) -> str:
+    """'label: ' before an artist's words, or nothing for an unlabelled one."""
+    label = artist.get_label()
+    return "" if label.startswith("_") else f"{_words(label)}: "
+
+
 def _is_data(artist, ax) -> bool:
     return artist.get_transform() == ax.transData
 
@@ -168,8 +174,7 @@ def _maps(ax, legend: dict[str, str]):
             yield _map_words(art, np.ma.filled(np.ma.asarray(art.get_array(), float), np.nan), legend)
         elif isinstance(art, PathCollection) and art.get_offsets().size:
             xy = np.asarray(art.get_offsets(), float)
-            name = "" if art.get_label().startswith("_") else f"{_words(art.get_label())}: "
-            yield f"{name}{len(xy)} points, {_extent(xy[:, 1])} over {_extent(xy[:, 0])}"
+            yield f"{_named(art)}{len(xy)} points, {_extent(xy[:, 1])} over {_extent(xy[:, 0])}"
 
 
 def _map_words(art, values, legend: dict[str, str]) -> str:
@@ -199,7 +204,7 @@ def _segments(ax):
         if isinstance(art, LineCollection) and art.get_segments():
             segments = [np.asarray(s, float) for s in art.get_segments() if len(s)]
             seg = np.concatenate(segments)
-            name = "" if art.get_label().startswith("_") else f"{_words(art.get_label())}: "
+            name = _named(art)
             if len(segments) == 1 and np.ptp(seg[:, 0]) == 0:
                 yield f"{name}a vertical segment at {num(seg[0, 0], _SIG)} from {_extent(seg[:, 1])}"
             else:

@@ -150,7 +150,7 @@ def attenuation(ctx, panels) -> Figure:
         m = rule == r
         ax.loglog(sig[m], np.array(sw["bound_disturbance_term"])[m], style, label=f"(47) term, delta: {r}")
     m = rule == "2.0"
-    measured = np.array([np.nan if v is None else v for v in sw["measured_tail_e1"]], float)   # None: left
+    measured = np.array(sw["measured_tail_e1"], float)   # None (a run that left) reads as nan
     ax.loglog(sig[m], measured[m], "^-", color=BLACK, label="measured worst |e1|")
     log_ticks(ax, "x", sig)   # the default minor labels (3×10⁻², 4×10⁻², ...) collide
     ax.set_xlabel("σ (log scale)")
