@@ -16,7 +16,7 @@ from analysis.simulation.reference import (closed_loop_rhs, control_law, measure
 from analysis.simulation.trajectories import MONITORS, REASONS, Exit, Trajectories
 from analysis.simulation.disturbances import Disturbances, of_params, random_mix, sinusoids
 from analysis.simulation.measures import STATE_TOL, BoundConstants, Summary, summarise
-from analysis.simulation.scenarios import (MC_PARTS, accuracy, montecarlo_batches, roa_map,
+from analysis.simulation.scenarios import (MC_PARTS, accuracy, mc_parts, montecarlo_batches, roa_map,
                                            run_and_summarise)
 from analysis.simulation.level_starts import LevelStarts, level_runs, level_start_set
 
@@ -24,6 +24,6 @@ __all__ = ["DEFAULT_DT", "MC_PARTS", "MONITORS", "REASONS", "STATE_TOL", "Batch"
            "Disturbances", "Exit", "LookupTable", "Summary", "Trajectories", "accuracy", "batch",
            "LevelStarts", "closed_loop_rhs", "control_law", "kernel_cached", "level_runs",
            "level_start_set", "measurement_noise",
-           "montecarlo_batches", "of_params", "random_mix",
+           "mc_parts", "montecarlo_batches", "of_params", "random_mix",
            "reference_solution", "roa_map", "run_and_summarise", "simulate", "sinusoids", "warmup",
            "summarise"]

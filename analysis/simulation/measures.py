@@ -221,6 +221,7 @@ class Summary:
     tail_e1: np.ndarray
     max_u: np.ndarray
     sup_theta: np.ndarray
+    max_x2: np.ndarray
 
     @property
     def completed(self) -> np.ndarray:
@@ -241,24 +242,20 @@ def summarise(tr: Trajectories, readings) -> Summary:
     `lyapunov_rows` (scenarios.with_envelopes), else from the saved samples (ratio_46,
     excess_41, ratio_55 on the numpy path, which the tests keep as the oracle)."""
     stack = lambda f: np.stack([f(k) for k in readings], axis=1)  # noqa: E731
-    lo = tr.lyapunov_monitors
-    if lo.shape[1] == len(readings):
-        return Summary(
-            labels=tuple(k.label for k in readings), x0=tr.batch.x0, reason=tr.reason,
-            t_exit=tr.t_exit, ebar0=np.linalg.norm(initial_ebar(tr.batch), axis=1),
-            radius=stack(lambda k: k.r), ratio_47=tr.envelope_ratio,
-            ratio_49=stack(lambda k: ratio_49(tr, k)), ratio_46=lo[:, :, K.LO_46].copy(),
-            excess_41=lo[:, :, K.LO_41].copy(), scale_41=lo[:, :, K.LO_41_SCALE].copy(),
-            ratio_55=lo[:, :, K.LO_55].copy(), tail_ebar=tr.monitor("tail_max_ebar"),
-            tail_e1=tr.monitor("tail_max_abs_e1"), max_u=tr.monitor("max_abs_u"),
-            sup_theta=tr.monitor("sup_theta"))
-    ex = [excess_41(tr, k) for k in readings]
-    return Summary(
+    common = dict(
         labels=tuple(k.label for k in readings), x0=tr.batch.x0, reason=tr.reason,
         t_exit=tr.t_exit, ebar0=np.linalg.norm(initial_ebar(tr.batch), axis=1),
         radius=stack(lambda k: k.r), ratio_47=tr.envelope_ratio,
-        ratio_49=stack(lambda k: ratio_49(tr, k)), ratio_46=stack(lambda k: ratio_46(tr, k)),
-        excess_41=np.stack([e for e, _ in ex], axis=1), scale_41=np.stack([s for _, s in ex], axis=1),
-        ratio_55=stack(lambda k: ratio_55(tr, k)), tail_ebar=tr.monitor("tail_max_ebar"),
+        ratio_49=stack(lambda k: ratio_49(tr, k)), tail_ebar=tr.monitor("tail_max_ebar"),
         tail_e1=tr.monitor("tail_max_abs_e1"), max_u=tr.monitor("max_abs_u"),
-        sup_theta=tr.monitor("sup_theta"))
+        sup_theta=tr.monitor("sup_theta"), max_x2=tr.monitor("max_abs_x2"))
+    lo = tr.lyapunov_monitors
+    if lo.shape[1] == len(readings):
+        return Summary(ratio_46=lo[:, :, K.LO_46].copy(), excess_41=lo[:, :, K.LO_41].copy(),
+                       scale_41=lo[:, :, K.LO_41_SCALE].copy(), ratio_55=lo[:, :, K.LO_55].copy(),
+                       **common)
+    ex = [excess_41(tr, k) for k in readings]
+    return Summary(ratio_46=stack(lambda k: ratio_46(tr, k)),
+                   excess_41=np.stack([e for e, _ in ex], axis=1),
+                   scale_41=np.stack([s for _, s in ex], axis=1),
+                   ratio_55=stack(lambda k: ratio_55(tr, k)), **common)

@@ -46,6 +46,16 @@ def scaled_step(dt: float, sigma: float) -> float:
     return MC_SAVE_DT / int(np.ceil(MC_SAVE_DT / raw - 1e-9))
 
 
+def mc_parts(params: Params) -> tuple:
+    """MC_PARTS with each box's pitch range limited to the guarantees' domain |x2| <=
+    params.domain.pitch_max (where Theorem 4's suprema are taken): a start outside it is
+    outside every bound's hypotheses. The draws are the same numbers scaled into the box, so
+    where the domain holds the box (the defaults: 1.5 < pitch_max) nothing changes."""
+    cap = float(params.domain.pitch_max)
+    return tuple((name, (e1, (max(lo, -cap), min(hi, cap)), x3), share, dt, horizon)
+                 for name, (e1, (lo, hi), x3), share, dt, horizon in MC_PARTS)
+
+
 def initial_states(rng: np.random.Generator, size: int, box, params: Params) -> np.ndarray:
     """Uniform in box = ((e1 lo, hi), (x2 lo, hi), (x3 lo, hi)), shape (size, 3).
 
@@ -64,14 +74,14 @@ def with_envelopes(b: S.Batch, readings) -> S.Batch:
 
 def montecarlo_batches(params: Params, size: int = 10_000, chunk: int = 1_000,
                        seed: int = MC_SEED, steps: dict | None = None):
-    """`size` trajectories split over MC_PARTS, in batches of at most `chunk`; disturbances
+    """`size` trajectories split over `mc_parts(params)`, in batches of at most `chunk`; disturbances
     `random_mix` with sup |theta| <= params.disturbance.bound; each part's step from
     `steps` (part name -> dt, e.g. from `montecarlo_steps`), default the part's step
     scaled to the parameters' sigma (`scaled_step`). Yields (part name, Batch). The
     batches save only the first and last state: the bounds are monitored in the kernel
     every MC_SAVE_DT (monitor_every), so memory stays flat whatever the size."""
     rng = np.random.default_rng(seed)
-    for name, box, share, part_dt, horizon in MC_PARTS:
+    for name, box, share, part_dt, horizon in mc_parts(params):
         dt = scaled_step(part_dt, params.controller.sigma) if steps is None else steps[name]
         t_final = params.simulation.t_final if horizon is None else horizon
         total = int(round(share * size))

@@ -80,6 +80,10 @@ class Trajectories:
         tail, and the kernel's tail monitors (tail_*, rms_u) read 0 or a partial value there."""
         return np.where(self.completed, self.monitor(name), np.nan)
 
+    def completed_value(self, name: str, k: int = 0) -> float | None:
+        """completed_monitor(name)[k] as a float, None (JSON's null) where run k stopped early."""
+        return float(self.monitor(name)[k]) if self.completed[k] else None
+
     def _reference(self):
         amp, w = self.batch.ref[:, :1], self.batch.ref[:, 1:]
         s, c = amp * np.sin(w * self.times), amp * np.cos(w * self.times)

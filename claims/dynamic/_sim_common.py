@@ -18,6 +18,7 @@ from analysis.simulation import core as S
 from analysis.symbolic.constants import vehicle_constants
 from claims import Inapplicable
 from claims._audit import THEOREM_CONSTANTS, comparable, design, require
+from claims._format import num
 from claims.model.eq62_lyapunov import P_PRINTED, _matrix
 
 PRINTED_N2 = 1.75            # "m11 = 1.75, ..., N2 = 1.75" after (63)
@@ -117,8 +118,25 @@ class MonteCarlo:
                 and (self.summary.completed & (self.part == name)).any()]
 
 
+def mc_evidence(ctx) -> dict:
+    """The Monte Carlo's size, seed and parts (boxes within the pitch domain), for evidence."""
+    sim = ctx.params.simulation
+    return {"size": sim.mc_size, "seed": sim.mc_seed, "parts": SC.mc_parts(ctx.params),
+            "box_pitch": "each box's x2 range within |x2| <= domain.pitch_max, where the bounds' "
+                         "constants are taken"}
+
+
+def past_pitch(s: C.Summary, judged: np.ndarray, pitch_max: float) -> tuple[np.ndarray, str]:
+    """The judged trajectories that pass |x2| = pitch_max at some step (the domain where
+    the bounds' constants are taken, so there a bound is checked beyond its hypotheses), and
+    the clause saying how many ("" when none)."""
+    beyond = judged & (s.max_x2 > pitch_max)
+    return beyond, (f"; {int(beyond.sum())} of them pass |x2| = {num(np.degrees(pitch_max), 4)} deg "
+                    "(domain.pitch_max, where the bounds' constants are taken)" if beyond.any() else "")
+
+
 def montecarlo(ctx) -> MonteCarlo:
-    """params.simulation.mc_size trajectories (seed mc_seed, parts SC.MC_PARTS), both readings."""
+    """params.simulation.mc_size trajectories (seed mc_seed, parts SC.mc_parts), both readings."""
     def compute():
         chunk = 1_000
         rd, parts, names, acc = None, [], [], {}
@@ -179,8 +197,7 @@ def sweep(ctx):
                 out["delta_rule"].append(str(rule))
                 out["delta"].append(float(k.delta[0]))
                 out["N2"].append(float(k.N2[0]))
-                out["measured_tail_e1"].append(   # a run that left the domain has no tail
-                    float(tr.monitor("tail_max_abs_e1")[0]) if tr.completed[0] else None)
+                out["measured_tail_e1"].append(tr.completed_value("tail_max_abs_e1"))
                 out["bound_disturbance_term"].append(float(term[0]))
                 out["completed"].append(bool(tr.completed[0]))
                 out["dt"].append(dt)
@@ -252,8 +269,7 @@ def outside_start(starts) -> float:
 def run_start(ctx, e1: float):
     """The level start x0 = (e1, 0, 0) over the level-start horizon, its Exit and tail |e1|."""
     tr = LS.level_runs(ctx.params, [e1])
-    tail = float(tr.monitor("tail_max_abs_e1")[0]) if tr.completed[0] else None
-    return tr.exit(0), tail
+    return tr.exit(0), tr.completed_value("tail_max_abs_e1")
 
 
 def rest_start(ctx) -> C.Summary:

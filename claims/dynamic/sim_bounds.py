@@ -13,10 +13,10 @@ import numpy as np
 from analysis.simulation.measures import STATE_TOL
 from analysis.simulation.trajectories import REASONS
 from analysis.simulation.measures import Summary
-from analysis.simulation.scenarios import MC_PARTS, MC_SAVE_DT
+from analysis.simulation.scenarios import MC_SAVE_DT
 from claims import Status, Verdict, claim
 from claims._audit import NOT_COMPARABLE
-from claims.dynamic._sim_common import (PRINTED_N2, accuracy_line, montecarlo,
+from claims.dynamic._sim_common import (PRINTED_N2, accuracy_line, mc_evidence, montecarlo, past_pitch,
                                         printed_reading_comparable, rest_start, worst)
 
 # (41) is algebraic in (e_bar, x2, theta): its two sides are sums of O(10) float terms,
@@ -33,21 +33,26 @@ def _minimal(ctx, values_of) -> dict:
             "rerun": "pytest tests/property/test_sim_bounds.py -k kept"}
 
 
-def _case(s: Summary, j: int, k: int) -> dict:
+def _case(s: Summary, k: int, beyond: np.ndarray) -> dict:
     return {"trajectory": k, "x0": [float(v) for v in s.x0[k]],
             "exit": REASONS[int(s.reason[k])], "t_exit": float(s.t_exit[k]),
+            "max_abs_x2": float(s.max_x2[k]), "leaves_pitch_domain": bool(beyond[k]),
             "rerun": f"reproduce claim ID (Monte-Carlo trajectory {k} of simulation.mc_seed)"}
 
 
-def _mc(ctx) -> dict:
-    sim = ctx.params.simulation
-    return {"size": sim.mc_size, "seed": sim.mc_seed, "parts": MC_PARTS}
+def _violations_past(beyond, per: dict, fails: dict) -> str:
+    """", and every violation is on one of them" when each failing reading fails only on
+    trajectories past the pitch domain; "" otherwise."""
+    past = fails and beyond.any() and all(per[lab]["violations"] == per[lab]["violations_beyond_pitch_max"]
+                                          for lab in fails)
+    return ", and every violation is on one of them" if past else ""
 
 
-def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
+def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *, pitch_max: float,
           accurate: bool = True, printed_comparable: bool = True, inaccurate: str = ""):
     """Verdict parts from per-trajectory values (B, J) that must stay <= limit per reading,
-    judged on the trajectories that stay in the domain.
+    judged on the trajectories that stay in the domain (|cos x2| >= cos_min); those of them
+    that pass |x2| = pitch_max, where the constants are taken, are counted in the finding.
 
     holds: every reading within limit on every trajectory; conditional: the same, but
     only on the trajectories that stay in the controller's domain, some having left it
@@ -59,13 +64,15 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
     printed reading is reported but does not decide the verdict.
     """
     every = s.completed
+    beyond, past_note = past_pitch(s, every, pitch_max)
     per = {}
     fails = {}
     for j, label in enumerate(s.labels):
         value, k = worst(values[:, j], every)
-        case = _case(s, j, k)
+        case = _case(s, k, beyond)
         case["rerun"] = case["rerun"].replace("ID", rerun)
-        per[label] = {"worst": value, **case, "violations": int((values[every, j] > limit).sum())}
+        per[label] = {"worst": value, **case, "violations": int((values[every, j] > limit).sum()),
+                      "violations_beyond_pitch_max": int((values[beyond, j] > limit).sum())}
         if value > limit and (printed_comparable or label != "printed"):
             fails[label] = value
     suite_ok = "suite" not in fails
@@ -75,7 +82,7 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
     judged = [lab for lab in s.labels if printed_comparable or lab != "printed"]
     parts = [f"{lab}: worst {what} {per[lab]['worst']:.3g}" for lab in judged]
     finding = (f"{'; '.join(parts)} over the {int(every.sum())} of {len(s.reason)} Monte-Carlo "
-               f"trajectories that stay in the domain")
+               f"trajectories that stay in the domain") + past_note + _violations_past(beyond, per, fails)
     if len(judged) < len(s.labels):
         finding += f" (printed reading not judged: {NOT_COMPARABLE})"
     if status is Status.INCONCLUSIVE:
@@ -85,6 +92,13 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
     return status, finding, per
 
 
+def _judge_mc(ctx, mc, values, limit, what, rerun):
+    """judge on the Monte Carlo at ctx's parameters (pitch domain, accuracy, printed reading)."""
+    return judge(mc.summary, values, limit, what, rerun, pitch_max=ctx.params.domain.pitch_max,
+                 accurate=mc.accurate, printed_comparable=printed_reading_comparable(ctx),
+                 inaccurate=accuracy_line(ctx, mc))
+
+
 @claim(id="sim-47-pointwise", equations=["47", "46", "44"],
        statement="Along every trajectory |e1(t)| <= sqrt(V(t0)/(sigma delta lam_min)) "
                  "exp(-(N2/2 omega2) t) + sqrt(omega2/(2 N2 sigma delta lam_min)) sup |theta|.",
@@ -92,8 +106,7 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str,
 def pointwise_47(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
-    status, finding, per = judge(s, s.ratio_47, 1.0, "|e1| / bound", "sim-47-pointwise", mc.accurate,
-                                 printed_reading_comparable(ctx), accuracy_line(ctx, mc))
+    status, finding, per = _judge_mc(ctx, mc, s.ratio_47, 1.0, "|e1| / bound", "sim-47-pointwise")
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
@@ -101,7 +114,7 @@ def pointwise_47(ctx):
                              "tolerance": f"bound + {STATE_TOL} (integrator accuracy of e1, "
                                           "established against DOP853)",
                              "sampling": "every RK4 step, sup |theta| over the evaluated stages",
-                             "monte_carlo": _mc(ctx),
+                             "monte_carlo": mc_evidence(ctx),
                              "rerun": "reproduce claim sim-47-pointwise",
                              "hypothesis": "tests/property/test_sim_bounds.py (batches of mixed "
                                            "disturbance shapes, sigma, declared bounds)"},
@@ -114,8 +127,7 @@ def pointwise_47(ctx):
 def integral_49(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
-    status, finding, per = judge(s, s.ratio_49, 1.0, "int e1^2 / bound", "sim-49-integral", mc.accurate,
-                                 printed_reading_comparable(ctx), accuracy_line(ctx, mc))
+    status, finding, per = _judge_mc(ctx, mc, s.ratio_49, 1.0, "int e1^2 / bound", "sim-49-integral")
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
@@ -123,7 +135,7 @@ def integral_49(ctx):
                              "tolerance": "integrals carried as RK4 states; slack "
                                           f"(sqrt(lhs) + sqrt(t) {STATE_TOL})^2 - lhs",
                              "horizon": "[0, t_exit] (t_exit = 100 s for completed trajectories)",
-                             "monte_carlo": _mc(ctx),
+                             "monte_carlo": mc_evidence(ctx),
                              "rerun": "reproduce claim sim-49-integral",
                              "hypothesis": "tests/property/test_sim_bounds.py"})
 
@@ -136,8 +148,7 @@ def derivative_41(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
     rel = s.excess_41 / np.maximum(s.scale_41, 1e-300)
-    status, finding, per = judge(s, rel, REL_TOL_41, "(dV/dt - rhs) / scale", "sim-41-derivative", mc.accurate,
-                                 printed_reading_comparable(ctx), accuracy_line(ctx, mc))
+    status, finding, per = _judge_mc(ctx, mc, rel, REL_TOL_41, "(dV/dt - rhs) / scale", "sim-41-derivative")
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
@@ -161,8 +172,7 @@ def derivative_41(ctx):
 def lyapunov_46(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
-    status, finding, per = judge(s, s.ratio_46, 1.0, "V / bound", "sim-46-lyapunov", mc.accurate,
-                                 printed_reading_comparable(ctx), accuracy_line(ctx, mc))
+    status, finding, per = _judge_mc(ctx, mc, s.ratio_46, 1.0, "V / bound", "sim-46-lyapunov")
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,

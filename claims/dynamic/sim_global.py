@@ -7,15 +7,14 @@ from __future__ import annotations
 import numpy as np
 
 from analysis.simulation import core as S
-from analysis.simulation.scenarios import MC_PARTS
 from analysis.simulation.measures import STATE_TOL
 from claims import Inapplicable, Status, Verdict, claim
 from claims._audit import design, disturbance_text, require
 from claims._format import num, start_set, union
 from claims.dynamic._sim_common import (ROA_DEPTHS, ROA_PITCHES, SWEEP_SIGMAS, accuracy_line,
-                                        applies_note, level_starts, linear_starts, montecarlo,
-                                        montecarlo_or_none, outside_start, readings, roa, run_start,
-                                        sweep, worst)
+                                        applies_note, level_starts, linear_starts, mc_evidence, montecarlo,
+                                        montecarlo_or_none, outside_start, past_pitch, readings, roa,
+                                        run_start, sweep, worst)
 
 
 def _counterexample(ctx):
@@ -46,6 +45,7 @@ def attractor(ctx):
     origin = bool(r[0] == 0)   # no disturbance: N1 = 0, B_r is the origin
     # with r = 0 the tail is judged in absolute terms, against the integrator's accuracy
     tail, k = worst(s.tail_ebar / (STATE_TOL if origin else r), done)
+    beyond, past = past_pitch(s, done, ctx.params.domain.pitch_max)
     e1, ex, ex_tail, edge = _counterexample(ctx)
     ebar0 = float(np.hypot(e1, ctx.params.controller.sigma * ctx.params.reference.amplitude
                            * ctx.params.reference.frequency))
@@ -61,11 +61,11 @@ def attractor(ctx):
                                        "worst_tail_ebar_over_r_completed"): tail,
                     "exited_fraction": float(1 - done.mean())},
         finding=(f"trajectories that stay in the domain end {ball}"
-                 f"{tail:.3g}), but {int((~done).sum())} of {len(done)} leave the domain first; "
+                 f"{tail:.3g}){past}, but {int((~done).sum())} of {len(done)} leave the domain first; "
                  f"from the level start x0 = ({num(e1, against=edge)}, 0, 0), ||e_bar(0)|| = "
                  f"{num(ebar0, 3, against=r[0])} {'<' if inside else '>'} r = {num(r[0], 3, against=ebar0)}, "
                  f"the loop {_outcome(ex, ex_tail, tol)}") if refuted else
-                f"every trajectory ends {ball}{tail:.3g})",
+                f"every trajectory ends {ball}{tail:.3g}){past}",
         evidence={"counterexample": {"x0": [e1, 0.0, 0.0], "exit": ex.reason,
                                      "t_exit": ex.time, "state_at_exit": list(ex.state),
                                      "tail_max_abs_e1_m": ex_tail,
@@ -73,9 +73,8 @@ def attractor(ctx):
                                      "rerun": "reproduce claim sim-attractor-50-51"},
                   "level_starts_tracked": level_starts(ctx).to_json(),
                   "tail": "max ||e_bar|| over the second half of each run's horizon",
-                  "monte_carlo": {"size": ctx.params.simulation.mc_size, "seed": ctx.params.simulation.mc_seed, "parts": MC_PARTS,
-                                  "integrator_accuracy": mc.accuracy},
-                  "worst_tail_trajectory": k},
+                  "monte_carlo": {**mc_evidence(ctx), "integrator_accuracy": mc.accuracy},
+                  "worst_tail_trajectory": k, "completed_past_pitch_max": int(beyond.sum())},
         figures=("sim_roa",))
 
 
@@ -103,15 +102,16 @@ def rate_55(ctx):
         status = Status.REFUTED
     else:   # a bound that promises no decay, or one seen only on trajectories in the domain
         status = Status.CONDITIONAL if (vacuous or left) else Status.HOLDS
+    beyond, past = past_pitch(s, outside, ctx.params.domain.pitch_max)
     seen = (f"on the {int(outside.sum())} completed trajectories starting outside B_r (worst "
-            f"||e_bar|| / bound = {value:.3g})")
+            f"||e_bar|| / bound = {value:.3g}){past}")
     finding = (f"no completed Monte-Carlo trajectory starts outside B_r (r = {float(k0.r[0]):.3g} m): "
                "nothing to check" if not outside.any() else
                f"vacuous: (55) holds {seen}, but alpha* = 0: with r = sqrt(N1/N2), (23d) is "
                "identically 0, so (55) promises no decay at all" if ok and vacuous else
                f"(55) holds {seen} with alpha* = {alpha:.3g}/s" if ok else
                f"worst ||e_bar|| / bound = {value:.3g} with alpha* = {alpha:.3g} on "
-               f"{int(outside.sum())} completed starts outside B_r")
+               f"{int(outside.sum())} completed starts outside B_r{past}")
     if not mc.accurate:
         finding = f"{accuracy_line(ctx, mc)}: {finding}"
     evidence = {"worst_trajectory": k, "x0": [float(v) for v in s.x0[k]] if k >= 0 else None,
@@ -121,7 +121,8 @@ def rate_55(ctx):
                 "checked_while": "||e_bar|| > r, from t = 0 to the first entry into B_r",
                 "hypothesis": "tests/property/test_sim_global.py::test_55_holds_while_outside_B_r",
                 "tolerance": f"bound + {STATE_TOL}", "integrator_accuracy": mc.accuracy,
-                "left_domain": left, "rerun": "reproduce claim sim-55-rate"}
+                "left_domain": left, "judged_past_pitch_max": int(beyond.sum()),
+                "rerun": "reproduce claim sim-55-rate"}
     if vacuous:
         evidence["vacuous"] = ("alpha* = 0 identically: (55) reduces to ||e_bar(t)|| <= "
                                "sqrt(omega2/omega1) ||e_bar(0)||, a bound without decay; "

@@ -258,8 +258,7 @@ def gain_nonlinear(ctx):
                     if ex.reason != "completed" else "does not track (tail error above the tolerance)")),
         evidence={"sweep": rows, "threshold": k_star, "near_band": NEAR_THRESHOLD,
                   "physics_plant": {"tracks": phys_ok, "exit": ex.reason, "t_exit": ex.time,
-                                    "tail_max_abs_e1": float(phys.monitor("tail_max_abs_e1")[0])
-                                    if phys.completed[0] else None},   # a run that left: no tail
+                                    "tail_max_abs_e1": phys.completed_value("tail_max_abs_e1")},
                   "rerun": "reproduce claim practice-gain-nonlinear", **vacuous},
         figures=("practice_gain_ratio",))
 

@@ -153,13 +153,14 @@ def _bars(ax):
         ticks = ax.yaxis if flat else ax.xaxis
         names = {round(float(loc), 6): _words(t.get_text())
                  for loc, t in zip(ticks.get_ticklocs(), ticks.get_ticklabels())}
-        notes = {} if flat else {round(float(t.get_position()[0]), 6): _words(t.get_text())
-                                 for t in ax.texts if t.get_transform() == ax.get_xaxis_transform()}
+        notes = {} if flat else {round(float(t.get_position()[0]), 6): _words(t.get_text()) for t in ax.texts
+                                 if t.get_transform() in (ax.get_xaxis_transform(), ax.transData)}
         items = []
         for rect in bars:
             centre = rect.get_y() + rect.get_height() / 2 if flat else rect.get_x() + rect.get_width() / 2
             where, value = round(centre, 6), rect.get_width() if flat else rect.get_height()
-            shown = notes[where] if value == 0 and notes.get(where) else num(value, _SIG)   # "fails", "n/a"
+            note = notes.get(where)   # "fails", "n/a" for a bar not drawn; "run stops" beside one
+            shown = note if value == 0 and note else f"{num(value, _SIG)} ({note})" if note else num(value, _SIG)
             items.append(f"{names.get(where, '')} {shown}".strip())
         label = "" if bars.get_label().startswith("_") else f"{_words(bars.get_label())} "
         yield f"{label}bars " + ", ".join(items)

@@ -220,12 +220,14 @@ def sampling(ctx, panels) -> Figure:
 @figure("practice_baseline", caption="Baseline comparison on one task (Fig. 5's start and level starts, the "
         "parameters' disturbance, +-actuator limit, sensor noise, ZOH at practice.sensor_period): (21), the same gains on the "
         "small-angle model (linear) and an LQR on the linearisation. Bars missing: the run did not track "
-        "(tail) or did not complete (RMS).",
+        "(tail) or did not complete (RMS); a peak marked 'run stops' is the peak before the run left "
+        "the domain.",
         alt="Grouped bars comparing three controllers, the paper's (21), the same gains on "
             "the small-angle model (linear) and an LQR, on one task: tail error, peak and "
             "RMS command, level-start region width, critical sampling period and tolerated "
             "input-gain ratio; a bar that cannot be drawn is marked fails (did not track), "
-            "n/a (did not complete) or none (an empty region).",
+            "n/a (did not complete) or none (an empty region), and the peak of a run that "
+            "leaves the domain is marked run stops.",
         claims=('practice-baseline-table', 'practice-intro-linear', 'practice-lqr-design'))
 def baseline(ctx, panels) -> Figure:
     rows = PB.table(ctx)
@@ -254,7 +256,19 @@ def baseline(ctx, panels) -> Figure:
         ax.set_xticks(x, names)
         if log:
             ax.set_yscale("log")
+        if key == "peak_command_deg":
+            stopped = [j for j, n in enumerate(names) if not rows[n]["run_completed"] and np.isfinite(vals[j])]
+            _mark_stopped(ax, [vals[j] for j in stopped], stopped)
         ax.set_title(f"({chr(97 + i)}) {label}", fontsize=9)
         ax.set_xlabel("controller")
         ax.set_ylabel(label.split(" [")[-1].rstrip("]") if "[" in label else "")
     return fig
+
+
+def _mark_stopped(ax, peaks, where) -> None:
+    """'run stops' above each peak bar of a run that left the domain (its peak is the one
+    before the stop, not what the law asks for over the task), with room kept for it."""
+    for j, v in zip(where, peaks):
+        ax.text(j, v * 1.4, "run stops", ha="center", va="bottom", fontsize=8)
+    if peaks:
+        ax.set_ylim(top=max(ax.get_ylim()[1], 12 * max(peaks)))

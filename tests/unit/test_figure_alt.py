@@ -56,9 +56,10 @@ def test_describe_reads_series_in_view_reference_lines_bars_and_maps():
     a.set_title("growth", loc="right")
     a.set_xlabel("t [s]")
     a.set_ylabel("y [m]")
-    bars = b.bar([0, 1], [0.0, 3.0])
-    b.set_xticks([0, 1], ["one", "two"])
+    bars = b.bar([0, 1, 2], [0.0, 3.0, 2.0])
+    b.set_xticks([0, 1, 2], ["one", "two", "three"])
     b.text(0, 0.05, "fails", transform=b.get_xaxis_transform())
+    b.text(2, 2.8, "run stops")   # a note beside a drawn bar, in data coordinates
     b.set_title("(b)", loc="left")
     from matplotlib.colors import ListedColormap
     c.imshow(np.array([[0.0, 1.0, 1.0, 1.0]]), cmap=ListedColormap(["#BBBBBB", "#0072B2"]), vmin=0, vmax=1)
@@ -66,7 +67,7 @@ def test_describe_reads_series_in_view_reference_lines_bars_and_maps():
     d.set_title("empty", loc="right")
     text = describe(fig)
     assert text == ("(a) growth, y [m] against t [s]: square: 0 to 25 over 0 to 5; gone: no finite "
-                    "values; a horizontal line at 20; band: a band from 4 to 5. (b): bars one fails, two 3. "
+                    "values; a horizontal line at 20; band: a band from 4 to 5. (b): bars one fails, two 3, three 2 (run stops). "
                     "a map of 4 cells: fails 25%, tracks 75%. empty: nothing plotted.")
     assert bars  # the bar container is what _describe reads
 

@@ -17,6 +17,7 @@ from claims.dynamic.sim_bounds import REL_TOL_41, judge
 from claims.dynamic.sim_global import attenuation, judge_attenuation
 
 P = paper()
+PM = P.domain.pitch_max
 B = 16
 X0 = SC.initial_states(np.random.default_rng(3), B, SC.NEAR_BOX, P)
 
@@ -45,34 +46,50 @@ JUDGED_47 = [  # (id, summary arguments, expected status)
 @pytest.mark.parametrize("kwargs,expected", [c[1:] for c in JUDGED_47], ids=[c[0] for c in JUDGED_47])
 def test_47_verdict_follows_the_constants(kwargs, expected):
     s = _summary(**kwargs)
-    assert judge(s, s.ratio_47, 1.0, "ratio", "sim-47-pointwise")[0] is expected
+    assert judge(s, s.ratio_47, 1.0, "ratio", "sim-47-pointwise", pitch_max=PM)[0] is expected
 
 
 def test_a_printed_reading_not_comparable_is_named_apart_from_the_count(paper_summary):
     # the count of trajectories belongs to the readings judged, not to the one left out
     s = paper_summary
-    status, finding, _ = judge(s, s.ratio_47, 1.0, "ratio", "x", printed_comparable=False)
+    status, finding, _ = judge(s, s.ratio_47, 1.0, "ratio", "x", pitch_max=PM, printed_comparable=False)
     judged, _, left_out = finding.partition(" (printed reading not judged: ")
     assert judged.startswith("suite: worst ratio") and "trajectories that stay" in judged
     assert "printed" not in judged and left_out.startswith("parameters differ")
     assert status is Status.HOLDS
 
 
+def test_trajectories_past_the_pitch_domain_are_counted_and_named(paper_summary):
+    # the same runs judged against a narrower pitch domain: the verdict is the bounds', the
+    # finding says how many runs pass |x2| = pitch_max and whether the violations are there
+    s = paper_summary
+    narrow = float(np.sort(s.max_x2)[B // 2])   # half the runs pass it
+    past = int((s.completed & (s.max_x2 > narrow)).sum())
+    status, finding, per = judge(s, s.ratio_47, 1.0, "ratio", "x", pitch_max=narrow)
+    wide = judge(s, s.ratio_47, 1.0, "ratio", "x", pitch_max=PM)
+    assert past and status is wide[0] and "pass |x2|" not in wide[1]
+    assert f"; {past} of them pass |x2| = " in finding and "every violation" not in finding
+    assert per["suite"]["leaves_pitch_domain"] == bool(s.max_x2[per["suite"]["trajectory"]] > narrow)
+    tight = np.where(s.max_x2 > narrow, 2.0, 0.5)[:, None] * np.ones_like(s.ratio_47)   # fails only past it
+    refuted = judge(s, tight, 1.0, "ratio", "x", pitch_max=narrow)
+    assert refuted[0] is Status.REFUTED and refuted[1].endswith("and every violation is on one of them")
+
+
 def test_41_holds_when_the_printed_P_is_replaced_by_the_exact_one():
     s = _summary(printed_p=None)
     rel = s.excess_41 / s.scale_41
-    assert judge(s, rel, REL_TOL_41, "excess", "sim-41-derivative")[0] is Status.HOLDS
+    assert judge(s, rel, REL_TOL_41, "excess", "sim-41-derivative", pitch_max=PM)[0] is Status.HOLDS
 
 
 def test_41_is_corrected_with_the_printed_P(paper_summary):
     s = paper_summary
     rel = s.excess_41 / s.scale_41
-    assert judge(s, rel, REL_TOL_41, "excess", "sim-41-derivative")[0] is Status.CORRECTED
+    assert judge(s, rel, REL_TOL_41, "excess", "sim-41-derivative", pitch_max=PM)[0] is Status.CORRECTED
 
 
 def test_an_inaccurate_integrator_makes_the_verdict_inconclusive(paper_summary):
     s = paper_summary
-    assert judge(s, s.ratio_47, 1.0, "ratio", "x", accurate=False)[0] is Status.INCONCLUSIVE
+    assert judge(s, s.ratio_47, 1.0, "ratio", "x", pitch_max=PM, accurate=False)[0] is Status.INCONCLUSIVE
 
 
 @pytest.mark.parametrize("alpha,violated", [(0.0, False), (500.0, True)], ids=["printed-0", "wrong-500"])
@@ -112,7 +129,7 @@ def test_47_is_only_conditional_when_some_trajectory_leaves_the_domain():
           C.constants(P, sigma, P.disturbance.bound, label="printed"))
     x0 = np.array([[0.05, 0.0, 0.0], [1.0, 0.0, 0.0]])  # the second demands |z'| > u0
     s = SC.run_and_summarise(S.batch(P, x0=x0, t_final=5.0, dt=0.005, save_every=20), rd)
-    assert (bool(s.completed.all()), judge(s, s.ratio_47, 1.0, "ratio", "sim-47-pointwise")[0]) == (
+    assert (bool(s.completed.all()), judge(s, s.ratio_47, 1.0, "ratio", "sim-47-pointwise", pitch_max=PM)[0]) == (
         False, Status.CONDITIONAL)
 
 

@@ -261,3 +261,14 @@ def test_a_part_without_an_estimate_is_accurate_only_if_none_of_its_runs_complet
         return MonteCarlo(SimpleNamespace(completed=np.array(completed)), part, acc)
     assert (mc([True, True, False, False]).accurate, mc([True, True, True, False]).accurate,
             mc([True, True, True, False]).unchecked) == (True, False, ["wide"])
+
+
+def test_monte_carlo_starts_lie_in_the_pitch_domain():
+    # a start outside |x2| <= pitch_max is outside every bound's hypotheses: the boxes are
+    # cut to the domain, and on the defaults (1.5 rad < pitch_max) they are MC_PARTS itself
+    p = paper()
+    assert SC.mc_parts(p) == SC.MC_PARTS
+    narrow = p.replace({"domain": {"pitch_max": 0.2}})
+    assert all(box[1] == (-0.2, 0.2) for _, box, *_ in SC.mc_parts(narrow))
+    x0 = np.concatenate([b.x0 for _, b in SC.montecarlo_batches(narrow, size=50, chunk=25)])
+    assert len(x0) == 50 and np.abs(x0[:, 1]).max() <= 0.2 and np.abs(x0[:, 1]).max() > 0.15
