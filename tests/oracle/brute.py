@@ -108,6 +108,7 @@ class Run:
     tail_max_abs_e1: float | None
     peak_abs_u: float       # [rad] over the run (on the solver's steps and a 1 ms grid)
     u0: float               # [rad]
+    max_abs_x2: float       # [rad] over the run (on the solver's steps and a 1 ms grid)
 
 
 def simulate(loop: Loop, x0, t_final: float, peak: bool = True) -> Run:
@@ -124,16 +125,16 @@ def simulate(loop: Loop, x0, t_final: float, peak: bool = True) -> Run:
                     events=(singular, saturated), dense_output=True)
     t_end = float(sol.t[-1])
     completed = sol.status == 0
-    top = float("nan")
-    if peak:
-        grid = np.union1d(sol.t, np.arange(0.0, t_end, 1e-3))
-        top = float(np.abs(loop.u(grid, sol.sol(grid))).max())
+    grid = np.union1d(sol.t, np.arange(0.0, t_end, 1e-3))
+    states = sol.sol(grid)
+    top = float(np.abs(loop.u(grid, states)).max()) if peak else float("nan")
     tail = None
     if completed:
         late = np.union1d(sol.t[sol.t >= 0.5 * t_final], np.arange(0.5 * t_final, t_final, 1e-2))
         e1 = sol.sol(late)[0] - loop.ref_amp * np.sin(loop.ref_freq * late)
         tail = float(np.abs(e1).max())
-    return Run(bool(completed), t_end, tail, top, float(loop.u(0.0, np.asarray(x0, float))))
+    return Run(bool(completed), t_end, tail, top, float(loop.u(0.0, np.asarray(x0, float))),
+               float(np.abs(states[1]).max()))
 
 
 def level_tracks(loop: Loop, e1: float, t_final: float = 30.0) -> bool:
