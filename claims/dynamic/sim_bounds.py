@@ -36,14 +36,14 @@ def _minimal(ctx, values_of) -> dict:
 def _case(s: Summary, k: int, beyond: np.ndarray) -> dict:
     return {"trajectory": k, "x0": [float(v) for v in s.x0[k]],
             "exit": REASONS[int(s.reason[k])], "t_exit": float(s.t_exit[k]),
-            "max_abs_x2": float(s.max_x2[k]), "leaves_pitch_domain": bool(beyond[k]),
+            "max_abs_x2_rad": float(s.max_x2[k]), "passes_pitch_max": bool(beyond[k]),
             "rerun": f"reproduce claim ID (Monte-Carlo trajectory {k} of simulation.mc_seed)"}
 
 
 def _violations_past(beyond, per: dict, fails: dict) -> str:
     """", and every violation is on one of them" when each failing reading fails only on
     trajectories past the pitch domain; "" otherwise."""
-    past = fails and beyond.any() and all(per[lab]["violations"] == per[lab]["violations_beyond_pitch_max"]
+    past = fails and beyond.any() and all(per[lab]["violations"] == per[lab]["violations_past_pitch_max"]
                                           for lab in fails)
     return ", and every violation is on one of them" if past else ""
 
@@ -72,7 +72,7 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *
         case = _case(s, k, beyond)
         case["rerun"] = case["rerun"].replace("ID", rerun)
         per[label] = {"worst": value, **case, "violations": int((values[every, j] > limit).sum()),
-                      "violations_beyond_pitch_max": int((values[beyond, j] > limit).sum())}
+                      "violations_past_pitch_max": int((values[beyond, j] > limit).sum())}
         if value > limit and (printed_comparable or label != "printed"):
             fails[label] = value
     suite_ok = "suite" not in fails
