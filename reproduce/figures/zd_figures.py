@@ -16,8 +16,8 @@ X0_DEPTH = 0.01   # initial output error; the other states start at 0 (chosen, i
 
 @figure("zd_bound47", caption="Shipped systems with zero dynamics (regulation, y_t = 0): "
         "|e1(t)| (solid) and the bound (47) with the certified constants (dashed); "
-        "theta_i = bound_i sin t. The disturbance term of (47) dominates; for heave-pitch "
-        "sigma = 0.1 makes L_k ~ sigma^(1-r) large and N2 tiny, so the bound is vacuous.",
+        "theta_i = bound_i sin t. Each panel's title gives N2 and the least value of the bound "
+        "over the run; the records zd-*-47-49 compare the bound with the error.",
         alt="Two log-scale plots of the output error against time with the bound (47) "
             "dashed, for the textbook system and the heave-pitch vehicle.",
         claims=("zd-textbook-47-49", "zd-heave_pitch-47-49"))
@@ -27,7 +27,7 @@ def draw(ctx, panels) -> Figure:
         t, e1, b47, n2 = ctx.memo(f"zd.fig_bound47.{name}", lambda name=name: _run(ctx, name))
         ax.semilogy(t, np.maximum(np.abs(e1), 1e-12), label="|e1|")
         ax.semilogy(t, b47, "--", label="(47)")
-        ax.set_title(f"{name}: N2 = {n2:.3g}", loc="right")
+        ax.set_title(f"{name}: N2 = {n2:.3g}, bound >= {np.nanmin(b47):.3g}", loc="right")
         ax.set_xlabel("t [s]")
         ax.set_ylabel("|e1| and bound (47) (log scale)")
         ax.legend(loc="best")
