@@ -47,10 +47,10 @@ def scaled_step(dt: float, sigma: float) -> float:
 
 
 def mc_parts(params: Params) -> tuple:
-    """MC_PARTS with each box's pitch range limited to the guarantees' domain |x2| <=
-    params.domain.pitch_max (where Theorem 4's suprema are taken): a start outside it is
-    outside every bound's hypotheses. The draws are the same numbers scaled into the box, so
-    where the domain holds the box (the defaults: 1.5 < pitch_max) nothing changes."""
+    """MC_PARTS with each box's pitch range limited to the domain the parameters declare,
+    |x2| <= params.domain.pitch_max (where Theorem 4's suprema are taken and the certified
+    region must stay), so every start lies in it. The draws are the same numbers scaled into
+    the box, so where the domain holds the box (the defaults: 1.5 < pitch_max) nothing changes."""
     cap = float(params.domain.pitch_max)
     return tuple((name, (e1, (max(lo, -cap), min(hi, cap)), x3), share, dt, horizon)
                  for name, (e1, (lo, hi), x3), share, dt, horizon in MC_PARTS)

@@ -122,17 +122,17 @@ def mc_evidence(ctx) -> dict:
     """The Monte Carlo's size, seed and parts (boxes within the pitch domain), for evidence."""
     sim = ctx.params.simulation
     return {"size": sim.mc_size, "seed": sim.mc_seed, "parts": SC.mc_parts(ctx.params),
-            "box_pitch": "each box's x2 range within |x2| <= domain.pitch_max, where the bounds' "
-                         "constants are taken"}
+            "box_pitch": "each box's x2 range within |x2| <= domain.pitch_max, the domain the "
+                         "parameters declare"}
 
 
 def past_pitch(s: C.Summary, judged: np.ndarray, pitch_max: float) -> tuple[np.ndarray, str]:
-    """The judged trajectories that pass |x2| = pitch_max at some step (the domain where
-    the bounds' constants are taken, so there a bound is checked beyond its hypotheses), and
-    the clause saying how many ("" when none)."""
+    """The judged trajectories that pass |x2| = pitch_max at some step (they start in the
+    domain the parameters declare and leave it, though not the controller's), and the
+    clause saying how many ("" when none)."""
     beyond = judged & (s.max_x2 > pitch_max)
     return beyond, (f"; {int(beyond.sum())} of them pass |x2| = {num(np.degrees(pitch_max), 4)} deg "
-                    "(domain.pitch_max, where the bounds' constants are taken)" if beyond.any() else "")
+                    "(domain.pitch_max, the domain the parameters declare)" if beyond.any() else "")
 
 
 def montecarlo(ctx) -> MonteCarlo:

@@ -52,7 +52,7 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *
           accurate: bool = True, printed_comparable: bool = True, inaccurate: str = ""):
     """Verdict parts from per-trajectory values (B, J) that must stay <= limit per reading,
     judged on the trajectories that stay in the domain (|cos x2| >= cos_min); those of them
-    that pass |x2| = pitch_max, where the constants are taken, are counted in the finding.
+    that pass |x2| = pitch_max, the declared domain, are counted in the finding.
 
     holds: every reading within limit on every trajectory; conditional: the same, but
     only on the trajectories that stay in the controller's domain, some having left it

@@ -264,7 +264,7 @@ def test_a_part_without_an_estimate_is_accurate_only_if_none_of_its_runs_complet
 
 
 def test_monte_carlo_starts_lie_in_the_pitch_domain():
-    # a start outside |x2| <= pitch_max is outside every bound's hypotheses: the boxes are
+    # every start lies in the domain the parameters declare, |x2| <= pitch_max: the boxes are
     # cut to the domain, and on the defaults (1.5 rad < pitch_max) they are MC_PARTS itself
     p = paper()
     assert SC.mc_parts(p) == SC.MC_PARTS
