@@ -27,7 +27,7 @@ def draw(ctx, panels) -> Figure:
         t, e1, b47, n2 = ctx.memo(f"zd.fig_bound47.{name}", lambda name=name: _run(ctx, name))
         ax.semilogy(t, np.maximum(np.abs(e1), 1e-12), label="|e1|")
         ax.semilogy(t, b47, "--", label="(47)")
-        ax.set_title(f"{name}: N2 = {n2:.3g}, bound >= {np.nanmin(b47):.3g}", loc="right")
+        ax.set_title(f"{name}: N2 = {n2:.3g}, least bound {np.nanmin(b47):.3g}", loc="right")
         ax.set_xlabel("t [s]")
         ax.set_ylabel("|e1| and bound (47) (log scale)")
         ax.legend(loc="best")
