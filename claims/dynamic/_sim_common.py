@@ -131,8 +131,8 @@ def past_pitch(s: C.Summary, judged: np.ndarray, pitch_max: float) -> tuple[np.n
     domain the parameters declare and leave it, though not the controller's), and the
     clause saying how many ("" when none)."""
     beyond = judged & (s.max_x2 > pitch_max)
-    return beyond, (f"; {int(beyond.sum())} of them pass |x2| = {num(np.degrees(pitch_max), 4)} deg "
-                    "(domain.pitch_max, the domain the parameters declare)" if beyond.any() else "")
+    return beyond, (f"; {int(beyond.sum())} of them pass the declared pitch limit |x2| = "
+                    f"{num(np.degrees(pitch_max), 4)} deg (domain.pitch_max)" if beyond.any() else "")
 
 
 def montecarlo(ctx) -> MonteCarlo:

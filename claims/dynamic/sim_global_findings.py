@@ -181,8 +181,8 @@ def _family_words(family: dict, spread: float) -> str:
     stay in the domain (a spread needs two), and the starts that leave it."""
     stay = [d for d, v in family.items() if "tail_max_abs_e1" in v]
     exits = [float(d) for d, v in family.items() if "exit" in v]
-    head = (f"tails within {num(100 * spread, 2)}% of each other where the run stays in the domain"
-            if len(stay) > 1 else f"only e1(0) = {stay[0]} m stays in the domain" if stay else
+    alike = "equal tails" if spread == 0 else f"tails within {num(100 * spread, 2)}% of each other"
+    head = (f"{alike} where the run stays in the domain" if len(stay) > 1 else f"only e1(0) = {stay[0]} m stays in the domain" if stay else
             "none stays in the domain")
     return head + (f", domain exits from {choice(exits, unit='m')}" if exits and len(stay) > 1 else "")
 

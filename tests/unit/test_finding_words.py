@@ -21,6 +21,10 @@ def test_a_spread_of_tails_is_named_only_between_two_runs(family, words):
     assert _family_words(family, 0.05) == words
 
 
+def test_tails_equal_to_the_last_digit_are_called_equal_not_within_0_percent():
+    assert _family_words({"0": STAY, "0.1": STAY}, 0.0) == "equal tails where the run stays in the domain"
+
+
 def test_scales_without_a_steady_rms_are_named_never_zero():
     text = _rms_span(np.array([0.25, 1.0, 4.0]), np.array([11.4, 45.4, np.nan]))
     assert text == ("RMS 11.4 deg at noise scale 0.25 to 45.4 deg at 1; at noise scale 4 a seed leaves "

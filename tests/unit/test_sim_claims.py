@@ -67,8 +67,9 @@ def test_trajectories_past_the_pitch_domain_are_counted_and_named(paper_summary)
     past = int((s.completed & (s.max_x2 > narrow)).sum())
     status, finding, per = judge(s, s.ratio_47, 1.0, "ratio", "x", pitch_max=narrow)
     wide = judge(s, s.ratio_47, 1.0, "ratio", "x", pitch_max=PM)
-    assert past and status is wide[0] and "pass |x2|" not in wide[1]
-    assert f"; {past} of them pass |x2| = " in finding and "every violation" not in finding
+    assert past and status is wide[0] and "pitch limit" not in wide[1]
+    assert f"; {past} of them pass the declared pitch limit |x2| = " in finding
+    assert "every violation" not in finding
     assert per["suite"]["passes_pitch_max"] == bool(s.max_x2[per["suite"]["trajectory"]] > narrow)
     tight = np.where(s.max_x2 > narrow, 2.0, 0.5)[:, None] * np.ones_like(s.ratio_47)   # fails only past it
     refuted = judge(s, tight, 1.0, "ratio", "x", pitch_max=narrow)
