@@ -62,6 +62,7 @@ import numpy as np
 
 from analysis.params import ParameterError, Params
 from analysis.simulation import _kernel as K
+from analysis.simulation import disturbances as D
 from analysis.simulation.disturbances import Disturbances, of_params
 # what moved to trajectories and reference keeps its address here (re-exported)
 from analysis.simulation.reference import (  # noqa: F401
@@ -248,18 +249,29 @@ class Batch:
     def size(self) -> int:
         return self.x0.shape[0]
 
+    def _row_fields(self) -> tuple[str, ...]:
+        """The per-trajectory fields this batch carries (besides the disturbance)."""
+        return (("x0", "model", "ctrl", "ref")
+                + tuple(f for f in ("envelopes", "lyapunov") if getattr(self, f).size)
+                + tuple(f for f in ("switch_radius", "lookup_scale") + PRACTICE if getattr(self, f) is not None))
+
     def take(self, index, **changes) -> "Batch":
         """The sub-batch at `index` (ints), with scalar fields optionally changed."""
         index = np.asarray(index, dtype=int)
-        rows = {f: getattr(self, f)[index] for f in ("x0", "model", "ctrl", "ref")}
-        for name in ("envelopes", "lyapunov"):
-            if getattr(self, name).size:
-                rows[name] = getattr(self, name)[index]
-        for name in ("switch_radius", "lookup_scale") + PRACTICE:
-            if getattr(self, name) is not None:
-                rows[name] = getattr(self, name)[index]
+        rows = {f: getattr(self, f)[index] for f in self._row_fields()}
         return dataclasses.replace(self, disturbance=self.disturbance.take(index),
                                    **{**rows, **changes})
+
+    @staticmethod
+    def concatenate(parts) -> "Batch":
+        """Batches with the same step, horizon and sampling stacked along B."""
+        parts = list(parts)
+        first = parts[0]
+        scalars = ("dt", "t_final", "save_every", "t_tail", "method", "monitor_every")
+        if any(getattr(p, f) != getattr(first, f) for p in parts for f in scalars):
+            raise ValueError(f"Batch.concatenate needs equal {', '.join(scalars)}")
+        rows = {f: np.concatenate([getattr(p, f) for p in parts]) for f in first._row_fields()}
+        return dataclasses.replace(first, disturbance=D.concatenate([p.disturbance for p in parts]), **rows)
 
     @property
     def sigma(self) -> np.ndarray:

@@ -227,6 +227,11 @@ class Summary:
     def completed(self) -> np.ndarray:
         return self.reason == 0
 
+    @property
+    def relative_41(self) -> np.ndarray:
+        """excess_41 relative to the size of its terms (> 0: a violation of (41))."""
+        return self.excess_41 / np.maximum(self.scale_41, 1e-300)
+
     @staticmethod
     def concatenate(parts) -> "Summary":
         parts = list(parts)

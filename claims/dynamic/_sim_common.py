@@ -95,13 +95,25 @@ def fig5_family(ctx):
     return ctx.memo("sim.fig5_family", compute)
 
 
+RECHECK = 8   # the worst trajectories per bound and reading re-run at half the step
+HALF_STEP_RULE = (f"the {RECHECK} completed trajectories with the largest value of each bound and "
+                  "reading, from every batch, re-run at half their step: one that changes side of "
+                  "the limit (or stops) makes the verdict inconclusive; the change includes the "
+                  "finer sampling of the maximum (per_reading.*.half_step)")
+
+
 @dataclass(frozen=True)
 class MonteCarlo:
-    """The Monte-Carlo summary, which part each trajectory came from, and each part's
-    integrator accuracy estimate (analysis.simulation.scenarios.accuracy)."""
+    """The Monte-Carlo summary, which part each trajectory came from, each part's
+    integrator accuracy estimate (analysis.simulation.scenarios.accuracy, on the part's
+    first batch) and the half-step re-run of the trajectories that decide the bounds'
+    verdicts, from every batch (`half_step_index` into the summary, `half_step` their
+    summary at half the step)."""
     summary: C.Summary
     part: np.ndarray
     accuracy: dict
+    half_step_index: np.ndarray
+    half_step: C.Summary | None
 
     @property
     def accurate(self) -> bool:
@@ -154,12 +166,45 @@ def montecarlo(ctx) -> MonteCarlo:
                 acc[name] = {"dt": b.dt, "t_final": b.t_final, "estimate": st["estimate"],
                              "runs_used": st["runs_used"], "tolerance": C.STATE_TOL,
                              "step_halvings": st["halvings"]}
-        return MonteCarlo(C.Summary.concatenate(parts), np.array(names), acc)
+        s = C.Summary.concatenate(parts)
+        index = deciding_trajectories(s, RECHECK)
+        return MonteCarlo(s, np.array(names), acc, index,
+                          _half_step(ctx, index, {k: v["dt"] for k, v in steps.items()}, chunk))
     mc = ctx.memo("sim.montecarlo", compute)
     if not mc.summary.completed.any():   # a bound judged on no trajectory is vacuous
         raise Inapplicable(f"none of the {mc.summary.completed.size} Monte-Carlo trajectories "
                            "stayed in the controller's domain (simulation.cos_min, u_max)")
     return mc
+
+
+def deciding_trajectories(s: C.Summary, k: int) -> np.ndarray:
+    """The indices (sorted) of the k completed trajectories with the largest value of each
+    bound the claims judge ((47), (49), (46), (41)'s relative excess), per reading."""
+    picked = set()
+    for values in (s.ratio_47, s.ratio_49, s.ratio_46, s.relative_41):
+        for j in range(values.shape[1]):
+            v = np.nan_to_num(np.where(s.completed, values[:, j], -np.inf), nan=-np.inf)
+            picked.update(int(i) for i in np.argsort(-v, kind="stable")[:k] if np.isfinite(v[i]))
+    return np.array(sorted(picked), dtype=int)
+
+
+def _half_step(ctx, index: np.ndarray, steps: dict, chunk: int) -> C.Summary | None:
+    """The Monte-Carlo trajectories at `index` re-run at half their step, one batch per
+    part: the batches are drawn again from the same seed (no simulation) and the selected
+    starts taken from each, in the summary's order."""
+    sim, picked, offset = ctx.params.simulation, {}, 0
+    for name, b in SC.montecarlo_batches(ctx.params, sim.mc_size, chunk, seed=sim.mc_seed, steps=steps):
+        local = index[(index >= offset) & (index < offset + b.size)] - offset
+        offset += b.size
+        if local.size:
+            picked.setdefault(name, []).append(b.take(local))
+    out = []
+    for parts in picked.values():
+        b = S.Batch.concatenate(parts)
+        fine = b.take(np.arange(b.size), dt=b.dt / 2, save_every=2 * b.save_every,
+                      monitor_every=2 * b.monitor_every)
+        out.append(SC.run_and_summarise(fine, readings(ctx, fine.sigma)))
+    return C.Summary.concatenate(out) if out else None
 
 
 def on_reference(params) -> list[float]:

@@ -16,8 +16,8 @@ from analysis.simulation.measures import Summary
 from analysis.simulation.scenarios import MC_SAVE_DT
 from claims import Status, Verdict, claim
 from claims._audit import NOT_COMPARABLE
-from claims.dynamic._sim_common import (PRINTED_N2, accuracy_line, mc_evidence, montecarlo, past_pitch,
-                                        printed_reading_comparable, rest_start, worst)
+from claims.dynamic._sim_common import (HALF_STEP_RULE, PRINTED_N2, accuracy_line, mc_evidence, montecarlo,
+                                        past_pitch, printed_reading_comparable, rest_start, worst)
 
 # (41) is algebraic in (e_bar, x2, theta): its two sides are sums of O(10) float terms,
 # so a relative excess below 1e-9 is rounding; any real violation seen is O(1e-2) or more.
@@ -48,8 +48,25 @@ def _violations_past(beyond, per: dict, fails: dict) -> str:
     return ", and every violation is on one of them" if past else ""
 
 
+def _half_step_check(values: np.ndarray, rechecked, limit: float, labels) -> dict:
+    """Per reading (label -> column j): the deciding trajectories re-run at half the step
+    (rechecked = (indices, their values (n, J), completed (n,))), the largest change of
+    their value and those whose side of the limit moves (or that stop at half the step)."""
+    index, fine, done = rechecked
+    out = {}
+    for j, label in labels:
+        coarse = values[index, j]
+        moved = ~done | np.isnan(fine[:, j]) | ((coarse > limit) != (fine[:, j] > limit))
+        change = np.abs(fine[:, j] - coarse)[~moved]
+        out[label] = {"rerun_at_half_step": int(len(index)),
+                      "max_change": float(change.max()) if change.size else None,
+                      "crossing_the_limit": [int(k) for k in index[moved]]}
+    return out
+
+
 def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *, pitch_max: float,
-          accurate: bool = True, printed_comparable: bool = True, inaccurate: str = ""):
+          accurate: bool = True, printed_comparable: bool = True, inaccurate: str = "",
+          rechecked=None):
     """Verdict parts from per-trajectory values (B, J) that must stay <= limit per reading,
     judged on the trajectories that stay in the domain (|cos x2| >= cos_min); those of them
     that pass |x2| = pitch_max, the declared domain, are counted in the finding.
@@ -59,7 +76,9 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *
     (the bounds are claimed for all); corrected: the printed reading fails and the
     suite's holds; refuted: the suite's reading fails as well; inconclusive: the
     integrator's accuracy estimate exceeds the tolerance the bounds are granted (the
-    finding then starts with `inaccurate`, one line saying why). With printed_comparable
+    finding then starts with `inaccurate`, one line saying why), or a deciding trajectory
+    re-run at half the step (`rechecked`, see _half_step_check) changes side of the
+    limit. With printed_comparable
     False (an audit whose parameters are not those the paper printed P, N2 for) the
     printed reading is reported but does not decide the verdict.
     """
@@ -75,28 +94,40 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *
                       "violations_past_pitch_max": int((values[beyond, j] > limit).sum())}
         if value > limit and (printed_comparable or label != "printed"):
             fails[label] = value
+    judged = [lab for lab in s.labels if printed_comparable or lab != "printed"]
+    crossing = set()
+    if rechecked is not None:
+        for label, check in _half_step_check(values, rechecked, limit,
+                                             [(j, lab) for j, lab in enumerate(s.labels) if lab in judged]).items():
+            per[label]["half_step"] = check
+            crossing.update(check["crossing_the_limit"])
     suite_ok = "suite" not in fails
     within = Status.HOLDS if every.all() else Status.CONDITIONAL
-    status = (Status.INCONCLUSIVE if not accurate else within if not fails else
+    status = (Status.INCONCLUSIVE if not accurate or crossing else within if not fails else
               Status.CORRECTED if suite_ok else Status.REFUTED)
-    judged = [lab for lab in s.labels if printed_comparable or lab != "printed"]
     parts = [f"{lab}: worst {what} {per[lab]['worst']:.3g}" for lab in judged]
     finding = (f"{'; '.join(parts)} over the {int(every.sum())} of {len(s.reason)} Monte-Carlo "
                f"trajectories that stay in the domain") + past_note + _violations_past(beyond, per, fails)
     if len(judged) < len(s.labels):
         finding += f" (printed reading not judged: {NOT_COMPARABLE})"
     if status is Status.INCONCLUSIVE:
-        finding = (inaccurate or "integrator accuracy estimate above tolerance") + ": " + finding
+        moved = (f"re-run at half the step, deciding trajectory {min(crossing)} changes side of the limit"
+                 + (f" ({len(crossing)} such trajectories)" if len(crossing) > 1 else "") if crossing else "")
+        finding = ((inaccurate or "integrator accuracy estimate above tolerance") if not accurate
+                   else moved) + ": " + finding
     if status is Status.CORRECTED:
         finding = "fails with the printed constants, holds with the exact P: " + finding
     return status, finding, per
 
 
-def _judge_mc(ctx, mc, values, limit, what, rerun):
-    """judge on the Monte Carlo at ctx's parameters (pitch domain, accuracy, printed reading)."""
-    return judge(mc.summary, values, limit, what, rerun, pitch_max=ctx.params.domain.pitch_max,
+def _judge_mc(ctx, mc, measure, limit, what, rerun):
+    """judge measure(summary) on the Monte Carlo at ctx's parameters (pitch domain, accuracy,
+    printed reading, the deciding trajectories re-run at half the step)."""
+    hs = mc.half_step
+    rechecked = None if hs is None else (mc.half_step_index, measure(hs), hs.completed)
+    return judge(mc.summary, measure(mc.summary), limit, what, rerun, pitch_max=ctx.params.domain.pitch_max,
                  accurate=mc.accurate, printed_comparable=printed_reading_comparable(ctx),
-                 inaccurate=accuracy_line(ctx, mc))
+                 inaccurate=accuracy_line(ctx, mc), rechecked=rechecked)
 
 
 @claim(id="sim-47-pointwise", equations=["47", "46", "44"],
@@ -106,10 +137,12 @@ def _judge_mc(ctx, mc, values, limit, what, rerun):
 def pointwise_47(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
-    status, finding, per = _judge_mc(ctx, mc, s.ratio_47, 1.0, "|e1| / bound", "sim-47-pointwise")
+    status, finding, per = _judge_mc(ctx, mc, lambda m: m.ratio_47, 1.0, "|e1| / bound",
+                                     "sim-47-pointwise")
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
+                             "half_step": HALF_STEP_RULE,
                              "tightness": "worst observed / bound, per reading",
                              "tolerance": f"bound + {STATE_TOL} (integrator accuracy of e1, "
                                           "established against DOP853)",
@@ -127,10 +160,12 @@ def pointwise_47(ctx):
 def integral_49(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
-    status, finding, per = _judge_mc(ctx, mc, s.ratio_49, 1.0, "int e1^2 / bound", "sim-49-integral")
+    status, finding, per = _judge_mc(ctx, mc, lambda m: m.ratio_49, 1.0, "int e1^2 / bound",
+                                     "sim-49-integral")
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
+                             "half_step": HALF_STEP_RULE,
                              "tightness": "worst observed / bound, per reading",
                              "tolerance": "integrals carried as RK4 states; slack "
                                           f"(sqrt(lhs) + sqrt(t) {STATE_TOL})^2 - lhs",
@@ -147,13 +182,14 @@ def integral_49(ctx):
 def derivative_41(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
-    rel = s.excess_41 / np.maximum(s.scale_41, 1e-300)
-    status, finding, per = _judge_mc(ctx, mc, rel, REL_TOL_41, "(dV/dt - rhs) / scale", "sim-41-derivative")
+    status, finding, per = _judge_mc(ctx, mc, lambda m: m.relative_41, REL_TOL_41, "(dV/dt - rhs) / scale",
+                                     "sim-41-derivative")
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
+                             "half_step": HALF_STEP_RULE,
                              "minimal_counterexample": _minimal(
-                                 ctx, lambda m: m.excess_41 / np.maximum(m.scale_41, 1e-300)),
+                                 ctx, lambda m: m.relative_41),
                              "measure": "max over samples of dV/dt - (-N2 ||e_bar||^2 + theta^2/2), "
                                         "relative to max(|dV/dt| + |rhs|); > 0 is a violation",
                              "dV_dt": "2 sigma delta e_bar^T P de_bar/dt with de_bar/dt from (61) at the "
@@ -172,10 +208,11 @@ def derivative_41(ctx):
 def lyapunov_46(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
-    status, finding, per = _judge_mc(ctx, mc, s.ratio_46, 1.0, "V / bound", "sim-46-lyapunov")
+    status, finding, per = _judge_mc(ctx, mc, lambda m: m.ratio_46, 1.0, "V / bound", "sim-46-lyapunov")
     return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
+                             "half_step": HALF_STEP_RULE,
                              "minimal_counterexample": _minimal(ctx, lambda m: m.ratio_46),
                              "tightness": "worst observed / bound (1 at t = 0 "
                                                               "by construction)",

@@ -36,7 +36,7 @@ def ratio_histograms(ctx, panels) -> Figure:
     done = s.completed
     fig, axes = panels.figure(len(PANELS), size=(10, 6.4), ncols=2, extra=0.4)
     for ax, (bound, what, field, limit) in zip(axes, PANELS):
-        values = (getattr(s, field) if field else s.excess_41 / np.maximum(s.scale_41, 1e-300))[done]
+        values = (getattr(s, field) if field else s.relative_41)[done]
         edges = np.histogram_bin_edges(values, bins=BINS)
         for j, label in enumerate(s.labels):
             ax.hist(values[:, j], bins=edges, histtype="step", lw=1.5, color=OKABE_ITO[j],

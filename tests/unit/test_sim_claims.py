@@ -11,7 +11,7 @@ from analysis.simulation import core as S
 from analysis.simulation.level_starts import level_start_set
 from analysis.params import paper
 from claims import Context, Status, shared_context
-from claims.dynamic._sim_common import PRINTED_N2, sweep
+from claims.dynamic._sim_common import PRINTED_N2, RECHECK, deciding_trajectories, montecarlo, sweep
 from claims.model.eq62_lyapunov import P_PRINTED, _matrix
 from claims.dynamic.sim_bounds import REL_TOL_41, judge
 from claims.dynamic.sim_global import attenuation, judge_attenuation
@@ -74,6 +74,30 @@ def test_trajectories_past_the_pitch_domain_are_counted_and_named(paper_summary)
     tight = np.where(s.max_x2 > narrow, 2.0, 0.5)[:, None] * np.ones_like(s.ratio_47)   # fails only past it
     refuted = judge(s, tight, 1.0, "ratio", "x", pitch_max=narrow)
     assert refuted[0] is Status.REFUTED and refuted[1].endswith("and every violation is on one of them")
+
+
+def test_a_deciding_trajectory_that_changes_side_at_half_the_step_makes_the_verdict_inconclusive(paper_summary):
+    # the half-step re-run is fed, not simulated: the verdict follows it
+    s = paper_summary
+    done = np.flatnonzero(s.completed)[:3]
+    same = (done, s.ratio_47[done], np.ones(3, bool))
+    assert judge(s, s.ratio_47, 1.0, "ratio", "x", pitch_max=PM, rechecked=same)[0] is Status.HOLDS
+    over = s.ratio_47[done].copy()
+    over[1] = 1.5                                              # the second one fails at half the step
+    status, finding, per = judge(s, s.ratio_47, 1.0, "ratio", "x", pitch_max=PM, rechecked=(done, over, same[2]))
+    assert status is Status.INCONCLUSIVE and per["suite"]["half_step"]["crossing_the_limit"] == [int(done[1])]
+    assert finding.startswith(f"re-run at half the step, deciding trajectory {done[1]} changes side of the limit: ")
+    stopped = judge(s, s.ratio_47, 1.0, "ratio", "x", pitch_max=PM, rechecked=(done, same[1], np.array([1, 0, 1], bool)))
+    assert stopped[0] is Status.INCONCLUSIVE                   # one that stops at half the step counts too
+
+
+def test_the_monte_carlo_re_runs_its_deciding_trajectories_at_half_the_step():
+    mc = montecarlo(Context(P.replace({"simulation": {"mc_size": 100}})))
+    s, idx, fine = mc.summary, mc.half_step_index, mc.half_step
+    assert list(idx) == list(deciding_trajectories(s, RECHECK)) and len(idx) <= 4 * 2 * RECHECK
+    worst = np.nanargmax(np.where(s.completed, s.ratio_47[:, 0], np.nan))
+    assert worst in idx and np.array_equal(fine.x0, s.x0[idx])          # the same starts
+    assert fine.completed.all() and np.abs(fine.ratio_47 - s.ratio_47[idx]).max() < 1e-4
 
 
 def test_41_holds_when_the_printed_P_is_replaced_by_the_exact_one():

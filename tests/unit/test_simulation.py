@@ -258,7 +258,7 @@ def test_a_part_without_an_estimate_is_accurate_only_if_none_of_its_runs_complet
     part = np.array(["near", "near", "wide", "wide"])
 
     def mc(completed):
-        return MonteCarlo(SimpleNamespace(completed=np.array(completed)), part, acc)
+        return MonteCarlo(SimpleNamespace(completed=np.array(completed)), part, acc, np.array([], int), None)
     assert (mc([True, True, False, False]).accurate, mc([True, True, True, False]).accurate,
             mc([True, True, True, False]).unchecked) == (True, False, ["wide"])
 
