@@ -183,8 +183,8 @@ def deciding_trajectories(s: C.Summary, k: int) -> np.ndarray:
     picked = set()
     for values in (s.ratio_47, s.ratio_49, s.ratio_46, s.relative_41):
         for j in range(values.shape[1]):
-            v = np.nan_to_num(np.where(s.completed, values[:, j], -np.inf), nan=-np.inf)
-            picked.update(int(i) for i in np.argsort(-v, kind="stable")[:k] if np.isfinite(v[i]))
+            v = np.where(s.completed & ~np.isnan(values[:, j]), values[:, j], -np.inf)
+            picked.update(int(i) for i in np.argsort(-v, kind="stable")[:k] if v[i] > -np.inf)
     return np.array(sorted(picked), dtype=int)
 
 

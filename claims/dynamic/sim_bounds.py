@@ -77,10 +77,9 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *
     suite's holds; refuted: the suite's reading fails as well; inconclusive: the
     integrator's accuracy estimate exceeds the tolerance the bounds are granted (the
     finding then starts with `inaccurate`, one line saying why), or a deciding trajectory
-    re-run at half the step (`rechecked`, see _half_step_check) changes side of the
-    limit. With printed_comparable
-    False (an audit whose parameters are not those the paper printed P, N2 for) the
-    printed reading is reported but does not decide the verdict.
+    re-run at half the step (`rechecked`, see _half_step_check) changes side of the limit
+    or stops. With printed_comparable False (an audit whose parameters are not those the
+    paper printed P, N2 for) the printed reading is reported but does not decide the verdict.
     """
     every = s.completed
     beyond, past_note = past_pitch(s, every, pitch_max)
@@ -111,7 +110,7 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *
     if len(judged) < len(s.labels):
         finding += f" (printed reading not judged: {NOT_COMPARABLE})"
     if status is Status.INCONCLUSIVE:
-        moved = (f"re-run at half the step, deciding trajectory {min(crossing)} changes side of the limit"
+        moved = (f"re-run at half the step, deciding trajectory {min(crossing)} changes side of the limit or stops"
                  + (f" ({len(crossing)} such trajectories)" if len(crossing) > 1 else "") if crossing else "")
         finding = ((inaccurate or "integrator accuracy estimate above tolerance") if not accurate
                    else moved) + ": " + finding

@@ -2,6 +2,8 @@
 parameters (each check can fail). Small batches stand in for the Monte Carlo."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -86,9 +88,16 @@ def test_a_deciding_trajectory_that_changes_side_at_half_the_step_makes_the_verd
     over[1] = 1.5                                              # the second one fails at half the step
     status, finding, per = judge(s, s.ratio_47, 1.0, "ratio", "x", pitch_max=PM, rechecked=(done, over, same[2]))
     assert status is Status.INCONCLUSIVE and per["suite"]["half_step"]["crossing_the_limit"] == [int(done[1])]
-    assert finding.startswith(f"re-run at half the step, deciding trajectory {done[1]} changes side of the limit: ")
+    assert finding.startswith(f"re-run at half the step, deciding trajectory {done[1]} changes side of the limit "
+                              "or stops: ")
     stopped = judge(s, s.ratio_47, 1.0, "ratio", "x", pitch_max=PM, rechecked=(done, same[1], np.array([1, 0, 1], bool)))
     assert stopped[0] is Status.INCONCLUSIVE                   # one that stops at half the step counts too
+
+
+def test_the_deciding_trajectories_are_completed_ones_even_when_few_complete(paper_summary):
+    s = paper_summary
+    stopped = dataclasses.replace(s, reason=np.where(np.arange(B) < 2, 0, 1))   # only 0 and 1 complete
+    assert list(deciding_trajectories(stopped, RECHECK)) == [0, 1]
 
 
 def test_the_monte_carlo_re_runs_its_deciding_trajectories_at_half_the_step():
