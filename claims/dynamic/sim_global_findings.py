@@ -200,7 +200,8 @@ def tightness(ctx):
     ratios = {"(47) |e1| / bound": worst(s.ratio_47[:, 0], done)[0],
               "(49) int e1^2 / bound": worst(s.ratio_49[:, 0], done)[0],
               "(46) V / bound (= 1 at t = 0)": worst(s.ratio_46[:, 0], done)[0],
-              "(55) ||e_bar|| / bound outside B_r": worst(s.ratio_55[:, 0], outside)[0]}
+              # no completed start outside B_r: nothing measured (None), never a ratio of 0
+              "(55) ||e_bar|| / bound outside B_r": worst(s.ratio_55[:, 0], outside)[0] if outside.any() else None}
     if r[0] > 0:
         ratios["(51) tail ||e_bar|| / r"] = worst(s.tail_ebar / r, done)[0]
     else:   # no disturbance: B_r is the origin; the tail is judged against the integrator accuracy
@@ -211,13 +212,14 @@ def tightness(ctx):
     term = float((np.sqrt(k.omega2 / (2 * k.N2 * sdl)) * ctx.params.disturbance.bound)[0])
     late = tr.times >= 0.5 * tr.batch.t_final
     tail = float(np.abs(tr.errors()[0, late, 0]).max())
-    valid = all(v <= 1.0 for v in ratios.values())
+    valid = all(v <= 1.0 for v in ratios.values() if v is not None)
     left = int((~done).sum())
     factor = f" ({term / tail:.0f}x)" if tail > 0 and term > 0 else ""
     return Verdict(
         (Status.CONDITIONAL if left else Status.HOLDS) if valid else Status.REFUTED,
         recomputed={**ratios, "fig5_tail_abs_e1_m": tail, "fig5_disturbance_term_47_m": term},
-        finding=("; ".join(f"{name} {v:.2g}" for name, v in ratios.items())
+        finding=("; ".join(f"{name} {v:.2g}" if v is not None else f"{name} n/a (no completed start outside B_r)"
+                           for name, v in ratios.items())
                  + f"; on Fig. 5 the disturbance term of (47) is {term:.2g} m against a measured "
                    f"tail |e1| of {tail:.2g} m{factor}"
                  + (f"; over the {int(done.sum())} of {len(done)} Monte-Carlo trajectories that "

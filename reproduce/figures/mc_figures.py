@@ -59,7 +59,8 @@ def ratio_histograms(ctx, panels) -> Figure:
         "finding-tightness (not a claim of the paper).",
         alt="Horizontal bar chart on a log scale of the worst observed-to-bound ratio, one "
             "bar each for (47), (49), (46), (55) and the tail of (51), with the value "
-            "printed beside each bar and a line where a bound is met with equality.",
+            "printed beside each bar (n/a where nothing was measured) and a line where a "
+            "bound is met with equality.",
         claims=("finding-tightness",))
 def tightness(ctx, panels) -> Figure:
     record = run(get("finding-tightness"), ctx)
@@ -67,12 +68,15 @@ def tightness(ctx, panels) -> Figure:
     fig, (ax,) = panels.figure(1, size=(5.0, 3.4))
     names = [unicode(k) for k in ratios]
     y = np.arange(len(names))[::-1]
-    ax.barh(y, list(ratios.values()), color=OKABE_ITO[0])
-    for yy, v in zip(y, ratios.values()):
-        ax.text(v, yy, f" {v:.2g}", va="center", fontsize=9)
+    values = np.array([np.nan if v is None else v for v in ratios.values()], float)   # None: not measured
+    ax.barh(y, values, color=OKABE_ITO[0])
+    left = np.nanmin(values[values > 0]) / 2 if (values > 0).any() else 1e-3
+    for yy, v in zip(y, values):
+        ax.text(v if np.isfinite(v) else left, yy, f" {v:.2g}" if np.isfinite(v) else " n/a (none measured)",
+                va="center", fontsize=9)
     ax.axvline(1.0, ls="--", color=BLACK, lw=1)
     ax.set_xscale("log")
-    ax.set_xlim(min(ratios.values()) / 2, 3)
+    ax.set_xlim(left, 3)
     ax.set_yticks(y, names)
     ax.set_xlabel("worst observed / bound (log scale; 1 = bound met)")
     ax.set_title("tightness of the bounds", loc="right")

@@ -17,6 +17,7 @@ from claims.dynamic._sim_common import PRINTED_N2, RECHECK, deciding_trajectorie
 from claims.model.eq62_lyapunov import P_PRINTED, _matrix
 from claims.dynamic.sim_bounds import REL_TOL_41, judge
 from claims.dynamic.sim_global import attenuation, judge_attenuation
+from claims.dynamic.sim_global_findings import tightness
 
 P = paper()
 PM = P.domain.pitch_max
@@ -107,6 +108,16 @@ def test_the_monte_carlo_re_runs_its_deciding_trajectories_at_half_the_step():
     worst = np.nanargmax(np.where(s.completed, s.ratio_47[:, 0], np.nan))
     assert worst in idx and np.array_equal(fine.x0, s.x0[idx])          # the same starts
     assert fine.completed.all() and np.abs(fine.ratio_47 - s.ratio_47[idx]).max() < 1e-4
+
+
+def test_tightness_names_no_ratio_where_no_start_lies_outside_B_r():
+    # sigma = 0.05 on 200 runs of 20 s: no completed start outside B_r, so (55) measured nothing
+    ctx = Context(P.replace({"controller": {"sigma": 0.05}, "simulation": {"mc_size": 200, "t_final": 20.0}}))
+    s = montecarlo(ctx).summary
+    assert not ((s.ebar0 > s.radius[:, 0]) & s.completed).any()
+    v = tightness(ctx)
+    assert v.recomputed["(55) ||e_bar|| / bound outside B_r"] is None
+    assert "(55) ||e_bar|| / bound outside B_r n/a (no completed start outside B_r)" in v.finding
 
 
 def test_41_holds_when_the_printed_P_is_replaced_by_the_exact_one():
