@@ -99,7 +99,7 @@ RECHECK = 8   # the worst trajectories per bound and reading re-run at half the 
 HALF_STEP_RULE = (f"the {RECHECK} completed trajectories with the largest value of each bound and "
                   "reading, from every batch, re-run at half their step: one that changes side of "
                   "the limit (or stops) makes the verdict inconclusive; the change includes the "
-                  "finer sampling of the maximum (per_reading.*.half_step)")
+                  "finer sampling of the maximum")
 
 
 @dataclass(frozen=True)
@@ -179,13 +179,68 @@ def montecarlo(ctx) -> MonteCarlo:
 
 def deciding_trajectories(s: C.Summary, k: int) -> np.ndarray:
     """The indices (sorted) of the k completed trajectories with the largest value of each
-    bound the claims judge ((47), (49), (46), (41)'s relative excess), per reading."""
+    bound the claims judge ((47), (49), (46), (41)'s relative excess per reading; (55) on the
+    starts outside B_r and the attractor's tail over r, suite's reading)."""
     picked = set()
-    for values in (s.ratio_47, s.ratio_49, s.ratio_46, s.relative_41):
+    outside = s.ebar0 > s.radius[:, 0]
+    for values, where in ((s.ratio_47, True), (s.ratio_49, True), (s.ratio_46, True), (s.relative_41, True),
+                          (s.ratio_55[:, :1], outside), (tail_over_radius(s), True)):
         for j in range(values.shape[1]):
-            v = np.where(s.completed & ~np.isnan(values[:, j]), values[:, j], -np.inf)
+            v = np.where(s.completed & where & ~np.isnan(values[:, j]), values[:, j], -np.inf)
             picked.update(int(i) for i in np.argsort(-v, kind="stable")[:k] if v[i] > -np.inf)
     return np.array(sorted(picked), dtype=int)
+
+
+def half_step_check(values: np.ndarray, rechecked, limit: float, labels) -> dict:
+    """Per reading (label -> column j): the deciding trajectories re-run at half the step
+    (rechecked = (indices, their values (n, J), completed (n,))), the largest change of
+    their value and those whose side of the limit moves (or that stop at half the step)."""
+    index, fine, done = rechecked
+    out = {}
+    for j, label in labels:
+        coarse = values[index, j]
+        moved = ~done | np.isnan(fine[:, j]) | ((coarse > limit) != (fine[:, j] > limit))
+        change = np.abs(fine[:, j] - coarse)[~moved]
+        out[label] = {"rerun_at_half_step": int(len(index)),
+                      "max_change": float(change.max()) if change.size else None,
+                      "crossing_the_limit": [int(k) for k in index[moved]]}
+    return out
+
+
+def half_step_words(crossing) -> str:
+    """The inconclusive verdict's reason when deciding trajectories `crossing` changed side
+    of the limit at half the step ("" for none)."""
+    if not crossing:
+        return ""
+    return (f"re-run at half the step, deciding trajectory {min(crossing)} changes side of the limit or stops"
+            + (f" ({len(crossing)} such trajectories)" if len(crossing) > 1 else ""))
+
+
+def rechecked(mc: MonteCarlo, measure, mask: np.ndarray | None = None):
+    """(indices, measure at half the step, completed at half the step) of the deciding
+    trajectories (only those in `mask`, over the summary, when given), for half_step_check;
+    None when nothing was re-run."""
+    if mc.half_step is None:
+        return None
+    keep = np.ones(len(mc.half_step_index), bool) if mask is None else mask[mc.half_step_index]
+    return mc.half_step_index[keep], measure(mc.half_step)[keep], mc.half_step.completed[keep]
+
+
+def suite_half_step(mc: MonteCarlo, measure, mask: np.ndarray | None = None, limit: float = 1.0):
+    """(half_step_check of the suite's reading, column 0 of measure, or None; the
+    inconclusive reason, "" when no deciding trajectory in `mask` changes side)."""
+    fine = rechecked(mc, measure, mask)
+    if fine is None:
+        return None, ""
+    check = half_step_check(measure(mc.summary), fine, limit, [(0, "suite")])["suite"]
+    return check, half_step_words(check["crossing_the_limit"])
+
+
+def tail_over_radius(s: C.Summary) -> np.ndarray:
+    """(B, 1) the tail max ||e_bar|| over r (over the integrator's tolerance where r = 0: no
+    disturbance, B_r is the origin), the attractor's measure."""
+    r = s.radius[:, :1]
+    return s.tail_ebar[:, None] / np.where(r == 0, C.STATE_TOL, r)
 
 
 def _half_step(ctx, index: np.ndarray, steps: dict, chunk: int) -> C.Summary | None:

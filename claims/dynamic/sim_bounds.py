@@ -16,8 +16,9 @@ from analysis.simulation.measures import Summary
 from analysis.simulation.scenarios import MC_SAVE_DT
 from claims import Status, Verdict, claim
 from claims._audit import NOT_COMPARABLE
-from claims.dynamic._sim_common import (HALF_STEP_RULE, PRINTED_N2, accuracy_line, mc_evidence, montecarlo,
-                                        past_pitch, printed_reading_comparable, rest_start, worst)
+from claims.dynamic._sim_common import (HALF_STEP_RULE, PRINTED_N2, accuracy_line, half_step_check,
+                                        half_step_words, mc_evidence, montecarlo, past_pitch, printed_reading_comparable,
+                                        rechecked, rest_start, worst)
 
 # (41) is algebraic in (e_bar, x2, theta): its two sides are sums of O(10) float terms,
 # so a relative excess below 1e-9 is rounding; any real violation seen is O(1e-2) or more.
@@ -48,22 +49,6 @@ def _violations_past(beyond, per: dict, fails: dict) -> str:
     return ", and every violation is on one of them" if past else ""
 
 
-def _half_step_check(values: np.ndarray, rechecked, limit: float, labels) -> dict:
-    """Per reading (label -> column j): the deciding trajectories re-run at half the step
-    (rechecked = (indices, their values (n, J), completed (n,))), the largest change of
-    their value and those whose side of the limit moves (or that stop at half the step)."""
-    index, fine, done = rechecked
-    out = {}
-    for j, label in labels:
-        coarse = values[index, j]
-        moved = ~done | np.isnan(fine[:, j]) | ((coarse > limit) != (fine[:, j] > limit))
-        change = np.abs(fine[:, j] - coarse)[~moved]
-        out[label] = {"rerun_at_half_step": int(len(index)),
-                      "max_change": float(change.max()) if change.size else None,
-                      "crossing_the_limit": [int(k) for k in index[moved]]}
-    return out
-
-
 def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *, pitch_max: float,
           accurate: bool = True, printed_comparable: bool = True, inaccurate: str = "",
           rechecked=None):
@@ -77,7 +62,7 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *
     suite's holds; refuted: the suite's reading fails as well; inconclusive: the
     integrator's accuracy estimate exceeds the tolerance the bounds are granted (the
     finding then starts with `inaccurate`, one line saying why), or a deciding trajectory
-    re-run at half the step (`rechecked`, see _half_step_check) changes side of the limit
+    re-run at half the step (`rechecked`, see _sim_common.half_step_check) changes side of the limit
     or stops. With printed_comparable False (an audit whose parameters are not those the
     paper printed P, N2 for) the printed reading is reported but does not decide the verdict.
     """
@@ -96,7 +81,7 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *
     judged = [lab for lab in s.labels if printed_comparable or lab != "printed"]
     crossing = set()
     if rechecked is not None:
-        for label, check in _half_step_check(values, rechecked, limit,
+        for label, check in half_step_check(values, rechecked, limit,
                                              [(j, lab) for j, lab in enumerate(s.labels) if lab in judged]).items():
             per[label]["half_step"] = check
             crossing.update(check["crossing_the_limit"])
@@ -110,10 +95,8 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *
     if len(judged) < len(s.labels):
         finding += f" (printed reading not judged: {NOT_COMPARABLE})"
     if status is Status.INCONCLUSIVE:
-        moved = (f"re-run at half the step, deciding trajectory {min(crossing)} changes side of the limit or stops"
-                 + (f" ({len(crossing)} such trajectories)" if len(crossing) > 1 else "") if crossing else "")
         finding = ((inaccurate or "integrator accuracy estimate above tolerance") if not accurate
-                   else moved) + ": " + finding
+                   else half_step_words(crossing)) + ": " + finding
     if status is Status.CORRECTED:
         finding = "fails with the printed constants, holds with the exact P: " + finding
     return status, finding, per
@@ -122,11 +105,9 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *
 def _judge_mc(ctx, mc, measure, limit, what, rerun):
     """judge measure(summary) on the Monte Carlo at ctx's parameters (pitch domain, accuracy,
     printed reading, the deciding trajectories re-run at half the step)."""
-    hs = mc.half_step
-    rechecked = None if hs is None else (mc.half_step_index, measure(hs), hs.completed)
     return judge(mc.summary, measure(mc.summary), limit, what, rerun, pitch_max=ctx.params.domain.pitch_max,
                  accurate=mc.accurate, printed_comparable=printed_reading_comparable(ctx),
-                 inaccurate=accuracy_line(ctx, mc), rechecked=rechecked)
+                 inaccurate=accuracy_line(ctx, mc), rechecked=rechecked(mc, measure))
 
 
 @claim(id="sim-47-pointwise", equations=["47", "46", "44"],

@@ -11,10 +11,11 @@ from analysis.simulation.measures import STATE_TOL
 from claims import Inapplicable, Status, Verdict, claim
 from claims._audit import design, disturbance_text, require
 from claims._format import num, start_set, union
-from claims.dynamic._sim_common import (ROA_DEPTHS, ROA_PITCHES, SWEEP_SIGMAS, accuracy_line,
-                                        applies_note, level_starts, linear_starts, mc_evidence, montecarlo,
-                                        montecarlo_or_none, outside_start, past_pitch, readings, roa,
-                                        run_start, sweep, worst)
+from claims.dynamic._sim_common import (HALF_STEP_RULE, ROA_DEPTHS, ROA_PITCHES, SWEEP_SIGMAS,
+                                        accuracy_line, applies_note, level_starts, linear_starts,
+                                        mc_evidence, montecarlo, montecarlo_or_none, outside_start,
+                                        past_pitch, readings, roa, run_start, suite_half_step, sweep,
+                                        tail_over_radius, worst)
 
 
 def _counterexample(ctx):
@@ -44,7 +45,8 @@ def attractor(ctx):
     done = s.completed
     origin = bool(r[0] == 0)   # no disturbance: N1 = 0, B_r is the origin
     # with r = 0 the tail is judged in absolute terms, against the integrator's accuracy
-    tail, k = worst(s.tail_ebar / (STATE_TOL if origin else r), done)
+    tail, k = worst(tail_over_radius(s)[:, 0], done)
+    check, moved = suite_half_step(mc, tail_over_radius)
     beyond, past = past_pitch(s, done, ctx.params.domain.pitch_max)
     e1, ex, ex_tail, edge = _counterexample(ctx)
     ebar0 = float(np.hypot(e1, ctx.params.controller.sigma * ctx.params.reference.amplitude
@@ -52,20 +54,28 @@ def attractor(ctx):
     inside = bool(ebar0 <= r[0])
     tol = ctx.params.practice.track_tol
     diverged = ex.reason != "completed" or (ex_tail is not None and ex_tail > tol)
-    refuted = bool(diverged or tail > 1.0)
-    ball = ("at the origin (r = 0: no disturbance; worst tail ||e_bar|| / integrator tolerance "
-            f"{STATE_TOL:g} = " if origin else "deep inside B_r (worst tail ||e_bar||/r = ")
+    left = int((~done).sum())
+    # the level start's own run refutes whatever the Monte Carlo's accuracy; the tails only
+    # where the Monte Carlo's step is checked
+    status = (Status.REFUTED if diverged else Status.INCONCLUSIVE if not mc.accurate or moved else
+              Status.REFUTED if tail > 1.0 else Status.CONDITIONAL if left else Status.HOLDS)
+    where = ("at the origin" if tail <= 1.0 else "away from the origin") if origin else \
+        "deep inside B_r" if tail <= 0.1 else "inside B_r" if tail <= 1.0 else "outside B_r"
+    ball = (f"{where} (r = 0: no disturbance; worst tail ||e_bar|| / integrator tolerance {STATE_TOL:g} = "
+            if origin else f"{where} (worst tail ||e_bar||/r = ")
+    reason = (accuracy_line(ctx, mc) if not mc.accurate else moved) + ": " \
+        if status is Status.INCONCLUSIVE else ""
+    level = (f"; from the level start x0 = ({num(e1, against=edge)}, 0, 0), ||e_bar(0)|| = "
+             f"{num(ebar0, 3, against=r[0])} {'<' if inside else '>'} r = {num(r[0], 3, against=ebar0)}, "
+             f"the loop {_outcome(ex, ex_tail, tol)}" if diverged else "")
     return Verdict(
-        Status.REFUTED if refuted else Status.HOLDS,
+        status,
         recomputed={"r": float(r[0]), ("worst_tail_ebar_over_state_tol_completed" if origin else
                                        "worst_tail_ebar_over_r_completed"): tail,
                     "exited_fraction": float(1 - done.mean())},
-        finding=(f"trajectories that stay in the domain end {ball}"
-                 f"{tail:.3g}){past}, but {int((~done).sum())} of {len(done)} leave the domain first; "
-                 f"from the level start x0 = ({num(e1, against=edge)}, 0, 0), ||e_bar(0)|| = "
-                 f"{num(ebar0, 3, against=r[0])} {'<' if inside else '>'} r = {num(r[0], 3, against=ebar0)}, "
-                 f"the loop {_outcome(ex, ex_tail, tol)}") if refuted else
-                f"every trajectory ends {ball}{tail:.3g}){past}",
+        finding=reason + (f"trajectories that stay in the domain end {ball}{tail:.3g}){past}, but {left} of "
+                          f"{len(done)} leave the domain first" if left else
+                          f"every trajectory ends {ball}{tail:.3g}){past}") + level,
         evidence={"counterexample": {"x0": [e1, 0.0, 0.0], "exit": ex.reason,
                                      "t_exit": ex.time, "state_at_exit": list(ex.state),
                                      "tail_max_abs_e1_m": ex_tail,
@@ -74,7 +84,8 @@ def attractor(ctx):
                   "level_starts_tracked": level_starts(ctx).to_json(),
                   "tail": "max ||e_bar|| over the second half of each run's horizon",
                   "monte_carlo": {**mc_evidence(ctx), "integrator_accuracy": mc.accuracy},
-                  "worst_tail_trajectory": k, "completed_past_pitch_max": int(beyond.sum())},
+                  "worst_tail_trajectory": k, "completed_past_pitch_max": int(beyond.sum()),
+                  "half_step": {"rule": HALF_STEP_RULE, **(check or {})}},
         figures=("sim_roa",))
 
 
@@ -94,7 +105,8 @@ def rate_55(ctx):
     value, k = worst(s.ratio_55[:, 0], outside)
     ok = value <= 1.0
     left = int((~s.completed).sum())
-    if not mc.accurate:
+    check, moved = suite_half_step(mc, lambda m: m.ratio_55[:, :1], outside)
+    if not mc.accurate or moved:
         status = Status.INCONCLUSIVE
     elif not outside.any():
         status = Status.INCONCLUSIVE
@@ -112,8 +124,8 @@ def rate_55(ctx):
                f"(55) holds {seen} with alpha* = {alpha:.3g}/s" if ok else
                f"worst ||e_bar|| / bound = {value:.3g} with alpha* = {alpha:.3g} on "
                f"{int(outside.sum())} completed starts outside B_r{past}")
-    if not mc.accurate:
-        finding = f"{accuracy_line(ctx, mc)}: {finding}"
+    if not mc.accurate or moved:
+        finding = f"{accuracy_line(ctx, mc) if not mc.accurate else moved}: {finding}"
     evidence = {"worst_trajectory": k, "x0": [float(v) for v in s.x0[k]] if k >= 0 else None,
                 "alpha_star_note": "N2/omega2 - N1/(omega2 r^2) = 0 at r^2 = N1/N2; (52) also "
                                    "divides N1 by omega2 ||y||^2 where V <= omega2 ||y||^2 "
@@ -122,6 +134,7 @@ def rate_55(ctx):
                 "hypothesis": "tests/property/test_sim_global.py::test_55_holds_while_outside_B_r",
                 "tolerance": f"bound + {STATE_TOL}", "integrator_accuracy": mc.accuracy,
                 "left_domain": left, "judged_past_pitch_max": int(beyond.sum()),
+                "half_step": {"rule": HALF_STEP_RULE, **(check or {})},
                 "rerun": "reproduce claim sim-55-rate"}
     if vacuous:
         evidence["vacuous"] = ("alpha* = 0 identically: (55) reduces to ||e_bar(t)|| <= "

@@ -13,7 +13,8 @@ from analysis.simulation import core as S
 from analysis.simulation.level_starts import level_start_set
 from analysis.params import paper
 from claims import Context, Status, shared_context
-from claims.dynamic._sim_common import PRINTED_N2, RECHECK, deciding_trajectories, montecarlo, sweep
+from claims.dynamic._sim_common import (PRINTED_N2, RECHECK, MonteCarlo, deciding_trajectories, montecarlo,
+                                        suite_half_step, sweep, tail_over_radius)
 from claims.model.eq62_lyapunov import P_PRINTED, _matrix
 from claims.dynamic.sim_bounds import REL_TOL_41, judge
 from claims.dynamic.sim_global import attenuation, judge_attenuation
@@ -118,6 +119,25 @@ def test_tightness_names_no_ratio_where_no_start_lies_outside_B_r():
     v = tightness(ctx)
     assert v.recomputed["(55) ||e_bar|| / bound outside B_r"] is None
     assert "(55) ||e_bar|| / bound outside B_r n/a (no completed start outside B_r)" in v.finding
+
+
+def test_the_attractor_and_55_measures_are_re_checked_at_half_the_step(paper_summary):
+    # the half-step summary is fed: a tail past r there is a change of side; a mask (55's
+    # starts outside B_r) leaves the others out
+    s = paper_summary
+    idx = np.flatnonzero(s.completed)[:2]
+    fine = C.Summary(**{f: getattr(s, f) if f == "labels" else getattr(s, f)[idx]
+                        for f in C.Summary.__dataclass_fields__})
+    mc = MonteCarlo(s, np.array(["near"] * B), {}, idx, fine)
+    assert suite_half_step(mc, tail_over_radius) == (
+        {"rerun_at_half_step": 2, "max_change": 0.0, "crossing_the_limit": []}, "")
+    far = dataclasses.replace(mc, half_step=dataclasses.replace(fine, tail_ebar=fine.tail_ebar + 2 * fine.radius[:, 0]))
+    check, moved = suite_half_step(far, tail_over_radius)
+    assert check["crossing_the_limit"] == list(idx)
+    assert moved == f"re-run at half the step, deciding trajectory {idx[0]} changes side of the limit or stops (2 such trajectories)"
+    mask = np.zeros(B, bool)
+    mask[idx[1]] = True
+    assert suite_half_step(far, tail_over_radius, mask)[0]["crossing_the_limit"] == [int(idx[1])]
 
 
 def test_41_holds_when_the_printed_P_is_replaced_by_the_exact_one():
