@@ -228,6 +228,11 @@ class Summary:
         return self.reason == 0
 
     @property
+    def starts_outside_ball(self) -> np.ndarray:
+        """||e_bar(0)|| > r of the suite's reading: the starts (55) speaks of."""
+        return self.ebar0 > self.radius[:, 0]
+
+    @property
     def relative_41(self) -> np.ndarray:
         """excess_41 relative to the size of its terms (> 0: a violation of (41))."""
         return self.excess_41 / np.maximum(self.scale_41, 1e-300)

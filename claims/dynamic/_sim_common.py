@@ -57,6 +57,12 @@ def printed_reading_comparable(ctx) -> bool:
     return comparable(ctx, THEOREM_CONSTANTS)
 
 
+def why_inconclusive(ctx, mc, moved: str) -> str:
+    """Why a Monte-Carlo verdict is not decided: the accuracy estimate (accuracy_line), else
+    a deciding trajectory that changes side at half the step (`moved`); "" when decided."""
+    return accuracy_line(ctx, mc) if not mc.accurate else moved
+
+
 def accuracy_line(ctx, mc) -> str:
     """One line: why the Monte Carlo's fixed steps are not accurate enough here."""
     if mc.unchecked:
@@ -182,7 +188,7 @@ def deciding_trajectories(s: C.Summary, k: int) -> np.ndarray:
     bound the claims judge ((47), (49), (46), (41)'s relative excess per reading; (55) on the
     starts outside B_r and the attractor's tail over r, suite's reading)."""
     picked = set()
-    outside = s.ebar0 > s.radius[:, 0]
+    outside = s.starts_outside_ball
     for values, where in ((s.ratio_47, True), (s.ratio_49, True), (s.ratio_46, True), (s.relative_41, True),
                           (s.ratio_55[:, :1], outside), (tail_over_radius(s), True)):
         for j in range(values.shape[1]):
@@ -216,7 +222,7 @@ def half_step_words(crossing) -> str:
             + (f" ({len(crossing)} such trajectories)" if len(crossing) > 1 else ""))
 
 
-def rechecked(mc: MonteCarlo, measure, mask: np.ndarray | None = None):
+def half_step_values(mc: MonteCarlo, measure, mask: np.ndarray | None = None):
     """(indices, measure at half the step, completed at half the step) of the deciding
     trajectories (only those in `mask`, over the summary, when given), for half_step_check;
     None when nothing was re-run."""
@@ -229,7 +235,7 @@ def rechecked(mc: MonteCarlo, measure, mask: np.ndarray | None = None):
 def suite_half_step(mc: MonteCarlo, measure, mask: np.ndarray | None = None, limit: float = 1.0):
     """(half_step_check of the suite's reading, column 0 of measure, or None; the
     inconclusive reason, "" when no deciding trajectory in `mask` changes side)."""
-    fine = rechecked(mc, measure, mask)
+    fine = half_step_values(mc, measure, mask)
     if fine is None:
         return None, ""
     check = half_step_check(measure(mc.summary), fine, limit, [(0, "suite")])["suite"]
@@ -384,9 +390,10 @@ def rest_start(ctx) -> C.Summary:
 
 
 def worst(summary_array, mask):
-    """(max, argmax) of summary_array over mask, as plain floats/ints (0, -1 if empty)."""
+    """(max, argmax) of summary_array over mask, as plain floats/ints ((None, -1) if empty:
+    nothing measured, never a value of 0)."""
     if not mask.any():
-        return 0.0, -1
+        return None, -1
     idx = np.nonzero(mask)[0]
     k = int(idx[np.argmax(summary_array[idx])])
     return float(summary_array[k]), k

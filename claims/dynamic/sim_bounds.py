@@ -17,8 +17,8 @@ from analysis.simulation.scenarios import MC_SAVE_DT
 from claims import Status, Verdict, claim
 from claims._audit import NOT_COMPARABLE
 from claims.dynamic._sim_common import (HALF_STEP_RULE, PRINTED_N2, accuracy_line, half_step_check,
-                                        half_step_words, mc_evidence, montecarlo, past_pitch, printed_reading_comparable,
-                                        rechecked, rest_start, worst)
+                                        half_step_values, half_step_words, mc_evidence, montecarlo,
+                                        past_pitch, printed_reading_comparable, rest_start, worst)
 
 # (41) is algebraic in (e_bar, x2, theta): its two sides are sums of O(10) float terms,
 # so a relative excess below 1e-9 is rounding; any real violation seen is O(1e-2) or more.
@@ -107,7 +107,7 @@ def _judge_mc(ctx, mc, measure, limit, what, rerun):
     printed reading, the deciding trajectories re-run at half the step)."""
     return judge(mc.summary, measure(mc.summary), limit, what, rerun, pitch_max=ctx.params.domain.pitch_max,
                  accurate=mc.accurate, printed_comparable=printed_reading_comparable(ctx),
-                 inaccurate=accuracy_line(ctx, mc), rechecked=rechecked(mc, measure))
+                 inaccurate=accuracy_line(ctx, mc), rechecked=half_step_values(mc, measure))
 
 
 @claim(id="sim-47-pointwise", equations=["47", "46", "44"],

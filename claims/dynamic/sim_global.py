@@ -12,10 +12,10 @@ from claims import Inapplicable, Status, Verdict, claim
 from claims._audit import design, disturbance_text, require
 from claims._format import num, start_set, union
 from claims.dynamic._sim_common import (HALF_STEP_RULE, ROA_DEPTHS, ROA_PITCHES, SWEEP_SIGMAS,
-                                        accuracy_line, applies_note, level_starts, linear_starts,
+                                        applies_note, level_starts, linear_starts,
                                         mc_evidence, montecarlo, montecarlo_or_none, outside_start,
                                         past_pitch, readings, roa, run_start, suite_half_step, sweep,
-                                        tail_over_radius, worst)
+                                        tail_over_radius, why_inconclusive, worst)
 
 
 def _counterexample(ctx):
@@ -57,14 +57,14 @@ def attractor(ctx):
     left = int((~done).sum())
     # the level start's own run refutes whatever the Monte Carlo's accuracy; the tails only
     # where the Monte Carlo's step is checked
-    status = (Status.REFUTED if diverged else Status.INCONCLUSIVE if not mc.accurate or moved else
+    why = why_inconclusive(ctx, mc, moved)
+    status = (Status.REFUTED if diverged else Status.INCONCLUSIVE if why else
               Status.REFUTED if tail > 1.0 else Status.CONDITIONAL if left else Status.HOLDS)
     where = ("at the origin" if tail <= 1.0 else "away from the origin") if origin else \
         "deep inside B_r" if tail <= 0.1 else "inside B_r" if tail <= 1.0 else "outside B_r"
     ball = (f"{where} (r = 0: no disturbance; worst tail ||e_bar|| / integrator tolerance {STATE_TOL:g} = "
             if origin else f"{where} (worst tail ||e_bar||/r = ")
-    reason = (accuracy_line(ctx, mc) if not mc.accurate else moved) + ": " \
-        if status is Status.INCONCLUSIVE else ""
+    reason = f"{why}: " if status is Status.INCONCLUSIVE else ""
     level = (f"; from the level start x0 = ({num(e1, against=edge)}, 0, 0), ||e_bar(0)|| = "
              f"{num(ebar0, 3, against=r[0])} {'<' if inside else '>'} r = {num(r[0], 3, against=ebar0)}, "
              f"the loop {_outcome(ex, ex_tail, tol)}" if diverged else "")
@@ -96,17 +96,18 @@ def attractor(ctx):
 def rate_55(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
-    outside = (s.ebar0 > s.radius[:, 0]) & s.completed
+    outside = s.starts_outside_ball & s.completed
     k0 = readings(ctx, np.array([ctx.params.controller.sigma]))[0]
     alpha = float(k0.alpha_star[0])
     # alpha* of (23d) is identically 0 when r = sqrt(N1/N2) > 0 (claim rate-23d): exact
     # test on N1, not on the float alpha (which rounds to ~1e-16)
     vacuous = bool(k0.N1[0] > 0)
     value, k = worst(s.ratio_55[:, 0], outside)
-    ok = value <= 1.0
+    ok = value is not None and value <= 1.0
     left = int((~s.completed).sum())
     check, moved = suite_half_step(mc, lambda m: m.ratio_55[:, :1], outside)
-    if not mc.accurate or moved:
+    why = why_inconclusive(ctx, mc, moved)
+    if why:
         status = Status.INCONCLUSIVE
     elif not outside.any():
         status = Status.INCONCLUSIVE
@@ -124,8 +125,8 @@ def rate_55(ctx):
                f"(55) holds {seen} with alpha* = {alpha:.3g}/s" if ok else
                f"worst ||e_bar|| / bound = {value:.3g} with alpha* = {alpha:.3g} on "
                f"{int(outside.sum())} completed starts outside B_r{past}")
-    if not mc.accurate or moved:
-        finding = f"{accuracy_line(ctx, mc) if not mc.accurate else moved}: {finding}"
+    if why:
+        finding = f"{why}: {finding}"
     evidence = {"worst_trajectory": k, "x0": [float(v) for v in s.x0[k]] if k >= 0 else None,
                 "alpha_star_note": "N2/omega2 - N1/(omega2 r^2) = 0 at r^2 = N1/N2; (52) also "
                                    "divides N1 by omega2 ||y||^2 where V <= omega2 ||y||^2 "

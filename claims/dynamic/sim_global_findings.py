@@ -11,7 +11,7 @@ from claims import Inapplicable, Status, Verdict, claim
 from claims._audit import design, resting_on, suite_choices
 from claims._format import choice, num, point
 from claims.dynamic._sim_common import (applies_note, fig5, fig5_plain, montecarlo,
-                                        montecarlo_or_none, worst)
+                                        montecarlo_or_none, tail_over_radius, worst)
 
 
 def demand(ctx) -> dict:
@@ -182,8 +182,8 @@ def _family_words(family: dict, spread: float) -> str:
     stay = [d for d, v in family.items() if "tail_max_abs_e1" in v]
     exits = [float(d) for d, v in family.items() if "exit" in v]
     alike = "equal tails" if spread == 0 else f"tails within {num(100 * spread, 2)}% of each other"
-    head = (f"{alike} where the run stays in the domain" if len(stay) > 1 else f"only e1(0) = {stay[0]} m stays in the domain" if stay else
-            "none stays in the domain")
+    head = (f"{alike} where the run stays in the domain" if len(stay) > 1 else
+            f"only e1(0) = {stay[0]} m stays in the domain" if stay else "none stays in the domain")
     return head + (f", domain exits from {choice(exits, unit='m')}" if exits and len(stay) > 1 else "")
 
 
@@ -195,17 +195,16 @@ def tightness(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
     done = s.completed
-    outside = (s.ebar0 > s.radius[:, 0]) & done
+    outside = s.starts_outside_ball & done
     r = s.radius[:, 0]
     ratios = {"(47) |e1| / bound": worst(s.ratio_47[:, 0], done)[0],
               "(49) int e1^2 / bound": worst(s.ratio_49[:, 0], done)[0],
               "(46) V / bound (= 1 at t = 0)": worst(s.ratio_46[:, 0], done)[0],
-              # no completed start outside B_r: nothing measured (None), never a ratio of 0
-              "(55) ||e_bar|| / bound outside B_r": worst(s.ratio_55[:, 0], outside)[0] if outside.any() else None}
-    if r[0] > 0:
-        ratios["(51) tail ||e_bar|| / r"] = worst(s.tail_ebar / r, done)[0]
-    else:   # no disturbance: B_r is the origin; the tail is judged against the integrator accuracy
-        ratios["(51) tail ||e_bar|| / integrator tolerance (r = 0)"] = worst(s.tail_ebar / STATE_TOL, done)[0]
+              # None where no completed start lies outside B_r: nothing measured
+              "(55) ||e_bar|| / bound outside B_r": worst(s.ratio_55[:, 0], outside)[0]}
+    # no disturbance: B_r is the origin, and the tail is judged against the integrator accuracy
+    ratios["(51) tail ||e_bar|| / r" if r[0] > 0 else "(51) tail ||e_bar|| / integrator tolerance (r = 0)"] = \
+        worst(tail_over_radius(s)[:, 0], done)[0]
     tr, rd = fig5(ctx)
     k = rd[0]
     sdl = k.sigma * k.delta * k.lam_min
