@@ -117,7 +117,7 @@ def rate_55(ctx):
         status = Status.CONDITIONAL if (vacuous or left) else Status.HOLDS
     beyond, past = past_pitch(s, outside, ctx.params.domain.pitch_max)
     seen = (f"on the {int(outside.sum())} completed trajectories starting outside B_r (worst "
-            f"||e_bar|| / bound = {value:.3g}){past}")
+            f"||e_bar|| / bound = {value:.3g}){past}") if outside.any() else ""   # value None: none
     finding = (f"no completed Monte-Carlo trajectory starts outside B_r (r = {float(k0.r[0]):.3g} m): "
                "nothing to check" if not outside.any() else
                f"vacuous: (55) holds {seen}, but alpha* = 0: with r = sqrt(N1/N2), (23d) is "

@@ -17,7 +17,7 @@ from claims.dynamic._sim_common import (PRINTED_N2, RECHECK, MonteCarlo, decidin
                                         suite_half_step, sweep, tail_over_radius)
 from claims.model.eq62_lyapunov import P_PRINTED, _matrix
 from claims.dynamic.sim_bounds import REL_TOL_41, judge
-from claims.dynamic.sim_global import attenuation, judge_attenuation
+from claims.dynamic.sim_global import attenuation, judge_attenuation, rate_55
 from claims.dynamic.sim_global_findings import tightness
 
 P = paper()
@@ -119,6 +119,9 @@ def test_tightness_names_no_ratio_where_no_start_lies_outside_B_r():
     v = tightness(ctx)
     assert v.recomputed["(55) ||e_bar|| / bound outside B_r"] is None
     assert "(55) ||e_bar|| / bound outside B_r n/a (no completed start outside B_r)" in v.finding
+    r55 = rate_55(ctx)   # and (55) itself says nothing was checked
+    assert (r55.status, r55.recomputed["worst_ratio"]) == (Status.INCONCLUSIVE, None)
+    assert r55.finding.startswith("no completed Monte-Carlo trajectory starts outside B_r")
 
 
 def test_the_attractor_and_55_measures_are_re_checked_at_half_the_step(paper_summary):
