@@ -70,6 +70,7 @@ from analysis.simulation.reference import (  # noqa: F401
 from analysis.simulation.trajectories import MONITORS, REASONS, Exit, Trajectories  # noqa: F401
 
 N_LY = K.N_LY  # rows of one Lyapunov reading (measures.lyapunov_rows)
+LANES = K.LANES  # trajectories per kernel chunk, integrated until every one of them has stopped
 
 # ||e_bar_simulated - e_bar_exact|| <= STATE_TOL at the default step: the kernel's
 # max |dx| against DOP853 (rtol = atol = 1e-12) is < 1e-6 per state

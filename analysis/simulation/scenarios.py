@@ -123,8 +123,30 @@ def montecarlo_steps(params: Params, size: int = 10_000, chunk: int = 1_000,
 
 
 def run_and_summarise(b: S.Batch, readings) -> C.Summary:
-    """Attach the (47) envelopes, simulate, summarise."""
-    return C.summarise(S.simulate(with_envelopes(b, readings)), readings)
+    """Attach the (47) envelopes, simulate (`simulate_packed`), summarise."""
+    return C.summarise(simulate_packed(with_envelopes(b, readings)), readings)
+
+
+def simulate_packed(b: S.Batch, probe: float = EARLY_EXIT) -> S.Trajectories:
+    """S.simulate(b), the same numbers, with the starts that leave the domain within the first
+    `probe` seconds given kernel chunks of their own (ordered by exit time), the others first.
+
+    The kernel integrates S.LANES trajectories per chunk until every one has stopped, and
+    each trajectory's numbers do not depend on its place in the batch (its noise key comes
+    from its start); in the wide box most starts leave within a second or two, so a chunk
+    of randomly drawn starts almost always holds one that runs the whole horizon. A probe
+    run of `probe` seconds (no monitors, about probe / t_final of the cost) finds them;
+    the runs are put back in b's order."""
+    if b.size <= S.LANES or b.t_final <= probe:
+        return S.simulate(b)
+    steps = int(round(probe / b.dt))
+    head = S.simulate(b.take(np.arange(b.size), t_final=steps * b.dt, save_every=steps,
+                             envelopes=np.zeros((b.size, 0, 4)),
+                             lyapunov=np.zeros((b.size, 0, S.N_LY)), monitor_every=None))
+    if head.completed.all():
+        return S.simulate(b)
+    order = np.lexsort((np.where(head.completed, 0.0, head.t_exit), ~head.completed))
+    return S.simulate(b.take(order)).take(np.argsort(order), b)
 
 
 def roa_map(params: Params, sigma: float, depth_errors, pitches, t_final: float = 30.0):

@@ -13,6 +13,7 @@ stops being finite (reasons in REASONS).
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -24,6 +25,10 @@ import numpy as np
 REASONS = ("completed", "pitch_singular", "control_bound", "nonfinite")
 MONITORS = ("sup_theta", "max_abs_e1", "tail_max_abs_e1", "tail_max_ebar", "max_abs_u",
             "max_abs_x2", "switch_time", "max_abs_u_applied", "rms_u", "max_abs_rate")
+
+
+_ROWS = ("x", "u", "theta", "valid", "reason", "t_exit", "x_exit", "integrals", "monitors",
+         "envelope_ratio", "u_applied", "lyapunov_monitors")   # the per-trajectory fields
 
 
 @dataclass(frozen=True)
@@ -66,6 +71,12 @@ class Trajectories:
     @property
     def completed(self) -> np.ndarray:
         return self.reason == 0
+
+    def take(self, index, batch) -> "Trajectories":
+        """The trajectories at `index` (ints), as the runs of `batch` (whose rows they are)."""
+        index = np.asarray(index, dtype=int)
+        rows = {f: getattr(self, f)[index] for f in _ROWS}
+        return dataclasses.replace(self, batch=batch, **rows)
 
     def exit(self, i: int) -> Exit:
         return Exit(REASONS[int(self.reason[i])], float(self.t_exit[i]),

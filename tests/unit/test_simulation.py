@@ -272,3 +272,21 @@ def test_monte_carlo_starts_lie_in_the_pitch_domain():
     assert all(box[1] == (-0.2, 0.2) for _, box, *_ in SC.mc_parts(narrow))
     x0 = np.concatenate([b.x0 for _, b in SC.montecarlo_batches(narrow, size=50, chunk=25)])
     assert len(x0) == 50 and np.abs(x0[:, 1]).max() <= 0.2 and np.abs(x0[:, 1]).max() > 0.15
+
+
+def test_packing_the_early_exits_changes_no_number():
+    # scenarios.simulate_packed reorders the kernel's chunks only: every output of every
+    # trajectory equals S.simulate's, bit for bit, in the batch's order; the wide box's
+    # starts (most leave the domain within a second) with envelopes, Lyapunov rows and
+    # measurement noise (its key comes from the start, not the row)
+    rng = np.random.default_rng(7)
+    x0 = SC.initial_states(rng, 3 * S.LANES + 5, SC.WIDE_BOX, P)
+    b = SC.with_envelopes(S.batch(P, x0=x0, t_final=6.0, dt=0.002, save_every=500,
+                                  monitor_every=50, noise_std=[1e-3, 1e-4, 1e-4]),
+                          [C.constants(P, np.full(len(x0), 0.1), P.disturbance.bound)])
+    plain, packed = S.simulate(b), SC.simulate_packed(b, probe=1.0)
+    assert S.LANES <= (~plain.completed).sum() < b.size   # a chunk of exits, and runs that complete
+    assert packed.batch is b
+    for f in ("x", "u", "theta", "valid", "reason", "t_exit", "x_exit", "integrals", "monitors",
+              "envelope_ratio", "u_applied", "lyapunov_monitors"):
+        assert np.array_equal(getattr(plain, f), getattr(packed, f), equal_nan=True), f
