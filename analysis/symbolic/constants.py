@@ -24,8 +24,8 @@ PRINTED_M11 = sp.Rational(7, 4)  # target of the "reproduce_m11" delta rule: (22
 class VehicleConstants:
     """Constants of (16), (22a)-(22d), (23d)-(23e), (43)-(44) for one parameter set.
 
-    P : sympy Matrix, shape (r, r), the P_pd used
-    phi_xi : sympy Matrix, shape (r, p), Eq. (22d) as a function of the state
+    P : sympy ImmutableMatrix, shape (r, r), the P_pd used
+    phi_xi : sympy ImmutableMatrix, shape (r, p), Eq. (22d) as a function of the state
     phi_xi_sup : sup over |x2| <= pitch_max of ||Phi_xi||_2 (exact sympy number)
     delta_rule : how delta was chosen ("given" or the rule name)
     """
@@ -89,12 +89,23 @@ def resolve_delta(rule, phi_sup, p_norm) -> tuple[sp.Expr, str]:
 
 
 def vehicle_constants(params: Params, P: sp.Matrix | None = None) -> VehicleConstants:
-    """All constants of Theorem 4 for the vehicle; P defaults to the exact solution of (16)."""
+    """All constants of Theorem 4 for the vehicle; P defaults to the exact solution of (16),
+    and those constants are remembered per parameters (a frozen value of frozen parameters,
+    its matrices immutable: a run's claims, the audit's summary, a sweep point and the
+    design's judge ask for the same parameters' constants, each in a context of its own)."""
+    if P is None:
+        return _exact_p_constants(params)
+    return _constants(params, P)
+
+
+@functools.lru_cache(maxsize=16)
+def _exact_p_constants(params: Params) -> VehicleConstants:
+    return _constants(params, lyapunov_exact(companion([exact(n) for n in params.controller.gains])))
+
+
+def _constants(params: Params, P: sp.Matrix) -> VehicleConstants:
     system = vehicle(params)
     sigma = exact(params.controller.sigma)
-    gains = [exact(n) for n in params.controller.gains]
-    if P is None:
-        P = lyapunov_exact(companion(gains))
     eig = eigen_bounds(P)
     lam_min, lam_max = eig.mid(0), eig.mid(len(eig.intervals) - 1)
     phi = phi_xi(system, sigma)
@@ -110,7 +121,7 @@ def vehicle_constants(params: Params, P: sp.Matrix | None = None) -> VehicleCons
     r = bounds.radius(n1, n2) if positive else sp.Integer(0)
     alpha = bounds.alpha_star(n1, n2, w2, r) if (positive and r > 0) else n2 / w2
     return VehicleConstants(
-        P=P, phi_xi=phi, phi_xi_sup=phi_sup, lam_min=lam_min, lam_max=lam_max,
+        P=sp.ImmutableMatrix(P), phi_xi=sp.ImmutableMatrix(phi), phi_xi_sup=phi_sup, lam_min=lam_min, lam_max=lam_max,
         p_norm=p_norm_f, delta=float(delta), delta_rule=rule, mu=params.proof.mu,
         m11=float(m11), N1=float(n1), N2=float(n2), r=float(r),
         omega1=float(w1), omega2=float(w2), alpha_star=float(alpha))
