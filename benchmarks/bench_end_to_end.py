@@ -21,7 +21,9 @@ Rows (each a command run as a user runs it, in a subprocess, wall and CPU second
   pytest (--pytest)        the README's test command: in one process (-n 0) vs on every
                            core (pytest-xdist, the default)
   first compile (--compile) numba with an empty cache (NUMBA_CACHE_DIR in a temporary
-                           folder): every specialisation vs the plain one only
+                           folder): every specialisation and the baselines' loop one at a
+                           time (core.warmup) vs `reproduce warmup` (side by side,
+                           reproduce.compile); that vs the plain specialisation only
 
 CPU seconds are the children's user + system time: on shared cores the wall-time
 ratio moves with other users' load, the CPU ratio much less. The load average is printed
@@ -184,10 +186,14 @@ def main(argv) -> None:
             serial = timed([*test, "-n", "0"], test_env)
             row("pytest", serial, timed(test, test_env), "one process (-n 0)", "on every core")
         if "--compile" in argv:
+            serial = timed(python("from analysis.simulation.core import warmup; warmup()\n"
+                                  "from analysis.practice.baseline_sim import warmup; warmup()"),
+                           {**env, "NUMBA_CACHE_DIR": str(tmp / "nb0")})
             every = timed(reproduce("warmup"), {**env, "NUMBA_CACHE_DIR": str(tmp / "nb1")})
             plain = timed(python("from analysis.simulation.core import warmup; warmup(every=False)"),
                           {**env, "NUMBA_CACHE_DIR": str(tmp / "nb2")})
-            row("first compile", every, plain, "every specialisation", "plain only")
+            row("first compile, every", serial, every, "one at a time", "reproduce warmup")
+            row("first compile", every, plain, "reproduce warmup", "plain only")
 
 
 if __name__ == "__main__":

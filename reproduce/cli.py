@@ -277,7 +277,7 @@ def _announce(message: str) -> None:
 def _warm(every: bool = False) -> bool:
     """Compile (or load) the simulation kernel up front, saying so on stderr when due: its
     plain specialisation (the others compile on first use, announced), or every one."""
-    from analysis.simulation.core import warmup
+    from reproduce.compile import warmup
     return warmup(notify=_announce, every=every)
 
 

@@ -243,7 +243,7 @@ def pytest_sessionstart(session):
     so no test's time hides a one-off numba compilation (under pytest-xdist the
     controller compiles before it starts the workers, which then load it)."""
     from analysis.practice.baseline_sim import warmup as warm_baselines
-    from analysis.simulation.core import warmup
+    from reproduce.compile import warmup   # the specialisations side by side when due
     reporter = session.config.pluginmanager.get_plugin("terminalreporter")
     warmup(notify=(lambda m: reporter.write_line(m)) if reporter else None)
     warm_baselines()   # the linear baselines' loop too (a few seconds when due)

@@ -461,26 +461,66 @@ def kernel_cached(kinds=None) -> bool:
     return cached is not None and wanted <= cached
 
 
+WARMUP_KINDS = ((False, False), (False, True), (True, False))   # plain first: every=False
+
+
+def due_kinds(every: bool = True) -> list[tuple[bool, bool]]:
+    """The specialisations `warmup(every=every)` would compile: those not in numba's cache
+    (every one asked for when the cache cannot tell)."""
+    cached = _cached_kinds() or set()
+    return [k for k in WARMUP_KINDS[:3 if every else 1] if k not in cached]
+
+
+def compile_kind(kind: tuple[bool, bool]) -> None:
+    """Compile one specialisation (or load it from numba's cache): a 0.02 s run of its kind."""
+    from analysis.params import paper
+    extra = {}
+    if kind[0]:
+        extra = {"lookup": LookupTable(np.array([-1.0, 1.0]), np.array([-1.0, 1.0]), np.zeros((2, 2))),
+                 "switch_radius": 0.0}
+    if kind[1]:
+        extra["actuator_limit"] = 1.0
+    with warnings.catch_warnings():   # the caller announces a compilation
+        warnings.simplefilter("ignore", KernelCompiling)
+        simulate(batch(paper(), t_final=0.02, **extra))
+
+
+def serialised_cache_saves(lock_path: str) -> bool:
+    """Make this process's numba cache writes take a file lock at lock_path, so processes
+    compiling specialisations of the same function side by side take turns at its cache
+    index (one file per function, which each save reads, extends and rewrites: two saves
+    at once could lose an entry or give two the same data file). False, changing nothing,
+    when numba's cache file class is not the one this knows (then compile one at a time)."""
+    try:
+        import fcntl
+
+        from numba.core.caching import IndexDataCacheFile
+        save = IndexDataCacheFile.save
+    except (ImportError, AttributeError):
+        return False
+
+    def locked(self, key, data):
+        with open(lock_path, "a") as f:
+            fcntl.flock(f, fcntl.LOCK_EX)
+            save(self, key, data)
+    IndexDataCacheFile.save = locked
+    return True
+
+
 def warmup(notify=None, every: bool = True) -> bool:
     """Compile the kernel's specialisations, or load them from numba's cache (about a
     second): every one the suite runs, or with every=False only the plain Monte Carlo's
     (the others compile on first use, announced by `simulate`). notify(message) is called
     first when a compilation is due (tens of seconds per specialisation, once per install
-    and source change), so a caller can say so instead of a claim stalling silently.
-    Returns whether a compilation was due."""
-    from analysis.params import paper
-    p = paper()
-    table = LookupTable(np.array([-1.0, 1.0]), np.array([-1.0, 1.0]), np.zeros((2, 2)))
-    extras = ({}, {"actuator_limit": 1.0}, {"lookup": table, "switch_radius": 0.0})
-    kinds = [(False, False), (False, True), (True, False)][:3 if every else 1]
-    due = not kernel_cached(kinds)
+    and source change), so a caller can say so instead of a claim stalling silently
+    (`reproduce.compile` compiles them side by side first). Returns whether a compilation
+    was due."""
+    due = due_kinds(every)
     if due and notify is not None:
-        names = ", ".join(KINDS[k] for k in kinds if k not in (_cached_kinds() or set()))
-        notify(f"compiling the simulation kernel ({names}; once, numba caches it) ...")
-    with warnings.catch_warnings():   # announced above, through notify
-        warnings.simplefilter("ignore", KernelCompiling)
-        for extra in extras[:len(kinds)]:
-            simulate(batch(p, t_final=0.02, **extra))
+        notify(f"compiling the simulation kernel ({', '.join(KINDS[k] for k in due)}; once, "
+               "numba caches it) ...")
+    for kind in WARMUP_KINDS[:3 if every else 1]:
+        compile_kind(kind)
     K.gaussian3(np.uint64(0), 0)
     K.start_keys(np.uint64(0), np.zeros((1, 3), np.uint64))
-    return due
+    return bool(due)
