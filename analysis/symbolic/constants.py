@@ -29,8 +29,8 @@ class VehicleConstants:
     phi_xi_sup : sup over |x2| <= pitch_max of ||Phi_xi||_2 (exact sympy number)
     delta_rule : how delta was chosen ("given" or the rule name)
     """
-    P: sp.Matrix
-    phi_xi: sp.Matrix
+    P: sp.ImmutableMatrix
+    phi_xi: sp.ImmutableMatrix
     phi_xi_sup: sp.Expr
     lam_min: float
     lam_max: float
@@ -121,7 +121,7 @@ def _constants(params: Params, P: sp.Matrix) -> VehicleConstants:
     r = bounds.radius(n1, n2) if positive else sp.Integer(0)
     alpha = bounds.alpha_star(n1, n2, w2, r) if (positive and r > 0) else n2 / w2
     return VehicleConstants(
-        P=sp.ImmutableMatrix(P), phi_xi=sp.ImmutableMatrix(phi), phi_xi_sup=phi_sup, lam_min=lam_min, lam_max=lam_max,
-        p_norm=p_norm_f, delta=float(delta), delta_rule=rule, mu=params.proof.mu,
-        m11=float(m11), N1=float(n1), N2=float(n2), r=float(r),
+        P=sp.ImmutableMatrix(P), phi_xi=sp.ImmutableMatrix(phi), phi_xi_sup=phi_sup,
+        lam_min=lam_min, lam_max=lam_max, p_norm=p_norm_f, delta=float(delta), delta_rule=rule,
+        mu=params.proof.mu, m11=float(m11), N1=float(n1), N2=float(n2), r=float(r),
         omega1=float(w1), omega2=float(w2), alpha_star=float(alpha))
