@@ -464,11 +464,15 @@ def kernel_cached(kinds=None) -> bool:
 WARMUP_KINDS = ((False, False), (False, True), (True, False))   # plain first: every=False
 
 
+def _asked(every: bool) -> tuple[tuple[bool, bool], ...]:
+    return WARMUP_KINDS if every else WARMUP_KINDS[:1]
+
+
 def due_kinds(every: bool = True) -> list[tuple[bool, bool]]:
     """The specialisations `warmup(every=every)` would compile: those not in numba's cache
     (every one asked for when the cache cannot tell)."""
     cached = _cached_kinds() or set()
-    return [k for k in WARMUP_KINDS[:3 if every else 1] if k not in cached]
+    return [k for k in _asked(every) if k not in cached]
 
 
 def compile_kind(kind: tuple[bool, bool]) -> None:
@@ -519,7 +523,7 @@ def warmup(notify=None, every: bool = True) -> bool:
     if due and notify is not None:
         notify(f"compiling the simulation kernel ({', '.join(KINDS[k] for k in due)}; once, "
                "numba caches it) ...")
-    for kind in WARMUP_KINDS[:3 if every else 1]:
+    for kind in _asked(every):
         compile_kind(kind)
     K.gaussian3(np.uint64(0), 0)
     K.start_keys(np.uint64(0), np.zeros((1, 3), np.uint64))
