@@ -19,7 +19,8 @@ _CHILD = ("import sys; from analysis.simulation import core as S; "
           "S.serialised_cache_saves(sys.argv[1]) and S.compile_kind(S.WARMUP_KINDS[int(sys.argv[2])])")
 
 
-def _cores() -> int:
+def usable_cores() -> int:
+    """The cores this process may run on (its affinity where the system says)."""
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
 
 
@@ -29,7 +30,7 @@ def warmup(notify=None, every: bool = True) -> bool:
     was due."""
     from analysis.simulation import core as S
     due = S.due_kinds(every)
-    if len(due) < 2 or _cores() < 2:
+    if len(due) < 2 or usable_cores() < 2:
         return S.warmup(notify=notify, every=every)
     if notify is not None:
         notify(f"compiling the simulation kernel ({', '.join(S.KINDS[k] for k in due)}, side "

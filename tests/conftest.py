@@ -234,8 +234,8 @@ def pytest_xdist_auto_num_workers(config):
     less than the workers' start-up. `-n 2` asks for workers anyway, `-n 0` for none."""
     if all(Path(arg.split("::")[0]).is_file() for arg in config.args):
         return 0
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    return max(1, min(cores or 1, 4))
+    from reproduce.compile import usable_cores
+    return max(1, min(usable_cores(), 4))
 
 
 def pytest_sessionstart(session):

@@ -140,13 +140,19 @@ def simulate_packed(b: S.Batch, probe: float = EARLY_EXIT) -> S.Trajectories:
     if b.size <= S.LANES or b.t_final <= probe:
         return S.simulate(b)
     steps = int(round(probe / b.dt))
-    head = S.simulate(b.take(np.arange(b.size), t_final=steps * b.dt, save_every=steps,
-                             envelopes=np.zeros((b.size, 0, 4)),
-                             lyapunov=np.zeros((b.size, 0, S.N_LY)), monitor_every=None))
+    head = _unmonitored(b, np.arange(b.size), steps * b.dt, save_every=steps)
     if head.completed.all():
         return S.simulate(b)
     order = np.lexsort((np.where(head.completed, 0.0, head.t_exit), ~head.completed))
     return S.simulate(b.take(order)).take(np.argsort(order), b)
+
+
+def _unmonitored(b: S.Batch, idx, t_end: float, **step) -> S.Trajectories:
+    """The starts `idx` of b simulated to t_end without its (47) envelopes and (41), (46),
+    (55) monitors (step: the step and sampling changed, as Batch.take takes them)."""
+    none = dict(envelopes=np.zeros((len(idx), 0, 4)), lyapunov=np.zeros((len(idx), 0, S.N_LY)),
+                monitor_every=None)
+    return S.simulate(b.take(idx, t_final=t_end, **step, **none))
 
 
 def roa_map(params: Params, sigma: float, depth_errors, pitches, t_final: float = 30.0):
@@ -173,23 +179,18 @@ def accuracy(b: S.Batch, t_final: float = 20.0) -> tuple[float | None, int]:
     and the claims judge completed runs only. Returns (estimate, runs used); the estimate
     is None when no start of b stays in the domain in both runs (nothing to estimate on)."""
     every = int(round(MC_SAVE_DT / b.dt))
-
-    def run(idx, t_end, **step):
-        none = dict(envelopes=np.zeros((len(idx), 0, 4)), lyapunov=np.zeros((len(idx), 0, S.N_LY)),
-                    monitor_every=None)
-        return S.simulate(b.take(idx, t_final=t_end, **step, **none))
     # the starts that leave the domain within the first EARLY_EXIT s, dropped first: the same
     # steps as the coarse run's beginning, so exactly the coarse run's early exits (most of
     # the wide box's), and the full-length runs fill fewer kernel chunks
     head = min(EARLY_EXIT, t_final)
-    early = run(np.arange(b.size), head, save_every=int(round(head / b.dt)))
+    early = _unmonitored(b, np.arange(b.size), head, save_every=int(round(head / b.dt)))
     stay = np.nonzero(early.completed)[0]
     if not len(stay):
         return None, 0
-    coarse = run(stay, t_final, save_every=every)
+    coarse = _unmonitored(b, stay, t_final, save_every=every)
     if not coarse.completed.any():
         return None, 0
-    fine = run(stay[coarse.completed], t_final, dt=b.dt / 2, save_every=2 * every)
+    fine = _unmonitored(b, stay[coarse.completed], t_final, dt=b.dt / 2, save_every=2 * every)
     keep = fine.completed
     if not keep.any():
         return None, 0

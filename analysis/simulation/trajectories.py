@@ -27,10 +27,6 @@ MONITORS = ("sup_theta", "max_abs_e1", "tail_max_abs_e1", "tail_max_ebar", "max_
             "max_abs_x2", "switch_time", "max_abs_u_applied", "rms_u", "max_abs_rate")
 
 
-_ROWS = ("x", "u", "theta", "valid", "reason", "t_exit", "x_exit", "integrals", "monitors",
-         "envelope_ratio", "u_applied", "lyapunov_monitors")   # the per-trajectory fields
-
-
 @dataclass(frozen=True)
 class Exit:
     """How one trajectory ended: reason in REASONS, at time t with (finite) state x."""
@@ -75,7 +71,8 @@ class Trajectories:
     def take(self, index, batch) -> "Trajectories":
         """The trajectories at `index` (ints), as the runs of `batch` (whose rows they are)."""
         index = np.asarray(index, dtype=int)
-        rows = {f: getattr(self, f)[index] for f in _ROWS}
+        rows = {f.name: getattr(self, f.name)[index] for f in dataclasses.fields(self)
+                if f.name not in ("batch", "times")}   # every other field has a row per trajectory
         return dataclasses.replace(self, batch=batch, **rows)
 
     def exit(self, i: int) -> Exit:
