@@ -385,4 +385,5 @@ NEVER_PRINTED = {
     "Python None/NaN/inf": r"\bNone\b|\bnan\b|\bNaN\b|(?<![\w∞])inf\b",
     "a Python list of strings": r"\['[^']*'",
     "an empty Python list for nothing": r": \[\](?!\w)",
+    "evidence spelled out as key = value": r"\(name = |\bfailing_hypotheses\b",
 }

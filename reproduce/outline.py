@@ -151,7 +151,10 @@ def reason(record) -> str:
     ev = record.evidence
     for key in REASON_KEYS.get(status, ()):
         if ev.get(key):
-            text = _words(ev[key])
+            value = ev[key]
+            if key == "not_applicable" and isinstance(value, dict):
+                value = value.get("reason", "")   # the failing hypotheses and margins are evidence
+            text = _words(value)
             if key in ("domain", "valid_domain"):
                 return f"holds only on {text}"
             return text

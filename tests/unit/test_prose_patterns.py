@@ -80,6 +80,8 @@ def test_code_flags_and_starred_names_are_not_rewritten(text, expected):
     ("a hyphen after an equation number turned into a minus", "the (60)−physics plant fails"),
     ("an empty Python list for nothing", "  - disagree at σ: []"),
     ("a unit after a missing value", "level starts ∅, Ts* n/a s, k > 3.9"),
+    ("evidence spelled out as key = value", "reason = Theorem 4 does not apply: (14) fails, "
+     "failing_hypotheses in [(name = hurwitz, hypothesis = (14) A_pvc Hurwitz, margin = −0.26"),
 ])
 def test_the_pattern_catches_the_glitch_it_was_added_for(name, glitch):
     assert re.search(PATTERNS[name], glitch)
@@ -108,3 +110,16 @@ def test_an_evidence_key_reads_as_a_phrase_with_its_unit_and_a_set_as_a_set(key,
     from reproduce import evidence as E
     ((label, node),) = E.tree({key: value}).items
     assert (label, node.text) == expected
+
+
+def test_a_claim_not_applicable_gives_its_reason_once_not_its_evidence():
+    """The verdict line of a record whose claim is undefined for the parameters (N2 of (22a)
+    with gains that are not Hurwitz) is its finding, "not applicable: <reason>", not the
+    reason again with the failing hypotheses' evidence spelled out as key = value."""
+    from analysis.params import load
+    from claims import get
+    from reproduce import outline
+    record = run(get("n2-22a"), Context(load(str(FIXTURES / "not_hurwitz.toml"))), contain=True)
+    assert record.evidence["not_applicable"]["failing_hypotheses"]   # the evidence keeps them
+    assert outline.verdict_line(record) == record.finding
+    assert record.finding.startswith("not applicable: Theorem 4 does not apply")
