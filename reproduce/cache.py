@@ -12,7 +12,9 @@ An entry is keyed by what its result depends on:
 - the parameters: all of them (`Params.to_dict()`) and whether they are the paper's.
   A claim reads its parameters through `ctx.params` anywhere in its call tree, so
   per-key tracking would be a guess; a changed parameter recomputes every entry.
-- the numerical libraries' versions (and Python's).
+- the numerical libraries' versions (and Python's), and the CPU with the variables that
+  steer the BLAS and SIMD dispatch (`reproduce.provenance.cpu_identity`), so a cache in a
+  home folder shared by two machines never hands one CPU's last bits to the other.
 
 Each entry file holds {"key", "value", "sha256"}, the hash taken over the compact JSON of
 key and value (the value in its own key order, which a record's report follows); `Store.get` opens the file without following links and without
@@ -46,7 +48,7 @@ LIBRARIES = ("numpy", "scipy", "sympy", "cvxpy", "clarabel", "matplotlib", "numb
              "scikit-fuzzy", "pyarrow")
 DATA_SUFFIXES = (".toml", ".json", ".csv")
 MAX_ENTRY = 64 * 2**20   # bytes: far above any record or figure (~1 MB), below a memory risk
-SCHEMA = 2   # bump when the entry layout or a key's ingredients change
+SCHEMA = 3   # bump when the entry layout or a key's ingredients change
 
 
 def default_dir() -> Path:
@@ -322,8 +324,10 @@ def code_digest(modules, digest_of: Callable[[str], str] | None = None) -> dict[
 
 @functools.lru_cache(maxsize=1)
 def versions() -> dict[str, str]:
-    from reproduce.provenance import versions as installed
-    return installed(LIBRARIES)
+    """The libraries' versions and the CPU (`provenance.cpu_identity`): part of every key
+    (results, sweep points, the up-to-date check)."""
+    from reproduce.provenance import cpu_identity, versions as installed
+    return {**installed(LIBRARIES), "cpu": cpu_identity()}
 
 
 def result_key(what: str, modules, params, is_default: bool,

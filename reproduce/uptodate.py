@@ -51,7 +51,7 @@ def _key(what: str, params, is_default: bool, **extra) -> str:
 
 def build_key(params, is_default: bool) -> str:
     from reproduce.provenance import provenance
-    return _key("build", params, is_default, provenance=provenance(params, {}, is_default))
+    return _key("build", params, is_default, provenance=provenance(params, {}, is_default, platform_fp=False))
 
 
 def audit_key(params, is_default: bool, simulate: bool, as_json: bool) -> str:

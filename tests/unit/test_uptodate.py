@@ -93,15 +93,26 @@ def _keys(monkeypatch):
     monkeypatch.setattr(uptodate.C, "versions", lambda: {**installed, "numpy": "0.0"})
     changed["library"] = uptodate.build_key(params, True)
     monkeypatch.undo()
+    monkeypatch.setattr(uptodate.C, "versions", lambda: {**installed, "cpu": "other"})
+    changed["platform"] = uptodate.build_key(params, True)
+    monkeypatch.undo()
     monkeypatch.setattr(uptodate, "sources_digest", lambda: "0" * 64)
     changed["source"] = uptodate.build_key(params, True)
     monkeypatch.undo()
     return base, changed, uptodate.build_key(params, True)
 
 
-def test_the_key_changes_with_sources_parameters_libraries_and_commit(monkeypatch):
+def test_the_key_changes_with_sources_parameters_libraries_platform_and_commit(monkeypatch):
     base, changed, again = _keys(monkeypatch)
     assert again == base and all(v != base for v in changed.values()), changed
+
+
+def test_the_keys_read_the_cpu_and_the_variables_that_steer_its_dispatch(monkeypatch):
+    from reproduce.provenance import cpu_identity
+    assert C.versions()["cpu"] == cpu_identity()
+    base = cpu_identity()
+    monkeypatch.setenv("OPENBLAS_CORETYPE", "Prescott")
+    assert cpu_identity() != base
 
 
 def test_the_sources_digest_covers_every_file_of_the_packages(tmp_path, monkeypatch):
