@@ -127,8 +127,9 @@ region(paper(), 20.0, old=sys.argv[1] == "old")
 
 def main(argv) -> None:
     env = {"PYTHONPATH": str(ROOT), "PYTHONWARNINGS": "ignore"}
+    from reproduce.provenance import floating_point_platform, platform_text
     print(f"machine: nproc {os.cpu_count()}, {cpu_model()}, Python {platform.python_version()}, "
-          f"load {load()}")
+          f"load {load()}\nfloating-point platform: {platform_text(floating_point_platform())}")
     subprocess.run(reproduce("warmup"), env={**os.environ, **env}, cwd=ROOT, capture_output=True)
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
