@@ -98,6 +98,14 @@ def exact(value, sig: int = 4) -> str:
     return f"≈ {num(approx, sig)} (exact in claims.json)"
 
 
+def count(n: int, noun: str, plural: str | None = None) -> str:
+    """n and the noun agreeing with it: "1 completed trajectory", "0 runs", "3 cells"
+    (plural: the noun + s, a consonant's y as ies, unless given)."""
+    if plural is None:
+        plural = noun[:-1] + "ies" if noun.endswith("y") and noun[-2:-1] not in "aeiou" else noun + "s"
+    return f"{n} {noun if n == 1 else plural}"
+
+
 def missing(x, sig: int = 4, unit: str = "") -> str:
     return num(x, sig, unit=unit)
 
@@ -386,4 +394,6 @@ NEVER_PRINTED = {
     "a Python list of strings": r"\['[^']*'",
     "an empty Python list for nothing": r": \[\](?!\w)",
     "evidence spelled out as key = value": r"\(name = |\bfailing_hypotheses\b",
+    "a count of one with a plural noun": r"(?<![\d.,/−-])\b1 (?:completed |tracked |Monte-Carlo |LQR )?"
+                                         r"(?:trajectories|starts|runs|cells|points|designs|plants|weightings)\b",
 }

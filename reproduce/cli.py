@@ -246,16 +246,18 @@ def _sweep(args) -> None:
     from reproduce.sweep import sweep
     r = sweep(args.spec, args.out, scheduler=args.scheduler, workers=args.workers,
               force=args.force, notify=lambda m: print(f"reproduce: {m}", file=sys.stderr, flush=True))
-    print(f"wrote {r.layout.out}: {len(r.rows)} points ({r.computed} computed, "
-          f"{r.cached} cached, {r.errors} with errors), {len(r.figures)} figures")
+    from claims._format import count
+    print(f"wrote {r.layout.out}: {count(len(r.rows), 'point')} ({r.computed} computed, "
+          f"{r.cached} cached, {r.errors} with errors), {count(len(r.figures), 'figure')}")
 
 
 def _design(args) -> None:
     from reproduce.design import design
     r = design(args.spec, args.out, scheduler=args.scheduler, workers=args.workers, local=args.local)
     feasible = sum(bool(row.get("feasible")) for row in r.rows)
-    print(f"wrote {r.out}: {len(r.rows)} designs evaluated, {feasible} feasible, "
-          f"{len(r.front)} in the Pareto set ({len(r.files)} parameter files)")
+    from claims._format import count
+    print(f"wrote {r.out}: {count(len(r.rows), 'design')} evaluated, {feasible} feasible, "
+          f"{len(r.front)} in the Pareto set ({count(len(r.files), 'parameter file')})")
 
 
 def _warmup(args) -> None:

@@ -17,7 +17,7 @@ from analysis.design import default_spec, judge, linear_gain
 from analysis.design.local import simulated_saturated_starts
 from analysis.params import paper
 from claims import Inapplicable, Status, Verdict, claim
-from claims._format import interval, num, start_set
+from claims._format import count, interval, num, start_set
 
 HERE = Path(__file__).parent
 VEHICLE = ("physical", "model", "disturbance", "reference", "domain")
@@ -145,7 +145,7 @@ def default_spec_finding(ctx):
     fl = sum(r["controller"] == "LQR" and r["feasible"] for r in rows)
     paper_row = c["paper"]
     lo_k = c["settings"]["gain_ratio"][0]
-    parts = [f"the search evaluated {n21} designs of (21) and {nl} LQR weightings: {f21} and {fl} "
+    parts = [f"the search evaluated {count(n21, 'design')} of (21) and {count(nl, 'LQR weighting')}: {f21} and {fl} "
              f"met the spec (as the search reported, design.csv)"]
     ev = {"stored_search": "claims/design/default_search.json (reproduce design examples/design.toml)",
           "settings": c["settings"], "paper_design": _slim(paper_row)}

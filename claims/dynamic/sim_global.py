@@ -10,7 +10,7 @@ from analysis.simulation import core as S
 from analysis.simulation.measures import STATE_TOL
 from claims import Inapplicable, Status, Verdict, claim
 from claims._audit import design, disturbance_text, require
-from claims._format import num, start_set, union
+from claims._format import count, num, start_set, union
 from claims.dynamic._sim_common import (HALF_STEP_RULE, ROA_DEPTHS, ROA_PITCHES, SWEEP_SIGMAS,
                                         applies_note, level_starts, linear_starts,
                                         mc_evidence, montecarlo, montecarlo_or_none, outside_start,
@@ -116,7 +116,7 @@ def rate_55(ctx):
     else:   # a bound that promises no decay, or one seen only on trajectories in the domain
         status = Status.CONDITIONAL if (vacuous or left) else Status.HOLDS
     beyond, past = past_pitch(s, outside, ctx.params.domain.pitch_max)
-    seen = (f"on the {int(outside.sum())} completed trajectories starting outside B_r (worst "
+    seen = (f"on the {count(int(outside.sum()), 'completed trajectory')} starting outside B_r (worst "
             f"||e_bar|| / bound = {value:.3g}){past}") if outside.any() else ""   # value None: none
     finding = (f"no completed Monte-Carlo trajectory starts outside B_r (r = {float(k0.r[0]):.3g} m): "
                "nothing to check" if not outside.any() else
@@ -124,7 +124,7 @@ def rate_55(ctx):
                "identically 0, so (55) promises no decay at all" if ok and vacuous else
                f"(55) holds {seen} with alpha* = {alpha:.3g}/s" if ok else
                f"worst ||e_bar|| / bound = {value:.3g} with alpha* = {alpha:.3g} on "
-               f"{int(outside.sum())} completed starts outside B_r{past}")
+               f"{count(int(outside.sum()), 'completed start')} outside B_r{past}")
     if why:
         finding = f"{why}: {finding}"
     evidence = {"worst_trajectory": k, "x0": [float(v) for v in s.x0[k]] if k >= 0 else None,

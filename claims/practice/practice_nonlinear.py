@@ -144,8 +144,12 @@ def saturation_region(ctx):
 
 def _phase_words(robust: dict) -> str:
     n, k = robust["tracked_cells"], robust["still_tracked"]
-    return (f"of the saturated map's {n} tracked cell{'s' if n != 1 else ''}, {k} still "
+    return (f"of the saturated map's {fmt.count(n, 'tracked cell')}, {k} still "
             f"track{'s' if k == 1 else ''} under theta = {robust['disturbance']}")
+
+
+def _tracks(n: int) -> str:
+    return f"{n} track{'s' if n == 1 else ''}"
 
 
 def _phase_check(ctx, sat):
@@ -301,10 +305,10 @@ def uncertain_47(ctx, disturbance_gain=1.0):
     kr = tr.batch.true_plant[:, 3] / tr.batch.model[:, 3]
     return Verdict(
         status, recomputed={"worst_ratio_47": worst, "completed": int(done.sum()), "tracked": int(ok.sum())},
-        finding=(f"over {tr.batch.size} plants with a, b, k within +-{100 * spread:g}% (matched theta_u, sup "
+        finding=(f"over {fmt.count(tr.batch.size, 'plant')} with a, b, k within +-{100 * spread:g}% (matched theta_u, sup "
                  f"|theta_u| median {np.median(theta_u):.3g}, max {theta_u.max():.3g}), (47) with its uncertainty "
-                 f"term {'holds' if held else 'fails'} on the {int(done.sum())} runs in the domain (worst |e1| / bound "
-                 f"{worst:.3g}); {int(ok.sum())} track; with c also uncertain (not matched, outside the theorem) "
+                 f"term {'holds' if held else 'fails'} on the {fmt.count(int(done.sum()), 'run')} in the domain (worst |e1| / bound "
+                 f"{worst:.3g}); {_tracks(int(ok.sum()))}; with c also uncertain (not matched, outside the theorem) "
                  f"{int(unmatched.sum())} of {runs[False].batch.size} track"),
         evidence={"plants": f"each of a, b, k times U(1 - {spread:g}, 1 + {spread:g}), seed {MC_SEED}",
                   "theta_u": "(1/a_t - 1/a_m) x3 + (1/b_t - 1/b_m) sin x2 + (k_t - k_m) u, measured along each "

@@ -20,7 +20,7 @@ from matplotlib.image import AxesImage
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Polygon, Rectangle
 
-from claims._format import num
+from claims._format import count, num
 
 _SIG = 3
 _MOST = 6          # series named per panel; the rest counted
@@ -175,7 +175,7 @@ def _maps(ax, legend: dict[str, str]):
             yield _map_words(art, np.ma.filled(np.ma.asarray(art.get_array(), float), np.nan), legend)
         elif isinstance(art, PathCollection) and art.get_offsets().size:
             xy = np.asarray(art.get_offsets(), float)
-            yield f"{_named(art)}{len(xy)} points, {_extent(xy[:, 1])} over {_extent(xy[:, 0])}"
+            yield f"{_named(art)}{count(len(xy), 'point')}, {_extent(xy[:, 1])} over {_extent(xy[:, 0])}"
 
 
 def _map_words(art, values, legend: dict[str, str]) -> str:
@@ -183,7 +183,7 @@ def _map_words(art, values, legend: dict[str, str]) -> str:
     if not finite.size:
         return "a map with no finite values"
     empty = values.size - finite.size
-    cells = f"a map of {finite.size} cells" + (f" ({empty} more empty)" if empty else "")
+    cells = f"a map of {count(finite.size, 'cell')}" + (f" ({empty} more empty)" if empty else "")
     distinct = np.unique(finite)
     if distinct.size > 4:
         return f"{cells}, values {_extent(finite)}"

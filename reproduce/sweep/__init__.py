@@ -30,10 +30,11 @@ def sweep(spec_path, out=None, *, scheduler=None, workers=None, force=False,
     spec = load_spec(spec_path, force=force)
     if scheduler is None:
         from claims import get
+        from claims._format import count
         n = workers or os.cpu_count() or 1
         e = budget.for_sweep(spec.params, [get(c) for c in spec.claims], n)
-        why = None if force else budget.refuse(e, f"this sweep of {len(spec.params)} points on "
-                                               f"{n} workers", "the points or base.simulation.mc_size")
+        why = None if force else budget.refuse(e, f"this sweep of {count(len(spec.params), 'point')} on "
+                                               f"{count(n, 'worker')}", "the points or base.simulation.mc_size")
         if why:
             raise SpecError(why)
         if notify is not None and e.seconds > budget.NOTICE_SECONDS:

@@ -82,9 +82,21 @@ def test_code_flags_and_starred_names_are_not_rewritten(text, expected):
     ("a unit after a missing value", "level starts ∅, Ts* n/a s, k > 3.9"),
     ("evidence spelled out as key = value", "reason = Theorem 4 does not apply: (14) fails, "
      "failing_hypotheses in [(name = hurwitz, hypothesis = (14) A_pvc Hurwitz, margin = −0.26"),
+    ("a count of one with a plural noun", "(55) holds on the 1 completed trajectories starting outside B_r"),
 ])
 def test_the_pattern_catches_the_glitch_it_was_added_for(name, glitch):
     assert re.search(PATTERNS[name], glitch)
+
+
+@pytest.mark.parametrize("n, noun, expected", [
+    (1, "completed trajectory", "1 completed trajectory"), (0, "completed trajectory", "0 completed trajectories"),
+    (3, "run", "3 runs"), (1, "LQR weighting", "1 LQR weighting"), (2, "day", "2 days"),
+    (2, "matrix", "2 matrices"), (1, "matrix", "1 matrix")])
+def test_a_count_agrees_with_its_noun(n, noun, expected):
+    from claims._format import count
+    plural = "matrices" if noun == "matrix" else None
+    text = count(n, noun, plural)
+    assert text == expected and not re.search(PATTERNS["a count of one with a plural noun"], text)
 
 
 def test_the_terminal_prints_the_verdict_line_of_the_report(fresh_report):
