@@ -118,4 +118,4 @@ def test_the_command_line_runs_a_sweep_on_its_own_local_cluster(tmp_path, capsys
     path.write_text('claims = ["lambda-16"]\n[vary.controller]\nsigma = [0.1, 0.2]\n')
     code = main(["sweep", str(path), "--out", str(tmp_path / "out"), "--workers", "1"])
     assert (code, capsys.readouterr().out.split(":")[1].strip()) == (
-        0, "2 points (2 computed, 0 cached, 0 with errors), 1 figures")
+        0, "2 points (2 computed, 0 cached, 0 with errors), 1 figure")
