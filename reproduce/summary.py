@@ -201,11 +201,28 @@ def design_summary(records, params: Params, demand: dict | None = None) -> Desig
                  "pitch_domain_deg": math.degrees(d.pitch_domain) if d.pitch_domain else None}
     bounds = {"gain_47": d.gain_47, "ultimate_e1_47_m": d.ultimate_e1_47,
               "decay_47_per_s": d.decay_47, "mean_square_e1_49_m2": d.mean_square_49,
-              "attractor_50_radius_m": d.attractor_radius}
+              "attractor_50_radius_m": d.attractor_radius,
+              "ball_r_forward_invariant": _ball_invariant(by_id.get("proof-50-51")) if d.N1 > 0 else None}
     regions = {"certified": certified, "simulated": simulated}
     verdict = _verdict(d, certified, simulated)
     lines = _lines(params, d, constants, bounds, certified, simulated, practical, verdict, by_id)
     return DesignSummary(d.applies, verdict, hyps, constants, bounds, regions, practical, tuple(lines))
+
+
+def _ball_invariant(rec) -> bool | None:
+    """Whether B_r itself is forward invariant, as proof-50-51 computed it for these gains
+    (None: not computed, or r = 0)."""
+    found = getattr(rec, "recomputed", None)
+    leaves = found.get("leaves_B_r") if isinstance(found, dict) else None
+    return None if leaves is None else not leaves
+
+
+def _ball_words(invariant: bool | None, n1: float) -> str:
+    if n1 == 0:
+        return "r = 0: B_r is the origin, an equilibrium without disturbance"
+    if invariant is None:
+        return "whether B_r itself is invariant: proof-50-51 is not in this build"
+    return f"B_r itself is {'forward invariant' if invariant else 'not invariant'} for these gains: proof-50-51"
 
 
 def _lines(params, d: Design, k, b, certified, simulated, practical, verdict, by_id) -> list[str]:
@@ -217,8 +234,9 @@ def _lines(params, d: Design, k, b, certified, simulated, practical, verdict, by
         out.append(f"  [{'ok' if h.holds else 'FAIL'}] {h.label}: margin {_num(h.margin)}; {h.detail}")
     if k["sigma_max_best_delta"] is not None and d.p_positive_definite:
         window = k["delta_interval_N2_positive"]   # N2 > 0 strictly between its roots
-        out.append(f"       N2 > 0 for sigma < {_num(k['sigma_max_at_delta'], 's')} at this delta, "
-                   f"< {_num(k['sigma_max_best_delta'], 's')} with the best delta; "
+        at = (f"sigma < {_num(k['sigma_max_at_delta'], 's')} at this delta"
+              if k["sigma_max_at_delta"] is not None else "no sigma at this delta (delta <= 1/4)")
+        out.append(f"       N2 > 0 for {at}, for sigma < {_num(k['sigma_max_best_delta'], 's')} with the best delta; "
                    + (f"for delta in ({window[0]:.3g}, {window[1]:.3g}) at this sigma" if window
                       else "no delta gives N2 > 0 at this sigma"))
     rd = by_id.get("reldeg-3")
@@ -243,7 +261,7 @@ def _lines(params, d: Design, k, b, certified, simulated, practical, verdict, by
     out.append(f"  (49) mean of e1^2 over [0, t] -> at most {_num(d.mean_square_49, 'm^2')} "
                f"(RMS {_num(math.sqrt(d.mean_square_49) if d.mean_square_49 is not None else None, 'm')})")
     out.append(f"  (50) attractor {{V <= omega2 r^2}}, inside ||e_bar|| <= {_num(d.attractor_radius, 'm')} "
-               "(B_r itself is not invariant)")
+               f"({_ball_words(_ball_invariant(by_id.get('proof-50-51')), d.N1)})")
     out += _region_lines(certified, simulated)
     out += _practical_lines(practical)
     out += ["", f"Verdict: {verdict}"]

@@ -193,3 +193,28 @@ def test_compare_lists_what_differs(capsys):
     lines = capsys.readouterr().out.splitlines()
     changed = {line.split()[0] for line in lines[1:-1] if not line.startswith(" ")}
     assert ({"m11-22b", "lyapunov-63", "lambda-16"} <= changed, "n1-23e" in changed) == (True, False)
+
+
+def _ball_record(leaves):
+    return Record(id="proof-50-51", equations=("50", "51"), statement="s", printed=None,
+                  recomputed={"leaves_B_r": leaves}, status=Status.CORRECTED if leaves else Status.HOLDS,
+                  kind=Kind.PAPER, evidence={"finding": "f"})
+
+
+@pytest.mark.parametrize("records, overrides, words, flag", [
+    ([_ball_record(True)], {}, "B_r itself is not invariant for these gains: proof-50-51", False),
+    ([_ball_record(False)], {}, "B_r itself is forward invariant for these gains: proof-50-51", True),
+    ([], {}, "whether B_r itself is invariant: proof-50-51 is not in this build", None),
+    ([_ball_record(True)], {"disturbance": {"amplitude": 0.0}},
+     "r = 0: B_r is the origin, an equilibrium without disturbance", None)])
+def test_the_attractor_line_says_what_proof_50_51_found_about_b_r(records, overrides, words, flag):
+    """B_r's invariance is proof-50-51's computed answer for the gains (and with no
+    disturbance B_r is the origin, an equilibrium), never a sentence typed in."""
+    s = design_summary(records, paper().replace(overrides))
+    line = next(x for x in s.lines if x.lstrip().startswith("(50)"))
+    assert (words in line, s.bounds["ball_r_forward_invariant"]) == (True, flag)
+
+
+def test_a_delta_below_a_quarter_says_no_sigma_gives_n2_positive():
+    text = design_summary([], paper().replace({"proof": {"delta": 0.2}})).to_text()
+    assert "N2 > 0 for no sigma at this delta (delta <= 1/4)" in text and "sigma < n/a" not in text
