@@ -240,9 +240,11 @@ def _lines(params, d: Design, k, b, certified, simulated, practical, verdict, by
                    + (f"for delta in ({window[0]:.3g}, {window[1]:.3g}) at this sigma" if window
                       else "no delta gives N2 > 0 at this sigma"))
     rd = by_id.get("reldeg-3")
-    out.append(f"  [local] (3) relative degree {d.relative_degree} and (5) the diffeomorphism hold "
-               f"only on |x2| < {_num(k['pitch_domain_deg'], 'deg', 3)} (u_d = 0 beyond; "
-               f"globally: {rd.status.value if rd else 'refuted'}, claims reldeg-3, diffeo-5-8)")
+    edge = _num(k["pitch_domain_deg"], "deg", 3) if k["pitch_domain_deg"] else None
+    where = (f"on |x2| < {edge} (u_d = L_g L_f^2 h first vanishes at |x2| = {edge}" if edge
+             else "where u_d = L_g L_f^2 h is nonzero (")
+    out.append(f"  [local] (3) relative degree {d.relative_degree} and (5) the diffeomorphism hold {where}; "
+               f"globally: {rd.status.value + ', claims' if rd else 'see claims'} reldeg-3, diffeo-5-8)")
     if not d.applies:
         return out + ["", "Guaranteed constants and bounds: none (a hypothesis fails)",
                       *_region_lines(certified, simulated, hurwitz=d.hurwitz),

@@ -218,3 +218,12 @@ def test_the_attractor_line_says_what_proof_50_51_found_about_b_r(records, overr
 def test_a_delta_below_a_quarter_says_no_sigma_gives_n2_positive():
     text = design_summary([], paper().replace({"proof": {"delta": 0.2}})).to_text()
     assert "N2 > 0 for no sigma at this delta (delta <= 1/4)" in text and "sigma < n/a" not in text
+
+
+def test_the_local_line_names_reldeg_3s_verdict_only_from_its_record():
+    rd = Record(id="reldeg-3", equations=("3",), statement="s", printed=None, recomputed=None,
+                status=Status.REFUTED, kind=Kind.PAPER, evidence={"finding": "f"})
+    lines = [next(x for x in design_summary(recs, paper()).lines if "[local]" in x) for recs in ([], [rd])]
+    assert ("refuted" in lines[0], "globally: see claims reldeg-3" in lines[0],
+            "globally: refuted, claims reldeg-3" in lines[1],
+            "on |x2| < 90 deg (u_d = L_g L_f^2 h first vanishes at |x2| = 90 deg" in lines[1]) == (False, True, True, True)
