@@ -20,6 +20,9 @@ from claims.dynamic._sim_common import (HALF_STEP_RULE, PRINTED_N2, accuracy_lin
                                         half_step_values, half_step_words, mc_evidence, montecarlo,
                                         past_pitch, printed_reading_comparable, rest_start, worst)
 
+# the two readings of a bound, as a verdict names them (their evidence keeps the labels)
+READINGS = {"suite": "with the exact P of (16)", "printed": f"with the printed P_pd (63) and N2 = {PRINTED_N2:g}"}
+
 # (41) is algebraic in (e_bar, x2, theta): its two sides are sums of O(10) float terms,
 # so a relative excess below 1e-9 is rounding; any real violation seen is O(1e-2) or more.
 REL_TOL_41 = 1e-9
@@ -89,7 +92,7 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *
     within = Status.HOLDS if every.all() else Status.CONDITIONAL
     status = (Status.INCONCLUSIVE if not accurate or crossing else within if not fails else
               Status.CORRECTED if suite_ok else Status.REFUTED)
-    parts = [f"{lab}: worst {what} {per[lab]['worst']:.3g}" for lab in judged]
+    parts = [f"{READINGS.get(lab, lab)}: worst {what} {per[lab]['worst']:.3g}" for lab in judged]
     finding = (f"{'; '.join(parts)} over the {int(every.sum())} of {len(s.reason)} Monte-Carlo "
                f"trajectories that stay in the domain") + past_note + _violations_past(beyond, per, fails)
     if len(judged) < len(s.labels):
@@ -98,7 +101,7 @@ def judge(s: Summary, values: np.ndarray, limit: float, what: str, rerun: str, *
         finding = ((inaccurate or "integrator accuracy estimate above tolerance") if not accurate
                    else half_step_words(crossing)) + ": " + finding
     if status is Status.CORRECTED:
-        finding = "fails with the printed constants, holds with the exact P: " + finding
+        finding = "holds with the exact P, fails with the printed constants; " + finding
     return status, finding, per
 
 

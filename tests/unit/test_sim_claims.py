@@ -58,7 +58,7 @@ def test_a_printed_reading_not_comparable_is_named_apart_from_the_count(paper_su
     s = paper_summary
     status, finding, _ = judge(s, s.ratio_47, 1.0, "ratio", "x", pitch_max=PM, printed_comparable=False)
     judged, _, left_out = finding.partition(" (printed reading not judged: ")
-    assert judged.startswith("suite: worst ratio") and "trajectories that stay" in judged
+    assert judged.startswith("with the exact P of (16): worst ratio") and "trajectories that stay" in judged
     assert "printed" not in judged and left_out.startswith("parameters differ")
     assert status is Status.HOLDS
 
