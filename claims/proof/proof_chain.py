@@ -1,7 +1,9 @@
 """The proof of Theorem 4, (38)-(55), step by step (analysis.symbolic.proof)."""
+import dataclasses
+
 import sympy as sp
 
-from analysis.symbolic import proof
+from analysis.symbolic import bounds, proof
 from analysis.symbolic.lyapunov import lyapunov_exact
 from analysis.symbolic.model import exact
 from claims import Status, Verdict, claim
@@ -113,7 +115,12 @@ def p50(ctx):
        printed="(52)-(55)", expect="corrected")
 def p52(ctx):
     steps = proof.rate_52(*sp.symbols("N1 N2 omega2", positive=True))
-    return _verdict(steps, "(52)-(55) hold with a positive rate",
-                    corrected="the ratio step (52) is valid for every ||y|| > r, but at r = sqrt(N1/N2) "
-                              "it yields alpha* = 0; use alpha*(R) = (N2 - N1/R^2)/omega2 for R > r, "
-                              "valid while ||y_total|| >= R (claim rate-23d)")
+    verdict = _verdict(steps, "(52)-(55) hold with a positive rate",
+                       corrected="the ratio step (52) is valid for every ||y|| > r, but at r = sqrt(N1/N2) "
+                                 "it yields alpha* = 0; use alpha*(R) = (N2 - N1/R^2)/omega2 for R > r, "
+                                 "valid while ||y_total|| >= R (claim rate-23d)")
+    if bounds.n1(exact(ctx.params.disturbance.bound)) == 0:   # the symbolic step assumes N1 > 0
+        verdict = dataclasses.replace(verdict, finding=verdict.finding + (
+            " (a step of the proof for N1 > 0; with these parameters N1 = 0: r = 0 and (52)'s "
+            "N1/(omega2 r^2) is 0/0, and V decays at N2/omega2 toward the origin, claim rate-23d)"))
+    return verdict

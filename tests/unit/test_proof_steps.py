@@ -95,3 +95,13 @@ def test_the_blocked_propagation_is_as_accurate_as_one_product_per_step(gains, s
     def error(path):
         return max(float(mp.norm(mp.matrix(list(path[k])) - e) / mp.norm(e)) for k, e in zip(ks, exact))
     assert error(blocked) <= 2 * error(loop) + 1e-15
+
+
+@pytest.mark.parametrize("amplitude, noted", [(0.0, True), (0.5, False)])
+def test_the_rate_steps_say_so_when_the_design_has_no_disturbance(amplitude, noted):
+    """proof-52-55 checks the step symbolically for N1 > 0; a design without disturbance
+    (N1 = 0, r = 0) is told that (52) is 0/0 there and where its rate is decided."""
+    from analysis.params import paper
+    from claims import Context, get, run
+    r = run(get("proof-52-55"), Context(paper().replace({"disturbance": {"amplitude": amplitude}})))
+    assert ("with these parameters N1 = 0: r = 0" in r.finding, r.status.value) == (noted, "corrected")
