@@ -20,8 +20,14 @@ from claims.dynamic._sim_common import (HALF_STEP_RULE, PRINTED_N2, accuracy_lin
                                         half_step_values, half_step_words, mc_evidence, montecarlo,
                                         past_pitch, printed_reading_comparable, rest_start, worst)
 
-# the two readings of a bound, as a verdict names them (their evidence keeps the labels)
+# the two readings of a bound, as a verdict and its recomputed values name them (the
+# evidence keeps the labels): "printed" alone would read as a value the paper printed
 READINGS = {"suite": "with the exact P of (16)", "printed": f"with the printed P_pd (63) and N2 = {PRINTED_N2:g}"}
+RECOMPUTED_KEYS = {"suite": "with_exact_P", "printed": "with_printed_P_and_N2"}
+
+
+def _recomputed(s: Summary, per: dict) -> dict:
+    return {RECOMPUTED_KEYS.get(lab, lab): per[lab]["worst"] for lab in s.labels}
 
 # (41) is algebraic in (e_bar, x2, theta): its two sides are sums of O(10) float terms,
 # so a relative excess below 1e-9 is rounding; any real violation seen is O(1e-2) or more.
@@ -122,7 +128,7 @@ def pointwise_47(ctx):
     s = mc.summary
     status, finding, per = _judge_mc(ctx, mc, lambda m: m.ratio_47, 1.0, "|e1| / bound",
                                      "sim-47-pointwise")
-    return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
+    return Verdict(status, recomputed=_recomputed(s, per),
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
                              "half_step": HALF_STEP_RULE,
@@ -145,7 +151,7 @@ def integral_49(ctx):
     s = mc.summary
     status, finding, per = _judge_mc(ctx, mc, lambda m: m.ratio_49, 1.0, "int e1^2 / bound",
                                      "sim-49-integral")
-    return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
+    return Verdict(status, recomputed=_recomputed(s, per),
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
                              "half_step": HALF_STEP_RULE,
@@ -167,7 +173,7 @@ def derivative_41(ctx):
     s = mc.summary
     status, finding, per = _judge_mc(ctx, mc, lambda m: m.relative_41, REL_TOL_41, "(dV/dt - rhs) / scale",
                                      "sim-41-derivative")
-    return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
+    return Verdict(status, recomputed=_recomputed(s, per),
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
                              "half_step": HALF_STEP_RULE,
@@ -192,7 +198,7 @@ def lyapunov_46(ctx):
     mc = montecarlo(ctx)
     s = mc.summary
     status, finding, per = _judge_mc(ctx, mc, lambda m: m.ratio_46, 1.0, "V / bound", "sim-46-lyapunov")
-    return Verdict(status, recomputed={lab: per[lab]["worst"] for lab in s.labels},
+    return Verdict(status, recomputed=_recomputed(s, per),
                    finding=finding,
                    evidence={"per_reading": per, "integrator_accuracy": mc.accuracy,
                              "half_step": HALF_STEP_RULE,
