@@ -394,6 +394,7 @@ NEVER_PRINTED = {
     "a Python list of strings": r"\['[^']*'",
     "an empty Python list for nothing": r": \[\](?!\w)",
     "evidence spelled out as key = value": r"\(name = |\bfailing_hypotheses\b",
+    "a Python bool in prose": r"(?<![\w'\"`])(?:True|False)(?![\w'\"`])",
     "a count of one with a plural noun": r"(?<![\d.,/−-])\b1 (?:completed |tracked |Monte-Carlo |LQR )?"
                                          r"(?:trajectories|starts|runs|cells|points|designs|plants|weightings)\b",
 }

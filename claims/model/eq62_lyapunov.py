@@ -64,7 +64,7 @@ def lyapunov(ctx, printed=P_PRINTED):
         return not_comparable(
             [[str(v) for v in solved.row(i)] for i in range(3)],
             f"for these gains (16) is solved exactly by P = {solved.tolist()}; "
-            f"positive definite: {is_positive_definite(solved)} (claim lambda-16)",
+            f"{'' if is_positive_definite(solved) else 'not '}positive definite (claim lambda-16)",
             printed_comparison(ctx, GAINS, None), exact=True)
     printed = _matrix(printed)
     residual = a.T * printed + printed * a + sp.eye(3)

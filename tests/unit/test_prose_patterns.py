@@ -83,6 +83,7 @@ def test_code_flags_and_starred_names_are_not_rewritten(text, expected):
     ("evidence spelled out as key = value", "reason = Theorem 4 does not apply: (14) fails, "
      "failing_hypotheses in [(name = hurwitz, hypothesis = (14) A_pvc Hurwitz, margin = −0.26"),
     ("a count of one with a plural noun", "(55) holds on the 1 completed trajectories starting outside B_r"),
+    ("a Python bool in prose", "solved exactly by P = [[−53/24, 1/4]]; positive definite: False (claim lambda-16)"),
 ])
 def test_the_pattern_catches_the_glitch_it_was_added_for(name, glitch):
     assert re.search(PATTERNS[name], glitch)
