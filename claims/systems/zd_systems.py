@@ -24,6 +24,7 @@ from analysis.symbolic.interval import DomainError
 from analysis.systems.zero_dynamics import (ZeroDynamicsError, diffeomorphism_certified, normal_form,
                                      tracking_zero_dynamics)
 from claims import Status, Verdict, claim
+from claims._format import count
 
 SEED = 5  # initial states and disturbance phases of the trajectory claim
 
@@ -276,8 +277,8 @@ def trajectories_verdict(spec, pre=None, n_runs: int = 3, t_final: float = 10.0)
         _held(spec) if ok else Status.REFUTED,
         recomputed={"worst_relative_47": worst47, "worst_relative_49": worst49, "runs": len(runs),
                     "left_domain": left},
-        finding=(f"(47) and (49) hold on {len(runs)} trajectories (worst ratio-1: {worst47:.3g}, "
-                 f"{worst49:.3g}); (47) at t_end is {runs[0]['bound47_end']:.3g} vs max|e1| "
+        finding=(f"(47) and (49) hold on {count(len(runs), 'trajectory')} (worst relative excess over the "
+                 f"bound, negative below it: {worst47:.3g} for (47), {worst49:.3g} for (49)); (47) at t_end is {runs[0]['bound47_end']:.3g} vs max|e1| "
                  f"{runs[0]['max_abs_e1']:.3g}" if ok else
                  f"(47)/(49) violated: worst relative excess {max(worst47, worst49):.3g}"),
         evidence={"runs": runs, "tolerance": f"relative slack {SLACK}: DOP853 rtol 1e-10",
