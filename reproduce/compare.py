@@ -78,7 +78,14 @@ def compare(a: str, b: str, full: bool = False, progress=None) -> str:
     scope = "every claim" if full else "claims without simulation (--full for all)"
     lines.append(f"{changed} of {len(ra)} records differ ({scope}; headline numbers: the "
                  f"numeric scalars of `recomputed`, relative tolerance {REL_TOL:g})")
+    tags = [f"{tag} {meaning}" for tag, meaning in TAGS.items() if any(tag in line for line in lines[1:])]
+    if tags:
+        lines.append("; ".join(tags))
     return "\n".join(lines)
+
+
+TAGS = {"(n/a)": "the claim is not applicable to these parameters",
+        "(n/c)": "the paper's printed value is for its own parameters, not comparable with these"}
 
 
 def _status(record) -> str:
