@@ -14,7 +14,8 @@ little more (its margins near the solver's tolerance, about 1e-7 absolute). So:
   identical, the figure's description read as report text, coordinates within
   SVG_ATOL points (far below a pixel).
 
-`differences` returns readable lines ("where: committed | fresh"), [] when equal.
+`json_differences`, `text_differences` and `svg_differences` return readable lines
+("where: committed | fresh"), [] when the two agree.
 """
 from __future__ import annotations
 
