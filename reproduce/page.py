@@ -14,7 +14,7 @@ from reproduce import evidence as E
 from reproduce import notation, outline
 from reproduce.figures._style import PHONE_BREAK
 from reproduce.paths import figure_href, narrow_name
-from reproduce.provenance import platform_text, toml_text
+from reproduce.provenance import platform_words, toml_text
 from claims._titles import title
 
 DOCS = "../docs/README.md"   # the documentation, relative to report/
@@ -277,7 +277,6 @@ def _provenance(params, prov) -> str:
         lock["installed_match"]]
     seeds = "".join(f"<li><code>{esc(str(k))}</code>: {esc(str(v))}</li>" for k, v in prov["seeds"].items())
     rebuild = "".join(f"<li><pre>{esc(c)}</pre></li>" for c in prov.get("rebuild", []))
-    platform = platform_text(prov["platform"]) if prov.get("platform") else "not recorded"
     return (f"<dl><dt>Source commit</dt><dd><code>{esc(prov['source_commit'])}</code> "
             f"(source modified since: {modified})</dd>"
             f"<dt>Parameters sha256 (of their canonical JSON)</dt><dd><code>{esc(prov['parameters_sha256'])}</code></dd>"
@@ -285,8 +284,7 @@ def _provenance(params, prov) -> str:
             f"<dt>Rebuild this page</dt><dd><ol>{rebuild}</ol></dd>"
             f"<dt>Environment</dt><dd>Python {esc(prov['python'])}; every package pinned by "
             f"<code>{esc(lock['file'])}</code> (sha256 <code>{esc(str(lock['sha256']))}</code>); {esc(match)}</dd>"
-            f"<dt>Floating-point platform</dt><dd>{esc(platform)} (on another, numbers may move in "
-            f"their last digits)</dd></dl>"
+            f"<dt>Floating-point platform</dt><dd>{esc(platform_words(prov))}</dd></dl>"
             f"<details><summary>Parameters (TOML)</summary><pre>{esc(toml_text(params.to_dict()))}</pre></details>")
 
 

@@ -146,6 +146,13 @@ def platform_text(fp: dict) -> str:
             f"numba compiles for {fp['numba_cpu']}")
 
 
+def platform_words(provenance: dict) -> str:
+    """The recorded platform as the report and the page print it, with what it implies."""
+    fp = provenance.get("platform")
+    return (f"{platform_text(fp)} (on another, numbers may move in their last digits)" if fp
+            else "not recorded")
+
+
 def rebuild_commands(commit: str | None, is_default: bool) -> list[str]:
     """The two commands that rebuild the report: check out and install the source, then
     build (with the parameters of this report saved as params.toml when not the paper's)."""

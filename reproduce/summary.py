@@ -263,7 +263,7 @@ def _lines(params, d: Design, k, b, certified, simulated, practical, verdict, by
     out.append(f"  (49) mean of e1^2 over [0, t] -> at most {_num(d.mean_square_49, 'm^2')} "
                f"(RMS {_num(math.sqrt(d.mean_square_49) if d.mean_square_49 is not None else None, 'm')})")
     out.append(f"  (50) attractor {{V <= omega2 r^2}}, inside ||e_bar|| <= {_num(d.attractor_radius, 'm')} "
-               f"({_ball_words(_ball_invariant(by_id.get('proof-50-51')), d.N1)})")
+               f"({_ball_words(b['ball_r_forward_invariant'], d.N1)})")
     out += _region_lines(certified, simulated)
     out += _practical_lines(practical)
     out += ["", f"Verdict: {verdict}"]

@@ -12,7 +12,7 @@ from reproduce import outline
 from reproduce.notation import unicode
 from reproduce.paths import figure_href
 from reproduce.summary import design_summary
-from reproduce.provenance import platform_text, toml_text
+from reproduce.provenance import platform_words, toml_text
 from claims._titles import title
 
 VOLATILE_START, VOLATILE_END = "<!-- volatile:start -->", "<!-- volatile:end -->"
@@ -159,11 +159,6 @@ def equation_index_md(records) -> list[str]:
     return rows
 
 
-def _platform(provenance) -> str:
-    fp = provenance.get("platform")
-    return platform_text(fp) if fp else "not recorded"
-
-
 def provenance_md(params, provenance) -> list[str]:
     """Provenance; the lines that change with the commit or the machine sit between the
     volatile markers (the committed report is compared to a fresh build without them)."""
@@ -175,8 +170,7 @@ def provenance_md(params, provenance) -> list[str]:
     rebuild = provenance.get("rebuild", [])
     return ["## Provenance", "", VOLATILE_START,
             f"Source commit `{provenance['source_commit']}` (modified since: {modified}); {versions}.",
-            "", f"Floating-point platform: {_platform(provenance)} (on another, numbers may move in "
-            "their last digits).", "", "Rebuild this report:", "", "```sh", *rebuild, "```", VOLATILE_END, "",
+            "", f"Floating-point platform: {platform_words(provenance)}.", "", "Rebuild this report:", "", "```sh", *rebuild, "```", VOLATILE_END, "",
             f"Parameters (sha256 of their canonical JSON `{provenance['parameters_sha256']}`):", "",
             "```toml", toml_text(params.to_dict()).rstrip(), "```", "",
             "Seeds: " + ", ".join(f"`{k}` = {v}" for k, v in provenance["seeds"].items()) + ".", ""]
